@@ -1,0 +1,20 @@
+# Third-party dependencies, all from Debian 12 packages (tools/setup.sh installs them).
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(GDAL REQUIRED)
+find_package(nanoflann REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+
+# GeographicLib ships a find module outside CMake's default module path on Debian.
+find_path(GEOGRAPHICLIB_INCLUDE_DIR GeographicLib/Geodesic.hpp REQUIRED)
+find_library(GEOGRAPHICLIB_LIBRARY NAMES Geographic GeographicLib REQUIRED)
+add_library(mbemu_geographiclib INTERFACE)
+target_include_directories(mbemu_geographiclib SYSTEM INTERFACE ${GEOGRAPHICLIB_INCLUDE_DIR})
+target_link_libraries(mbemu_geographiclib INTERFACE ${GEOGRAPHICLIB_LIBRARY})
+
+find_path(MODBUS_INCLUDE_DIR modbus.h PATH_SUFFIXES modbus REQUIRED)
+find_library(MODBUS_LIBRARY modbus REQUIRED)
+add_library(mbemu_modbus INTERFACE)
+target_include_directories(mbemu_modbus SYSTEM INTERFACE ${MODBUS_INCLUDE_DIR})
+target_link_libraries(mbemu_modbus INTERFACE ${MODBUS_LIBRARY})

@@ -1,0 +1,28 @@
+#pragma once
+// The result of tracing one ray to the seabed. Frame: local north-east-down (x north, y east,
+// z depth below the water surface), metres. Plain value type.
+
+#include <cstdint>
+#include <limits>
+
+#include <Eigen/Core>
+
+namespace mbemu::core {
+
+enum class HitStatus : std::uint8_t {
+  hit = 0,      ///< the ray reached the seabed: fields below are valid
+  turned,       ///< total refraction: the ray turned upward before reaching the seabed
+  out_of_grid,  ///< the ray left the terrain grid (or passed max range) without a hit
+  hole,         ///< the ray reached a no-data cell before any valid seabed
+};
+
+struct Hit {
+  HitStatus status = HitStatus::out_of_grid;
+  Eigen::Vector3d p_ned = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  double t_oneway_s = std::numeric_limits<double>::quiet_NaN();  ///< one-way travel time (s)
+  double path_m = std::numeric_limits<double>::quiet_NaN();      ///< arc length along the ray (m)
+  double theta_rad = std::numeric_limits<double>::quiet_NaN();   ///< ray angle from vertical at arrival
+  [[nodiscard]] bool ok() const noexcept { return status == HitStatus::hit; }
+};
+
+}  // namespace mbemu::core

@@ -1,0 +1,1 @@
+mbemu_library(model SOURCES time.cpp)
