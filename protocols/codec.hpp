@@ -1,0 +1,90 @@
+#pragma once
+// The format-neutral face of every vendor codec (kmall/, all/, s7k/): records in and out of
+// recordings, so that `mbemu decode` and `mbemu convert` and the daemon's file recorder are written
+// once. Wire input never throws: a bad datagram is reported with a status and skipped.
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "src/model/installation.hpp"
+#include "src/model/nav.hpp"
+#include "src/model/ping.hpp"
+#include "src/model/svp.hpp"
+
+namespace mbemu::protocols {
+
+enum class Format : std::uint8_t { kmall, all, s7k };
+[[nodiscard]] std::string_view format_name(Format f) noexcept;  // "kmall", "all", "s7k"
+
+enum class DecodeStatus : std::uint8_t {
+  ok = 0,
+  truncated,      ///< the datagram runs past the end of the input
+  bad_length,     ///< a length field is impossible (too small, too large, inconsistent)
+  bad_trailer,    ///< KMALL closing length differs from the opening one
+  bad_checksum,   ///< .all 16-bit sum or 7k u32 sum mismatch
+  bad_sync,       ///< missing STX/ETX or 7k sync pattern
+  bad_partition,  ///< KMALL partition numbers impossible
+  bad_field,      ///< a field value is impossible (counts exceeding the datagram, ...)
+  unsupported,    ///< a valid datagram of a type or version this decoder does not translate
+};
+[[nodiscard]] std::string_view status_name(DecodeStatus s) noexcept;  // "ok", "truncated", ...
+
+/// Attitude samples of one datagram (KMALL #SKM, .all 'A', 7k 1016 carry many).
+using AttitudeBlock = std::vector<model::AttitudeSample>;
+
+/// What a datagram translates to. monostate: nothing format-neutral (e.g. a 7k 7200 header).
+using Record = std::variant<std::monostate, model::Ping, model::PositionSample, AttitudeBlock,
+                            model::SoundVelocityProfile, model::SurfaceSoundSpeed,
+                            model::ClockSample, model::Installation>;
+
+struct DatagramInfo {
+  std::size_t offset = 0;         ///< byte offset in the input
+  Format format = Format::kmall;
+  std::string type;               ///< "#MRZ", "X", "7027", ...
+  model::UtcNs t_utc_ns = 0;
+  std::size_t size = 0;           ///< bytes the datagram occupies in the input
+  DecodeStatus status = DecodeStatus::ok;
+  std::string detail;             ///< human-readable reason / key fields
+};
+
+struct Decoded {
+  DatagramInfo info;
+  Record record;
+};
+
+/// Writes records as one recording file of a format. Not thread safe.
+class RecordSink {
+ public:
+  virtual ~RecordSink() = default;
+  virtual void write(const Record& record) = 0;
+  /// Completes the file (catalogue, closing records). No writes after it.
+  virtual void finish() = 0;
+};
+
+struct Codec {
+  Format format;
+  std::string_view extension;  ///< ".kmall", ".all", ".s7k"
+  /// True when the bytes look like a recording of this format (start of a file).
+  bool (*sniff)(std::span<const std::uint8_t> head) noexcept;
+  /// Decodes a whole recording; calls on_datagram for every datagram, good or bad, in order;
+  /// after a bad one it resynchronises at the next plausible datagram start. Never throws.
+  void (*decode)(std::span<const std::uint8_t> bytes,
+                 const std::function<void(const Decoded&)>& on_datagram);
+  /// A writer appending the file's bytes to `out` (flushed by the caller).
+  std::unique_ptr<RecordSink> (*make_writer)(std::function<void(std::span<const std::uint8_t>)> out,
+                                             const model::Installation& installation);
+};
+
+// Each format provides its codec (protocols/<format>/codec.cpp).
+[[nodiscard]] const Codec& kmall_codec();
+[[nodiscard]] const Codec& all_codec();
+[[nodiscard]] const Codec& s7k_codec();
+
+}  // namespace mbemu::protocols
