@@ -1,0 +1,3 @@
+list(APPEND MBEMU_GEO_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/terrain.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/svp_file.cpp)
