@@ -3,6 +3,7 @@ set(MBEMU_DAEMON_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/log.cpp
   ${CMAKE_CURRENT_LIST_DIR}/clock.cpp
   ${CMAKE_CURRENT_LIST_DIR}/scheduler.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/config.cpp
 )
 mbemu_library(daemon SOURCES ${MBEMU_DAEMON_SOURCES}
   PUBLIC_DEPS mbemu::sim mbemu::drivers mbemu::protocols mbemu::geo yaml-cpp Boost::boost

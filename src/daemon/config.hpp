@@ -1,0 +1,179 @@
+#pragma once
+// mbemud's configuration: the YAML file (schema: config/schema.md) read into plain values.
+// Every key carries its unit in its name (interval_s, max_rate_hz, stale_after_s ...). Unknown
+// keys, wrong types and out-of-range values are errors: model::ConfigError naming the file, the
+// line (yaml-cpp's mark, 1-based) and the dotted key ("outputs.kmall_udp.port").
+// Relative paths are resolved against the configuration file's directory.
+// Plain value types; not synchronised (the io thread owns the live copy).
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace mbemu::daemon {
+
+struct Endpoint {
+  std::string address = "127.0.0.1";  ///< IPv4/IPv6 literal
+  std::uint16_t port = 0;
+};
+
+enum class InputType : std::uint8_t { builtin, udp, tcp, serial, file };
+enum class Parity : std::uint8_t { none, even, odd };
+enum class OnStale : std::uint8_t { stop, flag };
+
+/// The built-in navigation source: survey lines through waypoints with vessel motion.
+struct BuiltinNavConfig {
+  std::vector<std::pair<double, double>> waypoints_deg;  ///< (lat, lon), WGS 84, >= 2
+  double speed_m_s = 2.5;          ///< along the lines, > 0
+  double output_rate_hz = 10.0;    ///< position and attitude samples per second
+  double roll_amplitude_deg = 2.0;
+  double roll_period_s = 8.0;
+  double pitch_amplitude_deg = 1.0;
+  double pitch_period_s = 6.0;
+  double heave_amplitude_m = 0.3;
+  double heave_period_s = 7.0;
+  double yaw_amplitude_deg = 0.5;
+  double yaw_period_s = 20.0;
+  std::uint64_t seed = 1;
+};
+
+struct InputConfig {
+  std::string name;              ///< unique; used in status counters
+  InputType type = InputType::builtin;
+  int line = 0;                  ///< line of the entry in the file (for later messages)
+  // udp: the local socket it listens on (address may be a multicast group with `group`).
+  Endpoint listen;
+  std::string multicast_group;   ///< udp: join this IPv4 group on `listen.port` ("" = unicast)
+  // tcp: the server it connects to, reconnecting after a loss.
+  Endpoint connect;
+  double reconnect_interval_s = 2.0;
+  // serial
+  std::string device;            ///< e.g. /dev/ttyUSB0
+  std::uint32_t baud_rate_bd = 9600;
+  Parity parity = Parity::none;
+  std::uint8_t data_bits = 8;
+  std::uint8_t stop_bits = 1;
+  // file replay
+  std::string file;
+  double speed_factor = 1.0;     ///< 1 = original timing, N = N times faster, 0 = as fast as possible
+  bool loop = false;
+  std::optional<std::pair<double, double>> translate_to_deg;  ///< move the track's start here
+  // builtin
+  BuiltinNavConfig builtin;
+  // every type
+  bool sets_clock = false;       ///< ZDA from this input sets the sonar clock
+  std::uint32_t max_line_bytes = 4096;///< longer text lines are dropped (counted)
+};
+
+struct SonarConfig {
+  std::string preset = "em2040";  ///< a file config/sonars/<preset>.yaml, or
+  std::string preset_file;        ///< an explicit preset file (overrides preset)
+  std::uint64_t seed = 1;         ///< error models' random seed
+  std::string ship_name = "MBEMU";
+  double max_angle_port_deg = 0.0;  ///< swath limit (0 = the preset's)
+  double max_angle_stbd_deg = 0.0;
+};
+
+struct TerrainConfig {
+  std::string file;              ///< any GDAL raster
+  bool depth_positive = false;   ///< the raster holds depth instead of elevation
+  double cell_m = 0.0;           ///< resampling of geographic grids (0 = automatic)
+  int band = 1;
+};
+
+struct SoundVelocityConfig {
+  std::string profile_file;        ///< the initial profile ("" = constant_speed_m_s)
+  double constant_speed_m_s = 1500.0;
+  std::string watch_file;          ///< re-read when it changes ("" = no watch)
+  double watch_interval_s = 1.0;
+  std::optional<Endpoint> udp_listen;  ///< profiles received as datagrams (ASVP/CSV text)
+};
+
+struct PingConfig {
+  double interval_s = 0.0;       ///< 0 = from the sonar's physics
+  double max_rate_hz = 0.0;      ///< 0 = the model's maximum only
+  bool start_pinging = true;
+  int job_slots = 4;             ///< preallocated ping jobs (pings in flight), 2..64
+};
+
+struct NavigationConfig {
+  double stale_after_s = 1.0;    ///< an input older than this is stale
+  OnStale on_stale = OnStale::stop;
+  std::vector<InputConfig> inputs;
+};
+
+struct UdpOutputConfig {
+  bool enabled = false;
+  Endpoint destination;
+  int multicast_ttl = 1;          ///< used when destination is a multicast group
+  std::string multicast_interface_address;  ///< "" = the system's default
+};
+
+struct S7kServerConfig {
+  bool enabled = false;
+  Endpoint bind{"127.0.0.1", 7000};
+  int max_clients = 8;
+};
+
+struct RecordingConfig {
+  bool enabled = false;
+  std::string directory = "out";
+  bool kmall = true;
+  bool all = false;
+  bool s7k = false;
+  double rotate_after_s = 3600.0;  ///< start a new file after this long (0 = never)
+  double rotate_after_mb = 1024.0; ///< or after this size (MB = 10^6 bytes; 0 = never)
+};
+
+struct OutputsConfig {
+  UdpOutputConfig kmall_udp{true, {"127.0.0.1", 6020}, 1, ""};
+  UdpOutputConfig all_udp{false, {"127.0.0.1", 6021}, 1, ""};
+  S7kServerConfig s7k_server;
+  RecordingConfig recording;
+};
+
+struct ModbusConfig {
+  bool enabled = false;
+  Endpoint bind{"127.0.0.1", 1502};
+  int max_clients = 4;
+};
+
+/// Faults that can also be switched at run time through Modbus.
+struct FaultConfig {
+  bool nav_dropout = false;          ///< the sonar stops seeing navigation input
+  double svp_bias_m_s = 0.0;         ///< the sonar's profile is off by this (wrong SVP)
+  double roll_bias_deg = 0.0;        ///< attitude bias added to the sonar's roll
+  double pitch_bias_deg = 0.0;
+  double datagram_loss_percent = 0.0;  ///< share of outgoing datagrams not sent, 0..100
+};
+
+struct StatusConfig {
+  double log_interval_s = 1.0;   ///< status counters to the log
+  bool console_status = false;   ///< one refreshed status line on stdout (the demo)
+  std::string log_level = "info";
+};
+
+struct DaemonConfig {
+  std::string file;              ///< where it was read from
+  SonarConfig sonar;
+  TerrainConfig terrain;
+  SoundVelocityConfig sound_velocity;
+  PingConfig ping;
+  NavigationConfig navigation;
+  OutputsConfig outputs;
+  ModbusConfig modbus;
+  FaultConfig faults;
+  StatusConfig status;
+};
+
+/// Reads and checks a configuration file. Throws model::ConfigError.
+[[nodiscard]] DaemonConfig load_config(const std::string& path);
+/// Parses configuration text; `name` stands for the file in messages and `base_dir` resolves
+/// relative paths. Throws model::ConfigError.
+[[nodiscard]] DaemonConfig parse_config(const std::string& text, const std::string& name,
+                                        const std::string& base_dir);
+
+[[nodiscard]] const char* input_type_name(InputType t) noexcept;
+
+}  // namespace mbemu::daemon
