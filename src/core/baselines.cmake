@@ -1,0 +1,6 @@
+# The paper's baselines (section 2.2 DASRM, section 3 BVH + AABB fixed step), seabed meshes,
+# the tracer factory and the scene tracer (terrain + objects).
+list(APPEND MBEMU_CORE_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/triangle_mesh.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/kd_tree.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/bvh.cpp)
