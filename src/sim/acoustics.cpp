@@ -1,0 +1,62 @@
+#include "src/sim/acoustics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace mbemu::sim {
+
+double francois_garrison_db_per_km(double frequency_hz, double temperature_c, double salinity_psu,
+                                   double depth_m, double ph) noexcept {
+  if (!(frequency_hz > 0.0)) return std::numeric_limits<double>::quiet_NaN();
+  const double f = frequency_hz * 1e-3;  // kHz
+  const double f2 = f * f;
+  const double t = temperature_c;
+  const double s = salinity_psu;
+  const double z = std::max(0.0, depth_m);
+  const double theta_k = 273.0 + t;
+  const double c = 1412.0 + 3.21 * t + 1.19 * s + 0.0167 * z;
+  // Boric acid.
+  const double a1 = 8.86 / c * std::pow(10.0, 0.78 * ph - 5.0);
+  const double p1 = 1.0;
+  const double f1 = 2.8 * std::sqrt(s / 35.0) * std::pow(10.0, 4.0 - 1245.0 / theta_k);
+  // Magnesium sulphate.
+  const double a2 = 21.44 * s / c * (1.0 + 0.025 * t);
+  const double p2 = 1.0 - 1.37e-4 * z + 6.2e-9 * z * z;
+  const double fr2 = 8.17 * std::pow(10.0, 8.0 - 1990.0 / theta_k) / (1.0 + 0.0018 * (s - 35.0));
+  // Pure water.
+  const double a3 = t <= 20.0
+                        ? 4.937e-4 - 2.59e-5 * t + 9.11e-7 * t * t - 1.50e-8 * t * t * t
+                        : 3.964e-4 - 1.146e-5 * t + 1.45e-7 * t * t - 6.5e-10 * t * t * t;
+  const double p3 = 1.0 - 3.83e-5 * z + 4.9e-10 * z * z;
+  return a1 * p1 * f1 * f2 / (f1 * f1 + f2) + a2 * p2 * fr2 * f2 / (fr2 * fr2 + f2) + a3 * p3 * f2;
+}
+
+double transmission_loss_db(double range_m, double absorption_db_per_km) noexcept {
+  const double r = std::max(range_m, 1.0);
+  return 20.0 * std::log10(r) + absorption_db_per_km * r * 1e-3;
+}
+
+double backscatter_db(double incidence_rad, double bs_normal_db, double bs_oblique_db,
+                      double specular_width_rad) noexcept {
+  const double th = std::min(std::fabs(incidence_rad), 1.5607963);  // keep cos^2 > 0
+  const double spec = std::pow(10.0, 0.1 * bs_normal_db) *
+                      std::exp(-th * th / (2.0 * specular_width_rad * specular_width_rad));
+  const double cth = std::cos(th);
+  const double lambert = std::pow(10.0, 0.1 * bs_oblique_db) * cth * cth;
+  return 10.0 * std::log10(spec + lambert);
+}
+
+double ensonified_area_m2(double range_m, double incidence_rad, double width_along_rad,
+                          double width_across_rad, double pulse_length_s,
+                          double sound_speed_m_s) noexcept {
+  const double r = std::max(range_m, 1.0);
+  const double th = std::min(std::fabs(incidence_rad), 1.55);
+  const double beam_limited = r * width_along_rad * r * width_across_rad / std::max(std::cos(th), 1e-3);
+  const double s = std::sin(th);
+  if (s < 1e-6) return beam_limited;
+  const double pulse_limited = r * width_along_rad * sound_speed_m_s * pulse_length_s / (2.0 * s);
+  return std::min(beam_limited, pulse_limited);
+}
+
+}  // namespace mbemu::sim

@@ -1,0 +1,30 @@
+#pragma once
+// Acoustic models of the echo: absorption (Francois & Garrison 1982), transmission loss,
+// seabed backscatter (a Lambert law plus a near-normal specular lobe) and ensonified area.
+// Pure functions, thread safe. Units in the names; angles in radians unless named _deg.
+
+namespace mbemu::sim {
+
+/// Sea water absorption (dB/km) by Francois & Garrison (1982): boric acid, magnesium sulphate
+/// and pure water relaxations. frequency_hz 100 Hz .. 1 MHz, temperature_c -2 .. 30,
+/// salinity_psu 0 .. 40, depth_m 0 .. 7000, ph 7.5 .. 8.5. Returns NaN for a non-positive
+/// frequency.
+[[nodiscard]] double francois_garrison_db_per_km(double frequency_hz, double temperature_c,
+                                                 double salinity_psu, double depth_m,
+                                                 double ph) noexcept;
+
+/// One-way transmission loss (dB): spherical spreading plus absorption over range_m.
+[[nodiscard]] double transmission_loss_db(double range_m, double absorption_db_per_km) noexcept;
+
+/// Seabed backscatter strength (dB) at an incidence angle from the seabed normal:
+/// 10 log10(10^(bs_normal/10) exp(-theta^2 / (2 w^2)) + 10^(bs_oblique/10) cos^2 theta).
+[[nodiscard]] double backscatter_db(double incidence_rad, double bs_normal_db,
+                                    double bs_oblique_db, double specular_width_rad) noexcept;
+
+/// Ensonified seabed area (m^2) of one beam: the smaller of the beam-limited footprint and the
+/// pulse-limited one, at slant range range_m and incidence incidence_rad.
+[[nodiscard]] double ensonified_area_m2(double range_m, double incidence_rad, double width_along_rad,
+                                        double width_across_rad, double pulse_length_s,
+                                        double sound_speed_m_s) noexcept;
+
+}  // namespace mbemu::sim

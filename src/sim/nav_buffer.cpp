@@ -1,0 +1,170 @@
+#include "src/sim/nav_buffer.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "src/sim/frames.hpp"
+
+namespace mbemu::sim {
+
+template <typename S>
+void NavBuffer::Ring<S>::push(const S& s) {
+  if (count < data.size()) {
+    data[(head + count) % data.size()] = s;
+    ++count;
+  } else {
+    data[head] = s;
+    head = (head + 1) % data.size();
+  }
+}
+
+NavBuffer::NavBuffer(std::size_t capacity, double max_extrapolation_s)
+    : max_extrapolation_s_(std::max(0.0, max_extrapolation_s)) {
+  capacity = std::max<std::size_t>(capacity, 2);
+  pos_.data.resize(capacity);
+  att_.data.resize(capacity);
+}
+
+bool NavBuffer::push(const model::PositionSample& fix) {
+  const std::lock_guard lock(mutex_);
+  if (pos_.count > 0 && fix.t_utc_ns <= pos_.at(pos_.count - 1).t) return false;
+  if (!std::isfinite(fix.lat_deg) || !std::isfinite(fix.lon_deg)) return false;
+  pos_.push(Pos{fix.t_utc_ns, fix.lat_deg, wrap_180_deg(fix.lon_deg), fix.ellipsoid_height_m,
+                static_cast<double>(fix.sog_m_s), static_cast<double>(fix.cog_deg)});
+  return true;
+}
+
+bool NavBuffer::push(const model::AttitudeSample& att) {
+  const std::lock_guard lock(mutex_);
+  if (att_.count > 0 && att.t_utc_ns <= att_.at(att_.count - 1).t) return false;
+  if (!std::isfinite(att.roll_deg) || !std::isfinite(att.pitch_deg) ||
+      !std::isfinite(att.heading_deg) || !std::isfinite(att.heave_up_m))
+    return false;
+  att_.push(Att{att.t_utc_ns, att.roll_deg, att.pitch_deg, wrap_360_deg(att.heading_deg),
+                att.heave_up_m});
+  return true;
+}
+
+void NavBuffer::clear() {
+  const std::lock_guard lock(mutex_);
+  pos_.count = pos_.head = 0;
+  att_.count = att_.head = 0;
+}
+
+template <typename S>
+bool NavBuffer::bracket(const Ring<S>& r, model::UtcNs t, double max_extra_s, std::size_t& k0,
+                        std::size_t& k1, NavStatus& status) {
+  if (r.count == 0) {
+    status = NavStatus::empty;
+    return false;
+  }
+  const model::UtcNs newest = r.at(r.count - 1).t;
+  if (t < r.at(0).t) {
+    status = NavStatus::too_old;
+    return false;
+  }
+  if (t >= newest) {
+    if (t == newest) {
+      status = NavStatus::ok;
+      k0 = k1 = r.count - 1;
+      return true;
+    }
+    if (model::seconds_between(newest, t) > max_extra_s || r.count < 2) {
+      status = NavStatus::too_new;
+      return false;
+    }
+    status = NavStatus::extrapolated;
+    k0 = r.count - 2;
+    k1 = r.count - 1;
+    return true;
+  }
+  // Binary search over the ring in time order: first sample newer than t.
+  std::size_t lo = 0, hi = r.count - 1;  // at(lo).t <= t < at(hi).t
+  while (hi - lo > 1) {
+    const std::size_t mid = lo + (hi - lo) / 2;
+    if (r.at(mid).t <= t) lo = mid;
+    else hi = mid;
+  }
+  k0 = lo;
+  k1 = hi;
+  status = NavStatus::ok;
+  return true;
+}
+
+namespace {
+
+double fraction(model::UtcNs t0, model::UtcNs t1, model::UtcNs t) {
+  if (t1 == t0) return 0.0;
+  return static_cast<double>(t - t0) / static_cast<double>(t1 - t0);
+}
+
+}  // namespace
+
+NavPosition NavBuffer::position_at(model::UtcNs t_utc_ns) const {
+  const std::lock_guard lock(mutex_);
+  NavPosition out;
+  std::size_t k0 = 0, k1 = 0;
+  if (!bracket(pos_, t_utc_ns, max_extrapolation_s_, k0, k1, out.status)) {
+    if (pos_.count > 0) out.age_s = model::seconds_between(pos_.at(pos_.count - 1).t, t_utc_ns);
+    return out;
+  }
+  const Pos& a = pos_.at(k0);
+  const Pos& b = pos_.at(k1);
+  const double f = fraction(a.t, b.t, t_utc_ns);
+  out.lat_deg = a.lat + f * (b.lat - a.lat);
+  out.lon_deg = wrap_180_deg(a.lon + f * wrap_180_deg(b.lon - a.lon));
+  out.ellipsoid_height_m = a.h + f * (b.h - a.h);
+  out.age_s = model::seconds_between(pos_.at(pos_.count - 1).t, t_utc_ns);
+  if (k0 != k1) {
+    // Speed and course from the two fixes (local flat approximation over one interval).
+    constexpr double kMetresPerDegLat = 111'320.0;
+    const double dt_s = model::seconds_between(a.t, b.t);
+    const double dn_m = (b.lat - a.lat) * kMetresPerDegLat;
+    const double de_m = wrap_180_deg(b.lon - a.lon) * kMetresPerDegLat *
+                        std::cos(deg2rad(0.5 * (a.lat + b.lat)));
+    out.sog_m_s = std::hypot(dn_m, de_m) / dt_s;
+    out.cog_deg = wrap_360_deg(rad2deg(std::atan2(de_m, dn_m)));
+  } else {
+    out.sog_m_s = b.sog;
+    out.cog_deg = b.cog;
+  }
+  return out;
+}
+
+NavAttitude NavBuffer::attitude_at(model::UtcNs t_utc_ns) const {
+  const std::lock_guard lock(mutex_);
+  NavAttitude out;
+  std::size_t k0 = 0, k1 = 0;
+  if (!bracket(att_, t_utc_ns, max_extrapolation_s_, k0, k1, out.status)) {
+    if (att_.count > 0) out.age_s = model::seconds_between(att_.at(att_.count - 1).t, t_utc_ns);
+    return out;
+  }
+  const Att& a = att_.at(k0);
+  const Att& b = att_.at(k1);
+  const double f = fraction(a.t, b.t, t_utc_ns);
+  out.roll_deg = a.roll + f * (b.roll - a.roll);
+  out.pitch_deg = a.pitch + f * (b.pitch - a.pitch);
+  out.heading_deg = wrap_360_deg(a.heading + f * wrap_180_deg(b.heading - a.heading));
+  out.heave_up_m = a.heave + f * (b.heave - a.heave);
+  out.age_s = model::seconds_between(att_.at(att_.count - 1).t, t_utc_ns);
+  return out;
+}
+
+std::size_t NavBuffer::position_count() const {
+  const std::lock_guard lock(mutex_);
+  return pos_.count;
+}
+std::size_t NavBuffer::attitude_count() const {
+  const std::lock_guard lock(mutex_);
+  return att_.count;
+}
+model::UtcNs NavBuffer::position_newest_utc_ns() const {
+  const std::lock_guard lock(mutex_);
+  return pos_.count ? pos_.at(pos_.count - 1).t : 0;
+}
+model::UtcNs NavBuffer::attitude_newest_utc_ns() const {
+  const std::lock_guard lock(mutex_);
+  return att_.count ? att_.at(att_.count - 1).t : 0;
+}
+
+}  // namespace mbemu::sim
