@@ -1,0 +1,7 @@
+# drivers/ source list (explicit; no GLOB).
+list(APPEND MBEMU_DRIVERS_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/nmea.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/attitude_binary.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/lexer.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/nav_decoder.cpp
+)
