@@ -1,0 +1,139 @@
+// The KMALL Codec (protocols/codec.hpp): sniff, decode and a .kmall file writer.
+
+#include <utility>
+#include <vector>
+
+#include "protocols/codec.hpp"
+#include "protocols/kmall/decoder.hpp"
+#include "protocols/kmall/encoder.hpp"
+#include "protocols/kmall/format.hpp"
+
+namespace mbemu::protocols {
+namespace {
+
+using model::UtcNs;
+
+/// Writes a .kmall recording: #IIP first (the installation given, or the first Installation
+/// record when it comes before anything else), #IOP before the first ping (from its settings),
+/// then one datagram per record. Attitude is grouped into #SKM datagrams of about one second
+/// (at most 148 samples), as a PU sends it. M datagrams are never partitioned in files.
+class KmallFileWriter final : public RecordSink {
+ public:
+  KmallFileWriter(std::function<void(std::span<const std::uint8_t>)> out,
+                  model::Installation installation)
+      : out_(std::move(out)), installation_(std::move(installation)),
+        id_(kmall::identity_of(installation_)) {
+    buf_.reserve(1U << 16U);
+    attitude_.reserve(kmall::kMaxSkmSamples);
+  }
+
+  void write(const Record& record) override {
+    if (const auto* inst = std::get_if<model::Installation>(&record)) {
+      installation_ = *inst;
+      id_ = kmall::identity_of(installation_);
+      // The first record: it replaces the constructor's installation. Later: a new #IIP.
+      if (started_) emit_iip(last_t_);
+      return;
+    }
+    const UtcNs t = time_of(record);
+    if (!started_) emit_iip(t);
+    if (t != 0) last_t_ = t;
+    if (const auto* ping = std::get_if<model::Ping>(&record)) {
+      if (!iop_written_) {
+        kmall::encode_iop(*ping, ping->t_utc_ns, buf_);
+        emit();
+        iop_written_ = true;
+      }
+      kmall::encode_mrz(*ping, buf_);
+    } else if (const auto* fix = std::get_if<model::PositionSample>(&record)) {
+      kmall::encode_spo(*fix, id_, buf_);
+    } else if (const auto* block = std::get_if<AttitudeBlock>(&record)) {
+      for (const model::AttitudeSample& a : *block) {
+        if (!attitude_.empty() &&
+            (a.t_utc_ns - attitude_.front().t_utc_ns >= model::kNsPerSecond ||
+             attitude_.size() >= kmall::kMaxSkmSamples))
+          flush_attitude();
+        attitude_.push_back(a);
+      }
+      return;
+    } else if (const auto* svp = std::get_if<model::SoundVelocityProfile>(&record)) {
+      kmall::encode_svp(*svp, id_, buf_);
+    } else if (const auto* sv = std::get_if<model::SurfaceSoundSpeed>(&record)) {
+      kmall::encode_svt(*sv, id_, buf_);
+    } else if (const auto* clock = std::get_if<model::ClockSample>(&record)) {
+      kmall::encode_scl(*clock, id_, buf_);
+    }
+    emit();
+  }
+
+  void finish() override {
+    if (finished_) return;
+    if (!started_) emit_iip(0);
+    flush_attitude();
+    finished_ = true;
+  }
+
+ private:
+  static UtcNs time_of(const Record& record) {
+    struct Visitor {
+      UtcNs operator()(const std::monostate&) const { return 0; }
+      UtcNs operator()(const AttitudeBlock& b) const { return b.empty() ? 0 : b.front().t_utc_ns; }
+      UtcNs operator()(const model::Installation&) const { return 0; }
+      UtcNs operator()(const model::PositionSample& p) const { return p.t_utc_ns; }
+      UtcNs operator()(const model::Ping& p) const { return p.t_utc_ns; }
+      UtcNs operator()(const model::SoundVelocityProfile& s) const { return s.t_utc_ns; }
+      UtcNs operator()(const model::SurfaceSoundSpeed& s) const { return s.t_utc_ns; }
+      UtcNs operator()(const model::ClockSample& c) const { return c.t_utc_ns; }
+    };
+    return std::visit(Visitor{}, record);
+  }
+
+  void emit_iip(UtcNs t) {
+    kmall::encode_iip(installation_, t, buf_);
+    emit();
+    started_ = true;
+  }
+
+  void flush_attitude() {
+    if (attitude_.empty()) return;
+    kmall::encode_skm(attitude_, id_, buf_);
+    emit();
+    attitude_.clear();
+  }
+
+  void emit() {
+    if (!buf_.empty()) out_(buf_);
+    buf_.clear();
+  }
+
+  std::function<void(std::span<const std::uint8_t>)> out_;
+  model::Installation installation_;
+  kmall::Identity id_;
+  std::vector<std::uint8_t> buf_;
+  std::vector<model::AttitudeSample> attitude_;
+  UtcNs last_t_ = 0;
+  bool started_ = false;
+  bool iop_written_ = false;
+  bool finished_ = false;
+};
+
+bool sniff_kmall(std::span<const std::uint8_t> head) noexcept { return kmall::sniff(head); }
+
+void decode_kmall(std::span<const std::uint8_t> bytes,
+                  const std::function<void(const Decoded&)>& on_datagram) {
+  kmall::decode_stream(bytes, on_datagram);
+}
+
+std::unique_ptr<RecordSink> make_kmall_writer(std::function<void(std::span<const std::uint8_t>)> out,
+                                              const model::Installation& installation) {
+  return std::make_unique<KmallFileWriter>(std::move(out), installation);
+}
+
+}  // namespace
+
+const Codec& kmall_codec() {
+  static const Codec codec{Format::kmall, ".kmall", &sniff_kmall, &decode_kmall, &make_kmall_writer};
+  return codec;
+}
+
+}  // namespace mbemu::protocols
