@@ -1,0 +1,156 @@
+#include "protocols/all/record_encoder.hpp"
+
+#include <type_traits>
+#include <utility>
+
+namespace mbemu::protocols::all {
+
+RecordEncoder::RecordEncoder(Framing framing, model::Installation installation)
+    : framing_(framing), installation_(std::move(installation)) {
+  buf_.reserve(64 * 1024);
+}
+
+SystemIds RecordEncoder::ids() const noexcept {
+  return {installation_.model_number, static_cast<std::uint16_t>(installation_.serial_number)};
+}
+
+void RecordEncoder::out(const Emit& emit) {
+  ++datagrams_;
+  emit(std::span<const std::uint8_t>(buf_.data(), buf_.size()));
+  buf_.clear();
+}
+
+void RecordEncoder::start(model::UtcNs t_utc_ns, const Emit& emit) {
+  if (t_utc_ns > last_t_utc_ns_) last_t_utc_ns_ = t_utc_ns;
+  if (started_) return;
+  started_ = true;
+  DatagramBuilder b(buf_, framing_);
+  encode_installation(b, installation_, t_utc_ns, false);
+  out(emit);
+}
+
+void RecordEncoder::encode(const Record& record, const Emit& emit) {
+  if (finished_) return;
+  std::visit(
+      [&](const auto& r) {
+        using T = std::decay_t<decltype(r)>;
+        if constexpr (std::is_same_v<T, std::monostate>) {
+          return;
+        } else if constexpr (std::is_same_v<T, model::Installation>) {
+          installation_ = r;  // written as 'I' if nothing was written yet, and in 'i'
+        } else if constexpr (std::is_same_v<T, model::Ping>) {
+          encode_ping(r, emit);
+        } else if constexpr (std::is_same_v<T, model::PositionSample>) {
+          start(r.t_utc_ns, emit);
+          have_position_ = true;
+          DatagramBuilder b(buf_, framing_);
+          encode_position(b, r, last_heading_deg_, ids(), position_counter_++);
+          out(emit);
+        } else if constexpr (std::is_same_v<T, AttitudeBlock>) {
+          if (r.empty()) return;
+          start(r.front().t_utc_ns, emit);
+          have_attitude_ = true;
+          last_heading_deg_ = r.back().heading_deg;
+          std::span<const model::AttitudeSample> rest(r);
+          while (!rest.empty()) {
+            DatagramBuilder b(buf_, framing_);
+            const std::size_t n = encode_attitude(b, rest, ids(), attitude_counter_++);
+            out(emit);
+            rest = rest.subspan(n);
+          }
+        } else if constexpr (std::is_same_v<T, model::SoundVelocityProfile>) {
+          start(r.t_utc_ns, emit);
+          DatagramBuilder b(buf_, framing_);
+          // The PU logs a profile when it takes it into use: at the latest time seen.
+          const model::UtcNs t = last_t_utc_ns_ > r.t_utc_ns ? last_t_utc_ns_ : r.t_utc_ns;
+          encode_svp(b, r, ids(), t, svp_counter_++);
+          out(emit);
+        } else if constexpr (std::is_same_v<T, model::SurfaceSoundSpeed>) {
+          start(r.t_utc_ns, emit);
+          DatagramBuilder b(buf_, framing_);
+          encode_surface_sound_speed(b, r, ids(), ss_counter_++);
+          out(emit);
+        } else if constexpr (std::is_same_v<T, model::ClockSample>) {
+          start(r.t_received_utc_ns != 0 ? r.t_received_utc_ns : r.t_utc_ns, emit);
+          have_clock_ = true;
+          DatagramBuilder b(buf_, framing_);
+          encode_clock(b, r, ids(), clock_counter_++);
+          out(emit);
+        }
+      },
+      record);
+}
+
+void RecordEncoder::encode_ping(const model::Ping& p, const Emit& emit) {
+  start(p.t_utc_ns, emit);
+  last_heading_deg_ = static_cast<double>(p.heading_deg);
+  const SystemIds sys{p.model_number, static_cast<std::uint16_t>(p.serial_number)};
+  const model::TxSector* s0 = p.tx_sectors.empty() ? nullptr : &p.tx_sectors.front();
+  const RuntimeKey key{p.depth_mode, p.min_depth_m, p.max_depth_m, p.absorption_db_per_km,
+                       s0 ? s0->signal_length_s : 0.0F, p.tx_beamwidth_deg, p.rx_beamwidth_deg,
+                       p.max_coverage_port_deg, p.max_coverage_stbd_deg,
+                       s0 ? s0->bandwidth_hz : 0.0F};
+  if (!have_runtime_ || !(key == runtime_)) {
+    have_runtime_ = true;
+    runtime_ = key;
+    DatagramBuilder b(buf_, framing_);
+    encode_runtime(b, p, static_cast<std::uint16_t>(p.ping_counter & 0xFFFFu));
+    out(emit);
+  }
+  if (!have_clock_ && (last_clock_utc_ns_ == 0 ||
+                       p.t_utc_ns - last_clock_utc_ns_ >= model::kNsPerSecond)) {
+    last_clock_utc_ns_ = p.t_utc_ns;
+    model::ClockSample c;
+    c.t_utc_ns = p.t_utc_ns;
+    c.t_received_utc_ns = p.t_utc_ns;
+    DatagramBuilder b(buf_, framing_);
+    encode_clock(b, c, sys, clock_counter_++);
+    out(emit);
+  }
+  if (!have_position_) {
+    model::PositionSample pos;
+    pos.t_utc_ns = p.t_utc_ns;
+    pos.lat_deg = p.lat_deg;
+    pos.lon_deg = p.lon_deg;
+    pos.ellipsoid_height_m = static_cast<double>(p.ellipsoid_height_m);
+    pos.sog_m_s = p.sog_m_s;
+    pos.cog_deg = p.cog_deg;
+    pos.gga_quality = p.position_status == 0 ? 1 : 0;
+    DatagramBuilder b(buf_, framing_);
+    encode_position(b, pos, static_cast<double>(p.heading_deg), sys, position_counter_++);
+    out(emit);
+  }
+  if (!have_attitude_) {
+    model::AttitudeSample a;
+    a.t_utc_ns = p.t_utc_ns;
+    a.roll_deg = static_cast<double>(p.roll_deg);
+    a.pitch_deg = static_cast<double>(p.pitch_deg);
+    a.heading_deg = static_cast<double>(p.heading_deg);
+    a.heave_up_m = static_cast<double>(p.heave_up_m);
+    a.status = p.attitude_status;
+    DatagramBuilder b(buf_, framing_);
+    (void)encode_attitude(b, std::span<const model::AttitudeSample>(&a, 1), sys, attitude_counter_++);
+    out(emit);
+  }
+  {
+    DatagramBuilder b(buf_, framing_);
+    encode_xyz88(b, p);
+    out(emit);
+  }
+  {
+    DatagramBuilder b(buf_, framing_);
+    encode_raw_range_angle78(b, p);
+    out(emit);
+  }
+}
+
+void RecordEncoder::finish(const Emit& emit) {
+  if (finished_) return;
+  finished_ = true;
+  if (!started_) return;
+  DatagramBuilder b(buf_, framing_);
+  encode_installation(b, installation_, last_t_utc_ns_, true);
+  out(emit);
+}
+
+}  // namespace mbemu::protocols::all
