@@ -200,7 +200,8 @@ void encode_position(DatagramBuilder& b, const model::PositionSample& pos, doubl
   w.put<std::uint16_t>(to_int<std::uint16_t>(static_cast<double>(pos.fix_quality_m) * 100.0));
   w.put<std::uint16_t>(pos.sog_m_s < 0 ? std::uint16_t{0xFFFF}
                                        : to_int<std::uint16_t>(static_cast<double>(pos.sog_m_s) * 100.0));
-  w.put<std::uint16_t>(heading_centideg(static_cast<double>(pos.cog_deg)));
+  w.put<std::uint16_t>(std::isfinite(pos.cog_deg) ? heading_centideg(static_cast<double>(pos.cog_deg))
+                                                 : std::uint16_t{0xFFFF});
   w.put<std::uint16_t>(std::isfinite(heading_deg) ? heading_centideg(heading_deg)
                                                   : std::uint16_t{0xFFFF});
   w.put<std::uint8_t>(0xC1);  // position system 1, active, input datagram time used
@@ -459,7 +460,8 @@ DecodeStatus decode_position(const DatagramView& d, model::PositionSample& out,
   out.lon_deg = lon / 1e7;
   out.fix_quality_m = static_cast<float>(quality_cm * 0.01);
   out.sog_m_s = speed == 0xFFFF ? -1.0F : static_cast<float>(speed * 0.01);
-  out.cog_deg = static_cast<float>(course * 0.01);
+  out.cog_deg = course == 0xFFFF ? std::numeric_limits<float>::quiet_NaN()
+                                 : static_cast<float>(course * 0.01);
   heading_deg = heading == 0xFFFF ? kNaN : heading * 0.01;
   std::string s(raw.begin(), raw.end());
   while (!s.empty() && (s.back() == '\r' || s.back() == '\n' || s.back() == '\0')) s.pop_back();

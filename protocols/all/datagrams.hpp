@@ -85,7 +85,8 @@ struct DatagramView {
                                                std::string& detail);
 [[nodiscard]] DecodeStatus decode_runtime(const DatagramView& d, std::string& detail);
 [[nodiscard]] DecodeStatus decode_svp(const DatagramView& d, model::SoundVelocityProfile& out);
-/// heading_deg: the vessel heading the 'P' carries (NaN when flagged unavailable).
+/// heading_deg: the vessel heading the 'P' carries; course (cog_deg) and heading are NaN where the
+/// datagram flags them unavailable (0xFFFF), speed is -1.
 [[nodiscard]] DecodeStatus decode_position(const DatagramView& d, model::PositionSample& out,
                                            double& heading_deg);
 [[nodiscard]] DecodeStatus decode_attitude(const DatagramView& d, AttitudeBlock& out);

@@ -5,4 +5,5 @@ list(APPEND MBEMU_PROTOCOLS_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/datagrams.cpp
   ${CMAKE_CURRENT_LIST_DIR}/decoder.cpp
   ${CMAKE_CURRENT_LIST_DIR}/record_encoder.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/codec.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/codec.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/udp_sender.cpp)
