@@ -1,0 +1,32 @@
+# Kongsberg EM 304: 26-34 kHz, 512 beams per swath, dual swath, full ocean depth.
+description: Kongsberg EM 304, 30 kHz, 1 x 1 deg, dual swath
+model_name: EM304
+model_number: 304
+beams_per_swath: 512
+swaths_per_ping: 2
+swath_deg: 140
+beam_width_along_deg: 1.0
+beam_width_across_deg: 1.0
+spacing: equidistant
+frequency_hz: 30000
+min_frequency_hz: 26000
+max_frequency_hz: 34000
+bandwidth_hz: 2000
+pulse_length_s: 0.002
+source_level_db: 236
+noise_level_db: 50
+detection_threshold_db: 10
+max_ping_rate_hz: 10
+ping_overhead_s: 0.05
+max_range_m: 25000
+min_depth_m: 10
+max_depth_m: 11000
+rays_per_beam: 16
+detection: auto
+phase_detection_from_deg: 35
+sample_rate_hz: 2000
+si_sample_rate_hz: 2000
+max_si_samples_per_beam: 16
+bs_normal_db: -15
+bs_oblique_db: -30
+specular_width_deg: 10
