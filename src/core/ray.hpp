@@ -4,8 +4,8 @@
 // cumulative horizontal distance, travel time and path length at each layer boundary below the
 // start are tabulated once (init); any depth is then a lookup plus one closed form.
 // Frame: north-east-down, metres; theta from the vertical (rad); times one-way (s).
-// A Ray is not thread safe; make one per thread (init reuses its storage: no allocation once
-// its capacity covers the profile).
+// A Ray is not thread safe (even its const queries extend the lazily built table); make one per
+// thread (init reuses its storage: no allocation once its capacity covers the profile).
 
 #include <cstddef>
 #include <vector>
@@ -29,8 +29,17 @@ class Ray {
  public:
   /// Prepares the ray from p0_ned with direction dir_ned (normalised here; dir z must be > 0).
   /// Returns false (and leaves the ray unusable) for a non-downward or non-finite direction.
+  /// The ray keeps a pointer to svp: svp must outlive its use (temporaries are refused).
   bool init(const SvpLayers& svp, const Eigen::Vector3d& p0_ned,
             const Eigen::Vector3d& dir_ned) noexcept;
+  bool init(const SvpLayers&& svp, const Eigen::Vector3d& p0_ned,
+            const Eigen::Vector3d& dir_ned) = delete;
+  /// The same from a launch angle theta0_rad from the vertical in [0, pi/2) and an azimuth
+  /// (rad, clockwise from north). False outside that range or for a non-finite input.
+  bool init_angle(const SvpLayers& svp, const Eigen::Vector3d& p0_ned, double theta0_rad,
+                  double azimuth_rad) noexcept;
+  bool init_angle(const SvpLayers&& svp, const Eigen::Vector3d& p0_ned, double theta0_rad,
+                  double azimuth_rad) = delete;
 
   /// The point where the ray reaches depth_m (>= start depth). False where the ray turns above
   /// that depth (see turning_depth_m) — no NaN is ever returned as a point.
@@ -38,26 +47,61 @@ class Ray {
   /// The point at arc length path_m from the start (fixed-step and distance-aided marching).
   /// False where the ray would have turned before that path length.
   [[nodiscard]] bool at_path_length(double path_m, RayPoint& out) const noexcept;
+  /// The point reached after one-way travel time t_s from the start (the sonar's problem).
+  /// False where the ray would have turned before that time.
+  [[nodiscard]] bool at_time(double t_s, RayPoint& out) const noexcept;
   /// North-east-down position of a point of this ray.
   [[nodiscard]] Eigen::Vector3d position(const RayPoint& pt) const noexcept;
   /// The depth at which the ray becomes horizontal (p * c(z) = 1); +infinity when it never does.
   [[nodiscard]] double turning_depth_m() const noexcept { return turning_depth_m_; }
 
+  /// Fast path of the intersection kernels: horizontal distance (m) at depth_m; 0 above the
+  /// start, +infinity below the turning depth. If tan_theta is not null it receives
+  /// tan(theta) there (+infinity at the turning depth). One square root, no other
+  /// transcendental function.
+  [[nodiscard]] double h_at_depth(double depth_m, double* tan_theta = nullptr) const noexcept;
+
   [[nodiscard]] double snell_p_s_per_m() const noexcept { return p_; }
   [[nodiscard]] double cos_azimuth() const noexcept { return cos_az_; }
   [[nodiscard]] double sin_azimuth() const noexcept { return sin_az_; }
   [[nodiscard]] const Eigen::Vector3d& origin_ned() const noexcept { return p0_ned_; }
+  [[nodiscard]] double start_depth_m() const noexcept { return p0_ned_.z(); }
+  /// True once init succeeded.
+  [[nodiscard]] bool valid() const noexcept { return svp_ != nullptr; }
 
  private:
+  /// The ray at one depth where a layer begins (or at the start, or at the turning point).
+  struct Node {
+    double z_m;      ///< depth
+    double c_m_s;    ///< sound speed
+    double cos;      ///< cos(theta)
+    double h_m;      ///< cumulative horizontal distance
+    double t_s;      ///< cumulative one-way time
+    double s_m;      ///< cumulative arc length
+    double g_per_s;  ///< gradient of the segment below this node (0 below the profile)
+  };
+  /// Common part of init and init_angle.
+  bool start(const SvpLayers& svp, const Eigen::Vector3d& p0_ned, double sin0, double cos0) noexcept;
+  /// Appends the next node; false when the table is complete.
+  bool extend() const noexcept;
+  /// Builds the table down to depth_m (or to its end).
+  void cover_depth(double depth_m) const noexcept;
+  /// Index of the node starting the segment that holds depth_m (table covers depth_m).
+  [[nodiscard]] std::size_t segment_of_depth(double depth_m) const noexcept;
+  /// Fills out from a node and a depth step inside its segment.
+  void point_in_segment(const Node& n, double depth_m, double cos2, RayPoint& out) const noexcept;
+
   const SvpLayers* svp_ = nullptr;
   Eigen::Vector3d p0_ned_ = Eigen::Vector3d::Zero();
   double p_ = 0.0;
   double cos_az_ = 1.0;
   double sin_az_ = 0.0;
   double turning_depth_m_ = 0.0;
-  std::size_t first_layer_ = 0;
-  // Cumulative values at each boundary below the start (index 0 = the start point).
-  std::vector<RayPoint> boundary_;
+  // Cumulative values at each boundary below the start (index 0 = the start point), built
+  // lazily: only as deep as a query needed (mutable: a cache, not observable state).
+  mutable std::vector<Node> nodes_;
+  mutable std::size_t next_point_ = 0;  ///< index of the next profile point below the table
+  mutable bool complete_ = true;        ///< no node left to add
 };
 
 /// What a sonar computes: the point reached after a one-way travel time t_oneway_s along a ray

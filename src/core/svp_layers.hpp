@@ -22,8 +22,9 @@ class SvpLayers {
 
   /// Sound speed at a depth (m/s); clamps to the end values outside the profile.
   [[nodiscard]] double speed_at(double depth_m) const noexcept;
-  /// Index k of the layer holding depth: boundary_depth_m()[k] <= depth < boundary_depth_m()[k+1].
-  /// Returns 0 above the first point's depth region handling, see the implementation notes.
+  /// Index k of the layer holding depth: depth_m()[k] <= depth < depth_m()[k+1]. Clamped: 0 above
+  /// the first point, depth_m().size() - 2 at or below the last point (where the speed is
+  /// constant, not that layer's gradient: use speed_at there).
   [[nodiscard]] std::size_t layer_of(double depth_m) const noexcept;
 
   [[nodiscard]] std::span<const double> depth_m() const noexcept { return depth_m_; }

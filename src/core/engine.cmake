@@ -1,0 +1,7 @@
+# The ray engine's own sources (SVP layers, rays, height field, pyramid, HASRM, batch API).
+list(APPEND MBEMU_CORE_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/svp_layers.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/ray.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/height_field.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/synthetic_svp.cpp
+)

@@ -1,0 +1,110 @@
+#pragma once
+// Closed forms of a ray inside one constant-gradient layer, written for numerical stability
+// (docs/engine.md, "Layer closed forms"). Inputs: Snell parameter p (s/m), the layer's gradient
+// g (1/s), depth step dz_m >= 0 between two depths with speeds c1, c2 (m/s) and ray cosines
+// cos1, cos2 (cos of the angle from the vertical, >= 0). No division by g or by p: g = 0
+// (straight line) and p = 0 (vertical ray) are ordinary inputs. Pure functions, thread safe.
+
+#include <cmath>
+
+namespace mbemu::core::layer {
+
+/// cos(theta) where sin(theta) = p c; 0 at and beyond the turning speed.
+[[nodiscard]] inline double cos_theta(double p_s_per_m, double c_m_s) noexcept {
+  const double pc = p_s_per_m * c_m_s;
+  const double cos2 = (1.0 - pc) * (1.0 + pc);  // 1 - (pc)^2 without cancellation near pc = 1
+  return cos2 > 0.0 ? std::sqrt(cos2) : 0.0;
+}
+
+/// cos(theta) at depth z1 + dz inside a layer from cos1 at z1: cos^2 = cos1^2 - p^2 g dz (c1 + c2)
+/// (exact for g = 0, no cancellation of 1 - (p c)^2 for near-horizontal rays); 0 past turning.
+[[nodiscard]] inline double cos_theta_from(double p_s_per_m, double g_per_s, double dz_m,
+                                           double c1_m_s, double c2_m_s, double cos1) noexcept {
+  const double cos2 = cos1 * cos1 - p_s_per_m * p_s_per_m * g_per_s * dz_m * (c1_m_s + c2_m_s);
+  return cos2 > 0.0 ? std::sqrt(cos2) : 0.0;
+}
+
+/// Horizontal distance (m): dh = p (c1 + c2) dz / (cos1 + cos2), equal to
+/// (cos1 - cos2) / (p g) for an arc and dz tan(theta) for a straight line.
+[[nodiscard]] inline double dh_m(double p_s_per_m, double dz_m, double c1_m_s, double c2_m_s,
+                                 double cos1, double cos2) noexcept {
+  const double den = cos1 + cos2;
+  return den > 0.0 ? p_s_per_m * (c1_m_s + c2_m_s) * dz_m / den : 0.0;
+}
+
+/// log1p(u) / u, continuous at u = 0 (value 1).
+[[nodiscard]] inline double log1p_over(double u) noexcept {
+  if (std::fabs(u) < 1e-3) {
+    // Alternating series; the first omitted term u^6 / 7 is below 2e-19.
+    return 1.0 + u * (-1.0 / 2.0 + u * (1.0 / 3.0 + u * (-1.0 / 4.0 + u * (1.0 / 5.0 - u / 6.0))));
+  }
+  return std::log1p(u) / u;
+}
+
+/// atan2(x, y) / x for y > 0 and small |x / y|, continuous at x = 0 (value 1 / y).
+[[nodiscard]] inline double atan2_over(double x, double y) noexcept {
+  if (y > 0.0) {
+    const double r = x / y;
+    if (std::fabs(r) < 1e-3) {
+      const double r2 = r * r;
+      return (1.0 + r2 * (-1.0 / 3.0 + r2 * (1.0 / 5.0 - r2 / 7.0))) / y;
+    }
+  }
+  return x != 0.0 ? std::atan2(x, y) / x : 1.0 / y;
+}
+
+/// One-way travel time (s): |ln(tan(theta2/2) / tan(theta1/2))| / |g| = dz K log1p(u) / u with
+/// K = [1 + (c1 + c2) / (c2 cos1 + c1 cos2)] / (c1 (1 + cos2)) and u = g dz K; dz / (c cos)
+/// for g = 0.
+[[nodiscard]] inline double dt_s(double g_per_s, double dz_m, double c1_m_s, double c2_m_s,
+                                 double cos1, double cos2) noexcept {
+  if (!(dz_m > 0.0)) return 0.0;
+  const double d = c2_m_s * cos1 + c1_m_s * cos2;
+  const double k = (1.0 + (c1_m_s + c2_m_s) / d) / (c1_m_s * (1.0 + cos2));
+  return dz_m * k * log1p_over(g_per_s * dz_m * k);
+}
+
+/// Arc length (m): (theta2 - theta1) / (p g) written as
+/// A atan2(x, cos(theta2 - theta1)) / x, A = dz (c1 + c2) / (c2 cos1 + c1 cos2), x = p g A;
+/// dz / cos for g = 0.
+[[nodiscard]] inline double ds_m(double p_s_per_m, double g_per_s, double dz_m, double c1_m_s,
+                                 double c2_m_s, double cos1, double cos2) noexcept {
+  if (!(dz_m > 0.0)) return 0.0;
+  const double a = dz_m * (c1_m_s + c2_m_s) / (c2_m_s * cos1 + c1_m_s * cos2);
+  const double x = p_s_per_m * g_per_s * a;
+  const double cos_d = cos1 * cos2 + p_s_per_m * p_s_per_m * c1_m_s * c2_m_s;
+  return a * atan2_over(x, cos_d);
+}
+
+/// sin(d) / d and (1 - cos d) / d, continuous at d = 0.
+inline void arc_factors(double d, double& sin_over, double& one_minus_cos_over) noexcept {
+  if (std::fabs(d) < 1e-3) {
+    const double d2 = d * d;
+    sin_over = 1.0 - d2 / 6.0 * (1.0 - d2 / 20.0);
+    one_minus_cos_over = d / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0));
+  } else {
+    sin_over = std::sin(d) / d;
+    one_minus_cos_over = (1.0 - std::cos(d)) / d;
+  }
+}
+
+/// Depth step (m) after a travel time t_s >= 0 from depth 1 inside one layer, from
+/// tan(theta2/2) = tan(theta1/2) exp(g t):
+/// dz = c1 (expm1(g t) / g) (1 - q1 q2) / (1 + q2^2), q = tan(theta/2) = p c / (1 + cos).
+/// cos2 receives cos(theta2) = (1 - q2^2) / (1 + q2^2) (negative past the turning point).
+[[nodiscard]] inline double dz_after_time(double p_s_per_m, double g_per_s, double t_s,
+                                          double c1_m_s, double cos1, double& cos2) noexcept {
+  const double q1 = p_s_per_m * c1_m_s / (1.0 + cos1);
+  double e = 0.0;
+  double e_over_g = t_s;
+  if (g_per_s != 0.0) {
+    e = std::expm1(g_per_s * t_s);
+    e_over_g = e / g_per_s;
+  }
+  const double q2 = q1 + q1 * e;
+  const double q22 = q2 * q2;
+  cos2 = (1.0 - q22) / (1.0 + q22);
+  return c1_m_s * e_over_g * (1.0 - q1 * q2) / (1.0 + q22);
+}
+
+}  // namespace mbemu::core::layer
