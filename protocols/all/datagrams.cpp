@@ -211,10 +211,12 @@ void encode_position(DatagramBuilder& b, const model::PositionSample& pos, doubl
   if (raw.empty()) raw = std::string_view(synthesized, format_gga(pos, synthesized, sizeof synthesized));
   if (!raw.empty() && raw.front() == '$') raw.remove_prefix(1);
   while (!raw.empty() && (raw.back() == '\r' || raw.back() == '\n')) raw.remove_suffix(1);
-  if (raw.size() > 252) raw = raw.substr(0, 252);
-  w.put<std::uint8_t>(static_cast<std::uint8_t>(raw.size() + 2));
+  if (raw.size() > 251) raw = raw.substr(0, 251);
+  // The count includes the CRLF and a terminating NUL, as the EM 120 sample has it.
+  w.put<std::uint8_t>(static_cast<std::uint8_t>(raw.size() + 3));
   w.text(raw);
   w.text("\r\n");
+  w.put<std::uint8_t>(0);
   b.end();
 }
 
@@ -245,7 +247,9 @@ std::size_t encode_attitude(DatagramBuilder& b, std::span<const model::AttitudeS
     w.put<std::int16_t>(to_int<std::int16_t>(-a.heave_up_m * 100.0));  // .all heave is down
     w.put<std::uint16_t>(heading_centideg(a.heading_deg));
   }
-  w.put<std::uint8_t>(0x00);  // sensor system descriptor: motion sensor 1, all data in use
+  // Sensor system descriptor: motion sensor 1; bit 0 set = its heading is in use, bits 1-3
+  // clear = its roll, pitch and heave are in use (as the EM 120 sample logs it).
+  w.put<std::uint8_t>(0x01);
   b.end();
   return n;
 }
@@ -399,7 +403,7 @@ DecodeStatus decode_runtime(const DatagramView& d, std::string& detail) {
   const double tx_bw = r.get<std::uint16_t>() * 0.1;
   const int power = r.get<std::int8_t>();
   const double rx_bw = r.get<std::uint8_t>() * 0.1;
-  r.skip(5);
+  r.skip(7);  // rx bandwidth, mode 2, TVG crossover, sound speed source, port swath, spacing
   const unsigned port_cov = r.get<std::uint8_t>();
   r.skip(1);
   const unsigned stbd_cov = r.get<std::uint8_t>();

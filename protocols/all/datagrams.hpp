@@ -44,7 +44,8 @@ void encode_runtime(DatagramBuilder& b, const model::Ping& ping, std::uint16_t c
 /// 'U' sound speed profile; header time = t_header_utc_ns (when it was taken into use).
 void encode_svp(DatagramBuilder& b, const model::SoundVelocityProfile& svp, SystemIds ids,
                 model::UtcNs t_header_utc_ns, std::uint16_t counter);
-/// 'P' position with the raw input sentence (leading '$' dropped, CRLF appended as a PU logs it).
+/// 'P' position with the raw input sentence (leading '$' dropped, CRLF and NUL appended, counted
+/// in the input-datagram length, as the EM 120 sample logs it).
 void encode_position(DatagramBuilder& b, const model::PositionSample& pos, double heading_deg,
                      SystemIds ids, std::uint16_t counter);
 /// 'A' attitude: as many samples as fit into one datagram (at most 65.534 s after the first);

@@ -66,7 +66,7 @@ std::vector<Frame> walk(std::span<const std::uint8_t> bytes) {
         f.has_header = read_header(dg, f.header);
         const DecodeStatus st = check_datagram(dg);
         const std::size_t next = pos + 4 + len;
-        if (st == DecodeStatus::ok || next == n || valid_file_datagram_at(bytes, next)) {
+        if (st == DecodeStatus::ok || next == n || plausible_file_datagram_at(bytes, next)) {
           f.status = st;
           f.dg = dg;
           f.size = 4 + len;

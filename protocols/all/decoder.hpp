@@ -3,9 +3,9 @@
 //
 // A recording is walked datagram by datagram (4-byte length first). Every datagram is reported,
 // good or bad: a bad length, STX, ETX or checksum is reported with its offset and the walker
-// continues after it when the bytes there start a valid datagram, else it searches forward byte
-// by byte for the next valid datagram (length, STX, ETX and checksum consistent) and reports the
-// skipped bytes as one bad datagram. It always advances and never reads out of bounds.
+// continues after it when the bytes there plausibly start a datagram (length, STX, type), else
+// it searches forward byte by byte for the next valid datagram (length, STX, ETX and checksum
+// consistent) and reports the skipped bytes as one bad datagram. It always advances and never reads out of bounds.
 //
 // Pings: 'X' (xyz) and 'N' (ranges, angles) of one ping are merged into one model::Ping, as are
 // 'D' and 'f'; when both are present and adjacent, the first of the pair is reported without a

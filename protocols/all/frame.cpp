@@ -108,6 +108,19 @@ bool valid_file_datagram_at(std::span<const std::uint8_t> bytes, std::size_t at)
   return check_datagram(d) == DecodeStatus::ok;
 }
 
+bool plausible_file_datagram_at(std::span<const std::uint8_t> bytes, std::size_t at) noexcept {
+  if (at > bytes.size() || bytes.size() - at < 4 + kMinDatagramBytes) return false;
+  std::uint32_t len = 0;
+  std::memcpy(&len, bytes.data() + at, sizeof len);
+  if (len < kMinDatagramBytes || len > kMaxDatagramBytes || bytes.size() - at - 4 < len) {
+    return false;
+  }
+  const std::uint8_t type = bytes[at + 5];
+  const bool alnum = (type >= '0' && type <= '9') || (type >= 'A' && type <= 'Z') ||
+                     (type >= 'a' && type <= 'z');
+  return bytes[at + 4] == kStx && alnum;
+}
+
 std::string type_name(std::uint8_t type) {
   if (type >= 0x21 && type < 0x7F) return std::string(1, static_cast<char>(type));
   char buf[8];

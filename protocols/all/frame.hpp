@@ -92,6 +92,11 @@ class DatagramBuilder {
 [[nodiscard]] bool valid_file_datagram_at(std::span<const std::uint8_t> bytes,
                                           std::size_t at) noexcept;
 
+/// True when a file-framed datagram plausibly starts at `at`: a length in range that fits the
+/// input, STX and an alphanumeric type (its ETX and checksum are not checked).
+[[nodiscard]] bool plausible_file_datagram_at(std::span<const std::uint8_t> bytes,
+                                              std::size_t at) noexcept;
+
 /// The datagram type as a printable name: "X", "N" ... or "0x1f" for a non-printable byte.
 [[nodiscard]] std::string type_name(std::uint8_t type);
 

@@ -1,0 +1,5 @@
+# Kongsberg .all codec tests (included from tests/protocols/CMakeLists.txt).
+mbemu_add_test(test_protocols_all
+  SOURCES
+    ${CMAKE_CURRENT_LIST_DIR}/test_all_sample.cpp
+  LIBS mbemu::protocols)
