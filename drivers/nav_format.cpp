@@ -1,0 +1,221 @@
+#include "drivers/nav_format.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "drivers/nmea.hpp"
+
+namespace mbemu::drivers::format {
+namespace {
+
+constexpr double kMsToKnot = 3600.0 / 1852.0;
+
+double wrap360(double a_deg) {
+  double r = std::fmod(a_deg, 360.0);
+  if (r < 0.0) r += 360.0;
+  return r >= 360.0 ? 0.0 : r;
+}
+
+/// Appends printf output (short fields only).
+template <typename... A>
+void appendf(std::string& out, const char* fmt, A... a) {
+  char buf[96];
+  const int n = std::snprintf(buf, sizeof buf, fmt, a...);
+  if (n > 0) out.append(buf, static_cast<std::size_t>(std::min(n, static_cast<int>(sizeof buf) - 1)));
+}
+
+/// "hhmmss.ss" of a UTC time (truncated to centiseconds).
+void append_time_of_day(std::string& out, model::UtcNs t) {
+  const std::int64_t ns = model::ns_since_midnight(t);
+  const std::int64_t cs = ns / 10'000'000;
+  const auto s = cs / 100;
+  appendf(out, "%02d%02d%02d.%02d", static_cast<int>(s / 3600), static_cast<int>(s / 60 % 60),
+          static_cast<int>(s % 60), static_cast<int>(cs % 100));
+}
+
+/// Reuses a thread-local buffer for the sentence body so that append_* do not allocate once warm.
+std::string& body_buffer() {
+  thread_local std::string b;
+  b.clear();
+  return b;
+}
+
+void put_i16(std::string& out, int v) {
+  const auto u = static_cast<std::uint16_t>(static_cast<std::int16_t>(v));
+  out.push_back(static_cast<char>(u & 0xFFU));
+  out.push_back(static_cast<char>(u >> 8U));
+}
+
+int clamp_round(double v, int lo, int hi) {
+  const double r = std::round(v);
+  return static_cast<int>(std::clamp(r, static_cast<double>(lo), static_cast<double>(hi)));
+}
+
+}  // namespace
+
+void append_sentence(std::string& out, std::string_view body) {
+  out.push_back('$');
+  out.append(body);
+  appendf(out, "*%02X\r\n", static_cast<unsigned>(nmea::checksum(body)));
+}
+
+void append_angle(std::string& out, double angle_deg, bool longitude, int decimals) {
+  const double a = std::abs(angle_deg);
+  int deg = static_cast<int>(std::floor(a));
+  double minutes = (a - deg) * 60.0;
+  const double scale = std::pow(10.0, decimals);
+  minutes = std::round(minutes * scale) / scale;
+  if (minutes >= 60.0) {
+    minutes -= 60.0;
+    ++deg;
+  }
+  if (longitude) appendf(out, "%03d%0*.*f", deg, decimals + 3, decimals, minutes);
+  else appendf(out, "%02d%0*.*f", deg, decimals + 3, decimals, minutes);
+  out.push_back(',');
+  out.push_back(longitude ? (angle_deg < 0.0 ? 'W' : 'E') : (angle_deg < 0.0 ? 'S' : 'N'));
+}
+
+// GGA: time, lat, N/S, lon, E/W, quality, satellites, hdop, altitude, M, separation, M, age, id.
+void append_gga(std::string& out, std::string_view talker, const model::PositionSample& p) {
+  std::string& b = body_buffer();
+  b.append(talker).append("GGA,");
+  append_time_of_day(b, p.t_utc_ns);
+  b.push_back(',');
+  append_angle(b, p.lat_deg, false, 7);
+  b.push_back(',');
+  append_angle(b, p.lon_deg, true, 7);
+  appendf(b, ",%u,%02u,1.0,%.3f,M,0.000,M,,", static_cast<unsigned>(p.gga_quality),
+          static_cast<unsigned>(p.satellites), p.ellipsoid_height_m);
+  append_sentence(out, b);
+}
+
+// RMC: time, A, lat, N/S, lon, E/W, SOG kn, COG, ddmmyy, variation, E/W, mode.
+void append_rmc(std::string& out, std::string_view talker, const model::PositionSample& p) {
+  std::string& b = body_buffer();
+  b.append(talker).append("RMC,");
+  append_time_of_day(b, p.t_utc_ns);
+  b.append(",A,");
+  append_angle(b, p.lat_deg, false, 7);
+  b.push_back(',');
+  append_angle(b, p.lon_deg, true, 7);
+  const model::CivilTime c = model::to_civil(p.t_utc_ns);
+  appendf(b, ",%.2f,%.2f,%02d%02d%02d,,,A", std::max(0.0, static_cast<double>(p.sog_m_s)) * kMsToKnot,
+          wrap360(static_cast<double>(p.cog_deg)), c.day, c.month, c.year % 100);
+  append_sentence(out, b);
+}
+
+// VTG: COG true, T, COG magnetic (empty), M, SOG kn, N, SOG km/h, K, mode.
+void append_vtg(std::string& out, std::string_view talker, double cog_deg, double sog_m_s) {
+  std::string& b = body_buffer();
+  b.append(talker);
+  appendf(b, "VTG,%.2f,T,,M,%.2f,N,%.2f,K,A", wrap360(cog_deg), sog_m_s * kMsToKnot, sog_m_s * 3.6);
+  append_sentence(out, b);
+}
+
+void append_hdt(std::string& out, std::string_view talker, double heading_deg) {
+  std::string& b = body_buffer();
+  b.append(talker);
+  appendf(b, "HDT,%.2f,T", wrap360(heading_deg));
+  append_sentence(out, b);
+}
+
+void append_zda(std::string& out, std::string_view talker, model::UtcNs t) {
+  std::string& b = body_buffer();
+  b.append(talker).append("ZDA,");
+  append_time_of_day(b, t);
+  const model::CivilTime c = model::to_civil(t);
+  appendf(b, ",%02d,%02d,%04d,00,00", c.day, c.month, c.year);
+  append_sentence(out, b);
+}
+
+// $PSXN,23: roll (+ port up = model roll), pitch (+ bow up), heading, heave (+ down = -model).
+void append_psxn23(std::string& out, const model::AttitudeSample& a) {
+  std::string& b = body_buffer();
+  appendf(b, "PSXN,23,%.2f,%.2f,%.2f,%.2f", a.roll_deg, a.pitch_deg, wrap360(a.heading_deg),
+          -a.heave_up_m);
+  append_sentence(out, b);
+}
+
+// TSS1: ':' XX AAAA ' ' heave-sign HHHH status roll-sign RRRR ' ' pitch-sign PPPP CR LF;
+// heave cm + up, roll 0.01 deg + port up, pitch 0.01 deg + bow up (all as the model).
+void append_tss1(std::string& out, const model::AttitudeSample& a) {
+  const int heave_cm = clamp_round(a.heave_up_m * 100.0, -9999, 9999);
+  const int roll_cd = clamp_round(a.roll_deg * 100.0, -9999, 9999);
+  const int pitch_cd = clamp_round(a.pitch_deg * 100.0, -9999, 9999);
+  appendf(out, ":000000 %c%04d%c%c%04d %c%04d\r\n", heave_cm < 0 ? '-' : ' ', std::abs(heave_cm),
+          a.status != 0 ? 'f' : 'F', roll_cd < 0 ? '-' : ' ', std::abs(roll_cd),
+          pitch_cd < 0 ? '-' : ' ', std::abs(pitch_cd));
+}
+
+// EM Attitude 3000: status, 0x90, i16 roll 0.01 deg (+ port up), i16 pitch 0.01 deg (+ bow up),
+// i16 heave cm (+ up), u16 heading 0.01 deg; little endian.
+void append_em3000(std::string& out, const model::AttitudeSample& a) {
+  out.push_back(static_cast<char>(a.status != 0 ? 0x9A : 0x90));
+  out.push_back(static_cast<char>(0x90));
+  put_i16(out, clamp_round(a.roll_deg * 100.0, -17999, 17999));
+  put_i16(out, clamp_round(a.pitch_deg * 100.0, -9000, 9000));
+  put_i16(out, clamp_round(a.heave_up_m * 100.0, -32768, 32767));
+  int heading_cd = clamp_round(wrap360(a.heading_deg) * 100.0, 0, 36000);
+  if (heading_cd == 36000) heading_cd = 0;
+  const auto h = static_cast<std::uint16_t>(heading_cd);
+  out.push_back(static_cast<char>(h & 0xFFU));
+  out.push_back(static_cast<char>(h >> 8U));
+}
+
+std::string translate_sentence(std::string_view sentence, double dlat_deg, double dlon_deg) {
+  while (!sentence.empty() && (sentence.back() == '\n' || sentence.back() == '\r'))
+    sentence.remove_suffix(1);
+  nmea::Fields f;
+  if (nmea::split(sentence, f) != ParseStatus::ok) return std::string(sentence);
+  const std::string_view type = nmea::sentence_type(f[0]);
+  std::size_t lat_at = 0;
+  if (type == "GGA" || type == "GNS") lat_at = 2;
+  else if (type == "RMC") lat_at = 3;
+  else if (type == "GLL") lat_at = 1;
+  else return std::string(sentence);
+  const auto lat = nmea::parse_angle(f[lat_at], f[lat_at + 1], false);
+  const auto lon = nmea::parse_angle(f[lat_at + 2], f[lat_at + 3], true);
+  if (!lat || !lon) return std::string(sentence);
+  const auto decimals = [](std::string_view v) {
+    const auto dot = v.find('.');
+    return dot == std::string_view::npos ? 0 : static_cast<int>(v.size() - dot - 1);
+  };
+  const double new_lat = std::clamp(*lat + dlat_deg, -90.0, 90.0);
+  double new_lon = std::fmod(*lon + dlon_deg + 540.0, 360.0) - 180.0;
+  if (new_lon < -180.0) new_lon += 360.0;
+  std::string body;
+  body.reserve(sentence.size() + 8);
+  for (std::size_t i = 0; i < f.n; ++i) {
+    if (i > 0) body.push_back(',');
+    if (i == lat_at) {
+      append_angle(body, new_lat, false, decimals(f[lat_at]));
+    } else if (i == lat_at + 2) {
+      append_angle(body, new_lon, true, decimals(f[lat_at + 2]));
+    } else if (i == lat_at + 1 || i == lat_at + 3) {
+      body.pop_back();  // hemisphere already written by append_angle, with its comma
+    } else {
+      body.append(f[i]);
+    }
+  }
+  std::string out;
+  out.reserve(body.size() + 4);
+  out.push_back(sentence.front());
+  out.append(body);
+  appendf(out, "*%02X", static_cast<unsigned>(nmea::checksum(body)));
+  return out;
+}
+
+void translate_kmb(std::span<std::uint8_t> frame, double dlat_deg, double dlon_deg) noexcept {
+  if (frame.size() < 36) return;
+  double lat = 0.0, lon = 0.0;
+  std::memcpy(&lat, frame.data() + 20, sizeof lat);
+  std::memcpy(&lon, frame.data() + 28, sizeof lon);
+  lat = std::clamp(lat + dlat_deg, -90.0, 90.0);
+  lon = std::fmod(lon + dlon_deg + 540.0, 360.0) - 180.0;
+  std::memcpy(frame.data() + 20, &lat, sizeof lat);
+  std::memcpy(frame.data() + 28, &lon, sizeof lon);
+}
+
+}  // namespace mbemu::drivers::format
