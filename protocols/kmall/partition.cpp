@@ -31,9 +31,9 @@ bool mrz_sounding_layout(std::span<const std::uint8_t> d, std::size_t& first_bod
   const std::size_t rx_bytes = r.peek_at<std::uint16_t>(rx_at);
   const std::size_t n_main = r.peek_at<std::uint16_t>(rx_at + 2);
   per_sounding = r.peek_at<std::uint16_t>(rx_at + 6);
-  const std::size_t n_extra = r.peek_at<std::uint16_t>(rx_at + 18);
-  const std::size_t n_class = r.peek_at<std::uint16_t>(rx_at + 20);
-  const std::size_t class_bytes = r.peek_at<std::uint16_t>(rx_at + 22);
+  const std::size_t n_extra = r.peek_at<std::uint16_t>(rx_at + 26);
+  const std::size_t n_class = r.peek_at<std::uint16_t>(rx_at + 28);
+  const std::size_t class_bytes = r.peek_at<std::uint16_t>(rx_at + 30);
   if (!r.ok() || per_sounding == 0) return false;
   const std::size_t soundings_at = rx_at + rx_bytes + n_class * class_bytes;
   count = n_main + n_extra;

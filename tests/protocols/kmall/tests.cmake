@@ -1,0 +1,8 @@
+# KMALL codec tests (included from tests/protocols/CMakeLists.txt).
+mbemu_add_test(test_protocols_kmall
+  SOURCES
+    ${CMAKE_CURRENT_LIST_DIR}/test_real_samples.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/test_roundtrip.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/test_partition.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/test_fuzz.cpp
+  LIBS mbemu::protocols)
