@@ -3,4 +3,8 @@
 list(APPEND MBEMU_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/triangle_mesh.cpp
   ${CMAKE_CURRENT_LIST_DIR}/kd_tree.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/bvh.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/bvh.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/hole_map.cpp)
+list(APPEND MBEMU_CORE_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/dasrm.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/fixed_step.cpp)

@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <Eigen/Geometry>
+
 namespace mbemu::core {
 namespace {
 
@@ -130,6 +132,31 @@ void TriangleMesh::append(const TriangleMesh& other) {
   for (const TriangleIndices& tri : other.triangles_)
     triangles_.push_back({tri[0] + base, tri[1] + base, tri[2] + base});
   finish();
+}
+
+double horizontal_exit_m(const TriangleMesh& mesh, double x_m, double y_m, double cos_az,
+                         double sin_az) noexcept {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  if (mesh.empty()) return -kInf;
+  constexpr double kMargin_m = 1e-3;
+  const double o[2] = {x_m, y_m};
+  const double d[2] = {cos_az, sin_az};
+  double t_enter = 0.0;
+  double t_exit = kInf;
+  for (int a = 0; a < 2; ++a) {
+    const double lo = mesh.bounds_lo()[a] - kMargin_m;
+    const double hi = mesh.bounds_hi()[a] + kMargin_m;
+    if (std::abs(d[a]) < 1e-15) {
+      if (o[a] < lo || o[a] > hi) return -kInf;  // parallel to this slab and outside it
+      continue;
+    }
+    double t0 = (lo - o[a]) / d[a];
+    double t1 = (hi - o[a]) / d[a];
+    if (t0 > t1) std::swap(t0, t1);
+    t_enter = std::max(t_enter, t0);
+    t_exit = std::min(t_exit, t1);
+  }
+  return t_enter <= t_exit ? t_exit : -kInf;
 }
 
 TriangleMesh make_box_wreck(const HeightField& seabed, const BoxWreckSpec& spec) {

@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 
 #include "src/core/height_field.hpp"
+#include "src/core/hit.hpp"
 
 namespace mbemu::core {
 
@@ -72,6 +73,20 @@ class TriangleMesh {
   Eigen::Vector3d lo_ = Eigen::Vector3d::Constant(1.0);
   Eigen::Vector3d hi_ = Eigen::Vector3d::Constant(-1.0);
 };
+
+/// Horizontal distance (m) along the azimuth (cos_az, sin_az) from (x_m, y_m) at which a ray's
+/// horizontal projection leaves the mesh's north-east bounds (widened by 1 mm); -infinity when
+/// the projection never meets them ahead; +infinity for a vertical ray above the bounds.
+[[nodiscard]] double horizontal_exit_m(const TriangleMesh& mesh, double x_m, double y_m,
+                                       double cos_az, double sin_az) noexcept;
+
+/// The status of a ray that got beneath a terrain mesh without hitting it (deeper than every
+/// vertex, or hitting a triangle's underside), at (x_m, y_m): `hole` inside the field's extent
+/// (only a no-data cell lets a ray through), `out_of_grid` outside it or without a field.
+[[nodiscard]] inline HitStatus status_beneath_terrain(const HeightField* field, double x_m,
+                                                      double y_m) noexcept {
+  return field != nullptr && field->contains(x_m, y_m) ? HitStatus::hole : HitStatus::out_of_grid;
+}
 
 /// A wreck modelled as a closed rectangular box lying on the seabed.
 struct BoxWreckSpec {

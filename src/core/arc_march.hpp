@@ -1,0 +1,61 @@
+#pragma once
+// Small helpers shared by the mesh-based marching tracers (DASRM, fixed-step BVH) on top of Ray.
+// Pure functions: noexcept, no allocation, thread safe for distinct rays.
+
+#include <algorithm>
+#include <limits>
+
+#include "src/core/hit.hpp"
+#include "src/core/hole_map.hpp"
+#include "src/core/ray.hpp"
+#include "src/core/triangle_mesh.hpp"
+
+namespace mbemu::core {
+
+/// For a ray that reaches arc length s_ok but not s_bad (it turns in between): the largest arc
+/// length it still reaches, by bisection to within 1 mm; s_ok where the interval is shorter.
+[[nodiscard]] inline double last_reachable_path_m(const Ray& ray, double s_ok,
+                                                  double s_bad) noexcept {
+  RayPoint probe;
+  for (int i = 0; i < 60 && s_bad - s_ok > 1e-3; ++i) {
+    const double mid = 0.5 * (s_ok + s_bad);
+    if (ray.at_path_length(mid, probe))
+      s_ok = mid;
+    else
+      s_bad = mid;
+  }
+  return s_ok;
+}
+
+/// How far (horizontal distance from the ray's start, m) a ray's projection may go before it
+/// leaves the scene (out_of_grid) or enters a no-data cell (hole).
+struct MarchLimits {
+  double h_exit_m = -1.0;                                      ///< < 0: never over the scene
+  double h_hole_m = std::numeric_limits<double>::infinity();   ///< first hole cell
+
+  /// hit while h_m is before both limits (the hole cell starts at h_hole_m, the grid ends at
+  /// h_exit_m), else the status of the first limit crossed.
+  [[nodiscard]] HitStatus status_at(double h_m) const noexcept {
+    if (h_m <= h_exit_m && h_m < h_hole_m) return HitStatus::hit;
+    return h_hole_m <= h_exit_m ? HitStatus::hole : HitStatus::out_of_grid;
+  }
+  [[nodiscard]] bool inside(double h_m) const noexcept { return status_at(h_m) == HitStatus::hit; }
+};
+
+/// Limits of an initialised ray over a mesh; with a hole map (a terrain from a height field),
+/// the grid's extent and its hole cells, as the engine's conventions say.
+[[nodiscard]] inline MarchLimits march_limits(const TriangleMesh& mesh, const HoleMap* holes,
+                                              const Ray& ray) noexcept {
+  const Eigen::Vector3d& o = ray.origin_ned();
+  MarchLimits m;
+  if (holes == nullptr) {
+    m.h_exit_m = horizontal_exit_m(mesh, o.x(), o.y(), ray.cos_azimuth(), ray.sin_azimuth());
+    return m;
+  }
+  m.h_exit_m = holes->grid_exit_m(o.x(), o.y(), ray.cos_azimuth(), ray.sin_azimuth());
+  if (m.h_exit_m >= 0.0)
+    m.h_hole_m = holes->first_hole_m(o.x(), o.y(), ray.cos_azimuth(), ray.sin_azimuth(), m.h_exit_m);
+  return m;
+}
+
+}  // namespace mbemu::core

@@ -1,0 +1,205 @@
+#include "src/core/dasrm.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <Eigen/Geometry>
+
+#include "src/core/arc_march.hpp"
+#include "src/core/moller_trumbore.hpp"
+
+namespace mbemu::core {
+namespace {
+
+constexpr double kMaxNearChord_m = 10.0;
+
+TriangleMesh mesh_of(const std::shared_ptr<const HeightField>& field) {
+  if (!field) throw std::invalid_argument("DasrmTracer: null height field");
+  return TriangleMesh::from_height_field(*field);
+}
+
+}  // namespace
+
+DasrmTracer::DasrmTracer(TriangleMesh mesh, DasrmOptions options)
+    : mesh_(std::move(mesh)), kd_(mesh_.vertices()), options_(options) {
+  init();
+}
+
+DasrmTracer::DasrmTracer(std::shared_ptr<const HeightField> field, DasrmOptions options)
+    : field_(std::move(field)),
+      mesh_(mesh_of(field_)),
+      kd_(mesh_.vertices()),
+      options_(options) {
+  holes_ = HoleMap(*field_);
+  init();
+}
+
+void DasrmTracer::init() {
+  d_limit_m_ = mesh_.longest_edge_m();
+  cover_m_ = mesh_.cover_radius_m();
+  chord_m_ = options_.near_chord_m > 0.0 ? options_.near_chord_m
+                                         : std::min(0.5 * d_limit_m_, kMaxNearChord_m);
+  if (!(chord_m_ > 0.0)) chord_m_ = kMaxNearChord_m;  // a mesh of points only (no edges)
+}
+
+std::unique_ptr<TraceScratch> DasrmTracer::make_scratch() const {
+  auto s = std::make_unique<DasrmScratch>();
+  s->vertices.reserve(64);
+  s->triangles.reserve(256);
+  return s;
+}
+
+Hit DasrmTracer::trace(const RayLaunch& launch, const SvpLayers& svp,
+                       TraceScratch& scratch) const noexcept {
+  auto& sc = static_cast<DasrmScratch&>(scratch);
+  sc.iterations = 0;
+  sc.triangle_tests = 0;
+  Hit hit;  // out_of_grid, NaN fields
+  if (mesh_.empty()) return hit;
+  Ray& ray = sc.ray;
+  if (!ray.init(svp, launch.p0_ned, launch.dir_ned)) return hit;
+
+  // How far the projection may go (grid, holes), and the depth below which nothing is hit.
+  const MarchLimits limits = march_limits(mesh_, field_ ? &holes_ : nullptr, ray);
+  if (limits.h_exit_m < 0.0) return hit;
+  if (limits.status_at(0.0) != HitStatus::hit) {
+    hit.status = limits.status_at(0.0);
+    return hit;
+  }
+  const double z_bottom_m = mesh_.bounds_hi().z();
+
+  double s_m = 0.0;
+  if (options_.start_at_top && mesh_.bounds_lo().z() > ray.origin_ned().z()) {
+    RayPoint top;
+    if (!ray.at_depth(mesh_.bounds_lo().z(), top)) {
+      hit.status = HitStatus::turned;
+      return hit;
+    }
+    s_m = top.path_m;
+  }
+
+  RayPoint pa;
+  RayPoint pb;
+  for (int iter = 0; iter < options_.max_iterations; ++iter) {
+    sc.iterations = iter + 1;
+    if (!ray.at_path_length(s_m, pa)) {
+      hit.status = HitStatus::turned;
+      return hit;
+    }
+    if (!limits.inside(pa.h_m)) {
+      hit.status = limits.status_at(pa.h_m);
+      return hit;
+    }
+    const Eigen::Vector3d wa = ray.position(pa);
+    if (pa.depth_m > z_bottom_m) {
+      hit.status = status_beneath_terrain(field_.get(), wa.x(), wa.y());
+      return hit;
+    }
+
+    // Far phase: the ball of radius D_near - r_cover around wa holds no surface.
+    const KdTree3::Nearest nearest = kd_.nearest(wa);
+    if (nearest.distance_m > d_limit_m_) {
+      s_m += nearest.distance_m - cover_m_;
+      continue;
+    }
+
+    // Near phase: one chord, tested against every triangle that could meet it.
+    double sb_m = s_m + chord_m_;
+    bool turns = false;
+    if (!ray.at_path_length(sb_m, pb)) {
+      turns = true;
+      sb_m = last_reachable_path_m(ray, s_m, sb_m);
+      if (!(sb_m > s_m) || !ray.at_path_length(sb_m, pb)) {
+        hit.status = HitStatus::turned;
+        return hit;
+      }
+    }
+    const Eigen::Vector3d wb = ray.position(pb);
+    const Eigen::Vector3d chord = wb - wa;
+    kd_.within(0.5 * (wa + wb), 0.5 * chord.norm() + cover_m_, sc.vertices);
+    sc.triangles.clear();
+    for (std::uint32_t v : sc.vertices) {
+      const auto ring = mesh_.triangles_of_vertex(v);
+      sc.triangles.insert(sc.triangles.end(), ring.begin(), ring.end());
+    }
+    std::sort(sc.triangles.begin(), sc.triangles.end());
+    sc.triangles.erase(std::unique(sc.triangles.begin(), sc.triangles.end()), sc.triangles.end());
+
+    double best_f = 2.0;
+    std::uint32_t best_tri = 0;
+    for (std::uint32_t t : sc.triangles) {
+      TriangleHit th;
+      ++sc.triangle_tests;
+      if (moller_trumbore(wa, chord, mesh_.vertex(t, 0), mesh_.vertex(t, 1), mesh_.vertex(t, 2),
+                          best_f < 1.0 ? best_f : 1.0, th) &&
+          th.t < best_f) {
+        best_f = th.t;
+        best_tri = t;
+      }
+    }
+
+    if (best_f <= 1.0) {
+      const Eigen::Vector3d& v0 = mesh_.vertex(best_tri, 0);
+      const Eigen::Vector3d normal =
+          (mesh_.vertex(best_tri, 1) - v0).cross(mesh_.vertex(best_tri, 2) - v0);
+      // A terrain triangle met from below: the ray got under the seabed through a hole.
+      if (field_ && chord.dot(normal) < 0.0) {
+        const Eigen::Vector3d p = wa + best_f * chord;
+        hit.status = status_beneath_terrain(field_.get(), p.x(), p.y());
+        return hit;
+      }
+      // Refine on the arc: regula falsi (Illinois) on the signed distance to the plane.
+      const double inv_norm = 1.0 / normal.norm();
+      auto plane_m = [&](const Eigen::Vector3d& p) { return normal.dot(p - v0) * inv_norm; };
+      double lo_s = s_m;
+      double hi_s = sb_m;
+      double lo_d = plane_m(wa);
+      double hi_d = plane_m(wb);
+      double s_hit = s_m + best_f * (sb_m - s_m);
+      RayPoint ph;
+      if (lo_d * hi_d < 0.0) {
+        int side = 0;
+        for (int k = 0; k < 40; ++k) {
+          s_hit = hi_s - hi_d * (hi_s - lo_s) / (hi_d - lo_d);
+          if (!ray.at_path_length(s_hit, ph)) break;
+          const double d = plane_m(ray.position(ph));
+          if (std::abs(d) < 1e-7 || hi_s - lo_s < 1e-7) break;
+          if ((d < 0.0) == (lo_d < 0.0)) {
+            lo_s = s_hit;
+            lo_d = d;
+            if (side == -1) hi_d *= 0.5;
+            side = -1;
+          } else {
+            hi_s = s_hit;
+            hi_d = d;
+            if (side == 1) lo_d *= 0.5;
+            side = 1;
+          }
+        }
+      }
+      if (!ray.at_path_length(s_hit, ph)) {
+        s_hit = s_m + best_f * (sb_m - s_m);
+        if (!ray.at_path_length(s_hit, ph)) ph = pb;
+      }
+      if (!limits.inside(ph.h_m)) {  // past the grid's edge or over a hole before this hit
+        hit.status = limits.status_at(ph.h_m);
+        return hit;
+      }
+      hit.status = HitStatus::hit;
+      hit.p_ned = ray.position(ph);
+      hit.t_oneway_s = ph.t_s;
+      hit.path_m = ph.path_m;
+      hit.theta_rad = ph.theta_rad;
+      return hit;
+    }
+    if (turns) {
+      hit.status = HitStatus::turned;
+      return hit;
+    }
+    s_m = sb_m;
+  }
+  return hit;  // out_of_grid: iteration bound reached
+}
+
+}  // namespace mbemu::core

@@ -1,0 +1,121 @@
+#include "src/core/fixed_step.hpp"
+
+#include <stdexcept>
+
+#include <Eigen/Geometry>
+
+#include "src/core/arc_march.hpp"
+
+namespace mbemu::core {
+namespace {
+
+TriangleMesh mesh_of(const std::shared_ptr<const HeightField>& field) {
+  if (!field) throw std::invalid_argument("FixedStepBvhTracer: null height field");
+  return TriangleMesh::from_height_field(*field);
+}
+
+double checked_step(double step_m) {
+  if (!(step_m > 0.0)) throw std::invalid_argument("FixedStepBvhTracer: step_m must be > 0");
+  return step_m;
+}
+
+}  // namespace
+
+FixedStepBvhTracer::FixedStepBvhTracer(TriangleMesh mesh, double step_m)
+    : mesh_(std::move(mesh)), bvh_(mesh_), step_m_(checked_step(step_m)) {}
+
+FixedStepBvhTracer::FixedStepBvhTracer(std::shared_ptr<const HeightField> field, double step_m)
+    : field_(std::move(field)), mesh_(mesh_of(field_)), bvh_(mesh_),
+      step_m_(checked_step(step_m)) {
+  holes_ = HoleMap(*field_);
+}
+
+std::unique_ptr<TraceScratch> FixedStepBvhTracer::make_scratch() const {
+  return std::make_unique<FixedStepScratch>();
+}
+
+Hit FixedStepBvhTracer::trace(const RayLaunch& launch, const SvpLayers& svp,
+                              TraceScratch& scratch) const noexcept {
+  auto& sc = static_cast<FixedStepScratch&>(scratch);
+  sc.steps = 0;
+  sc.bvh_queries = 0;
+  Hit hit;  // out_of_grid, NaN fields
+  if (mesh_.empty()) return hit;
+  Ray& ray = sc.ray;
+  if (!ray.init(svp, launch.p0_ned, launch.dir_ned)) return hit;
+  const MarchLimits limits = march_limits(mesh_, field_ ? &holes_ : nullptr, ray);
+  if (limits.h_exit_m < 0.0) return hit;
+  if (limits.status_at(0.0) != HitStatus::hit) {
+    hit.status = limits.status_at(0.0);
+    return hit;
+  }
+  const double z_bottom_m = mesh_.bounds_hi().z();
+  const Aabb& scene = bvh_.bounds();
+  const double d_limit_m = step_m_;
+
+  RayPoint pa;
+  RayPoint pb;
+  if (!ray.at_path_length(0.0, pa)) return hit;
+  Eigen::Vector3d wa = ray.position(pa);
+  double s_m = 0.0;
+  while (true) {
+    ++sc.steps;
+    // Next position along the arc; a ray that turns within the step ends where it turns.
+    double sb_m = s_m + step_m_;
+    bool turns = false;
+    if (!ray.at_path_length(sb_m, pb)) {
+      turns = true;
+      sb_m = last_reachable_path_m(ray, s_m, sb_m);
+      if (!(sb_m > s_m) || !ray.at_path_length(sb_m, pb)) {
+        hit.status = HitStatus::turned;
+        return hit;
+      }
+    }
+    const Eigen::Vector3d wb = ray.position(pb);
+
+    // D_limit rule: far from the scene's box, move on without any test.
+    if (scene.distance_m(wa) <= d_limit_m) {
+      ++sc.bvh_queries;
+      const Eigen::Vector3d chord = wb - wa;
+      BvhHit bh;
+      if (bvh_.intersect(wa, chord, 1.0, bh)) {
+        const Eigen::Vector3d p = wa + bh.t * chord;
+        const Eigen::Vector3d& v0 = mesh_.vertex(bh.triangle, 0);
+        const Eigen::Vector3d normal =
+            (mesh_.vertex(bh.triangle, 1) - v0).cross(mesh_.vertex(bh.triangle, 2) - v0);
+        if (field_ && chord.dot(normal) < 0.0) {  // under the seabed through a hole
+          hit.status = status_beneath_terrain(field_.get(), p.x(), p.y());
+          return hit;
+        }
+        const double h_hit_m = pa.h_m + bh.t * (pb.h_m - pa.h_m);
+        if (!limits.inside(h_hit_m)) {  // past the grid's edge or over a hole before this hit
+          hit.status = limits.status_at(h_hit_m);
+          return hit;
+        }
+        hit.status = HitStatus::hit;
+        hit.p_ned = p;
+        hit.t_oneway_s = pa.t_s + bh.t * (pb.t_s - pa.t_s);
+        hit.path_m = s_m + bh.t * (sb_m - s_m);
+        hit.theta_rad = pa.theta_rad + bh.t * (pb.theta_rad - pa.theta_rad);
+        return hit;
+      }
+    }
+    if (turns) {
+      hit.status = HitStatus::turned;
+      return hit;
+    }
+    if (!limits.inside(pb.h_m)) {
+      hit.status = limits.status_at(pb.h_m);
+      return hit;
+    }
+    if (pb.depth_m > z_bottom_m) {
+      hit.status = status_beneath_terrain(field_.get(), wb.x(), wb.y());
+      return hit;
+    }
+    s_m = sb_m;
+    pa = pb;
+    wa = wb;
+  }
+}
+
+}  // namespace mbemu::core

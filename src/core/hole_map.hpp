@@ -1,0 +1,44 @@
+#pragma once
+// Where a ray's horizontal projection first enters a no-data cell of a height field, and where
+// it leaves the grid: the mesh-based tracers (DASRM, fixed-step BVH) report hole and out_of_grid
+// with the engine's conventions (docs/engine.md: the projection in a cell with a no-data corner
+// before a hit gives hole at any depth; outside the grid before a hit, out_of_grid).
+// Immutable after construction: thread safe; queries are noexcept and allocation-free.
+
+#include <cstdint>
+#include <vector>
+
+#include "src/core/height_field.hpp"
+
+namespace mbemu::core {
+
+class HoleMap {
+ public:
+  HoleMap() = default;
+  explicit HoleMap(const HeightField& field);
+
+  /// True when the field has at least one hole cell.
+  [[nodiscard]] bool any() const noexcept { return holes_ > 0; }
+  /// Horizontal distance (m) from (x_m, y_m) along the azimuth (cos_az, sin_az) at which the
+  /// projection leaves the grid's extent; negative when (x_m, y_m) is outside it.
+  [[nodiscard]] double grid_exit_m(double x_m, double y_m, double cos_az,
+                                   double sin_az) const noexcept;
+  /// Horizontal distance (m) at which the projection first enters a hole cell (0 when it
+  /// starts in one), looking no farther than h_max_m; +infinity when there is none.
+  [[nodiscard]] double first_hole_m(double x_m, double y_m, double cos_az, double sin_az,
+                                    double h_max_m) const noexcept;
+
+ private:
+  [[nodiscard]] bool hole(std::size_t i, std::size_t j) const noexcept {
+    return cell_hole_[i * (cols_ - 1) + j] != 0;
+  }
+  std::size_t rows_ = 0;
+  std::size_t cols_ = 0;
+  double x0_m_ = 0.0;
+  double y0_m_ = 0.0;
+  double cell_m_ = 1.0;
+  std::vector<std::uint8_t> cell_hole_;  // (rows - 1) x (cols - 1)
+  std::size_t holes_ = 0;
+};
+
+}  // namespace mbemu::core
