@@ -48,6 +48,12 @@ void put_i16(std::string& out, int v) {
   out.push_back(static_cast<char>(u >> 8U));
 }
 
+/// A heading rounded to 2 decimals in [0, 360) (359.996 gives 0.00, never 360.00).
+double heading_2dp(double h_deg) {
+  const double r = std::round(wrap360(h_deg) * 100.0) / 100.0;
+  return r >= 360.0 ? 0.0 : r;
+}
+
 int clamp_round(double v, int lo, int hi) {
   const double r = std::round(v);
   return static_cast<int>(std::clamp(r, static_cast<double>(lo), static_cast<double>(hi)));
@@ -102,7 +108,7 @@ void append_rmc(std::string& out, std::string_view talker, const model::Position
   append_angle(b, p.lon_deg, true, 7);
   const model::CivilTime c = model::to_civil(p.t_utc_ns);
   appendf(b, ",%.2f,%.2f,%02d%02d%02d,,,A", std::max(0.0, static_cast<double>(p.sog_m_s)) * kMsToKnot,
-          wrap360(static_cast<double>(p.cog_deg)), c.day, c.month, c.year % 100);
+          heading_2dp(static_cast<double>(p.cog_deg)), c.day, c.month, c.year % 100);
   append_sentence(out, b);
 }
 
@@ -110,14 +116,14 @@ void append_rmc(std::string& out, std::string_view talker, const model::Position
 void append_vtg(std::string& out, std::string_view talker, double cog_deg, double sog_m_s) {
   std::string& b = body_buffer();
   b.append(talker);
-  appendf(b, "VTG,%.2f,T,,M,%.2f,N,%.2f,K,A", wrap360(cog_deg), sog_m_s * kMsToKnot, sog_m_s * 3.6);
+  appendf(b, "VTG,%.2f,T,,M,%.2f,N,%.2f,K,A", heading_2dp(cog_deg), sog_m_s * kMsToKnot, sog_m_s * 3.6);
   append_sentence(out, b);
 }
 
 void append_hdt(std::string& out, std::string_view talker, double heading_deg) {
   std::string& b = body_buffer();
   b.append(talker);
-  appendf(b, "HDT,%.2f,T", wrap360(heading_deg));
+  appendf(b, "HDT,%.2f,T", heading_2dp(heading_deg));
   append_sentence(out, b);
 }
 
@@ -133,7 +139,7 @@ void append_zda(std::string& out, std::string_view talker, model::UtcNs t) {
 // $PSXN,23: roll (+ port up = model roll), pitch (+ bow up), heading, heave (+ down = -model).
 void append_psxn23(std::string& out, const model::AttitudeSample& a) {
   std::string& b = body_buffer();
-  appendf(b, "PSXN,23,%.2f,%.2f,%.2f,%.2f", a.roll_deg, a.pitch_deg, wrap360(a.heading_deg),
+  appendf(b, "PSXN,23,%.2f,%.2f,%.2f,%.2f", a.roll_deg, a.pitch_deg, heading_2dp(a.heading_deg),
           -a.heave_up_m);
   append_sentence(out, b);
 }

@@ -1,3 +1,3 @@
 mbemu_add_test(test_drivers
-  SOURCES test_parsers.cpp test_lexer.cpp test_nav_log.cpp
+  SOURCES test_parsers.cpp test_lexer.cpp test_nav_log.cpp test_nav_generator.cpp
   LIBS mbemu::drivers)
