@@ -4,4 +4,8 @@ list(APPEND MBEMU_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/ray.cpp
   ${CMAKE_CURRENT_LIST_DIR}/height_field.cpp
   ${CMAKE_CURRENT_LIST_DIR}/synthetic_svp.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/pyramid.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/hasrm.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/trace_batch.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/synthetic_terrain.cpp
 )

@@ -5,6 +5,7 @@
 // safe; each calling thread passes its own scratch (TraceScratch) or uses trace_batch.
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <span>
 
@@ -28,15 +29,29 @@ class TraceScratch {
 
 class Tracer {
  public:
+  Tracer() noexcept : instance_id_(next_instance_id()) {}
+  Tracer(const Tracer&) noexcept : instance_id_(next_instance_id()) {}
+  Tracer& operator=(const Tracer&) noexcept { return *this; }
   virtual ~Tracer() = default;
   [[nodiscard]] virtual std::unique_ptr<TraceScratch> make_scratch() const = 0;
   /// Traces one ray; never throws; a ray with no bottom returns a status and NaN fields.
   virtual Hit trace(const RayLaunch& ray, const SvpLayers& svp, TraceScratch& scratch) const noexcept = 0;
   [[nodiscard]] virtual const char* name() const noexcept = 0;
+  /// Unique per tracer object for the life of the process: trace_batch keeps each worker
+  /// thread's scratch keyed on it, so that batches allocate nothing in steady state.
+  [[nodiscard]] std::uint64_t instance_id() const noexcept { return instance_id_; }
+
+ private:
+  static std::uint64_t next_instance_id() noexcept;
+  std::uint64_t instance_id_;
 };
 
 /// Traces rays[i] into hits[i] for all i with `threads` worker threads (0 = hardware threads).
-/// hits.size() must equal rays.size().
+/// hits.size() must equal rays.size() (otherwise only the common prefix is traced).
+/// The workers are a persistent process-wide pool (created on first use, never per call); the
+/// caller takes part. Rays go out in chunks; each worker thread reuses its own scratch per
+/// tracer, so steady-state batches allocate nothing. Thread safe: a batch started while another
+/// runs is traced on the calling thread alone.
 void trace_batch(const Tracer& tracer, const SvpLayers& svp, std::span<const RayLaunch> rays,
                  std::span<Hit> hits, unsigned threads = 0);
 

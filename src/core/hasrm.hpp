@@ -1,0 +1,53 @@
+#pragma once
+// HASRM, height-aided sound ray marching (paper section 2.3; docs/engine.md "HASRM").
+// Phase 1: walk the ray's horizontal projection through the min-depth pyramid, coarse to fine;
+// at each cell move the ray by target depth (the cell's shallowest value), never by distance,
+// skipping every cell the ray passes above. Phase 2: in the bilinear cell where the ray may meet
+// the seabed, bisect on depth, discarding halves whose depth range lies above the exact
+// surface's minimum along the ray, until the first crossing is bracketed alone. Phase 3: a
+// parametric (quadratic) fit of P = ray depth - terrain depth, then Newton steps on the exact
+// ray and the exact bilinear surface, so the reported hit lies on the terrain (|P| < 1e-9 m).
+// Frame: north-east-down metres in the height field's grid frame.
+// Thread safety: trace() is const and thread safe; each thread uses its own scratch.
+
+#include <memory>
+
+#include "src/core/height_field.hpp"
+#include "src/core/pyramid.hpp"
+#include "src/core/ray.hpp"
+#include "src/core/tracer.hpp"
+
+namespace mbemu::core {
+
+/// Work counters of one trace (for tests and profiling).
+struct HasrmStats {
+  unsigned cells = 0;        ///< pyramid cells visited (phase 1)
+  unsigned depth_evals = 0;  ///< ray depth -> horizontal distance evaluations (all phases)
+};
+
+class HasrmScratch final : public TraceScratch {
+ public:
+  Ray ray;
+  HasrmStats stats;
+};
+
+class HasrmTracer final : public Tracer {
+ public:
+  explicit HasrmTracer(std::shared_ptr<const HeightField> field);
+  /// Takes ownership of a field.
+  explicit HasrmTracer(HeightField field);
+
+  [[nodiscard]] std::unique_ptr<TraceScratch> make_scratch() const override;
+  Hit trace(const RayLaunch& ray, const SvpLayers& svp,
+            TraceScratch& scratch) const noexcept override;
+  [[nodiscard]] const char* name() const noexcept override { return "hasrm"; }
+
+  [[nodiscard]] const HeightField& field() const noexcept { return *field_; }
+  [[nodiscard]] const MinPyramid& pyramid() const noexcept { return pyramid_; }
+
+ private:
+  std::shared_ptr<const HeightField> field_;
+  MinPyramid pyramid_;
+};
+
+}  // namespace mbemu::core
