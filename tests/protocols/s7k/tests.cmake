@@ -4,4 +4,5 @@ mbemu_add_test(test_protocols_s7k
     ${CMAKE_CURRENT_LIST_DIR}/test_frame.cpp
     ${CMAKE_CURRENT_LIST_DIR}/test_records.cpp
     ${CMAKE_CURRENT_LIST_DIR}/test_file.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/test_server.cpp
   LIBS mbemu::protocols)

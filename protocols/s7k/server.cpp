@@ -1,0 +1,341 @@
+// GCC 12 at -O3 reports -Wnull-dereference false positives inside Asio's scheduler (inlined
+// thread_info access); silenced for this file only (not popped: GCC checks at the inlined site).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wnull-dereference"
+#endif
+
+#include "protocols/s7k/server.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/write.hpp>
+
+#include "protocols/s7k/frame.hpp"
+
+namespace mbemu::protocols::s7k {
+
+namespace asio = boost::asio;
+using asio::ip::tcp;
+
+namespace {
+
+// Appendix D error codes we answer with.
+constexpr std::uint32_t kErrRecordNotAvailable = 0x7002;
+constexpr std::uint32_t kErrCommandNotFound = 0x7007;
+constexpr std::uint32_t kErrInvalidParameter = 0x7008;
+constexpr std::uint32_t kErrInvalidDeviceId = 0x7009;
+
+constexpr std::size_t kReadChunk = 8192;
+constexpr std::size_t kMaxCommandBytes = 1U << 20U;  // a 7500 is small; larger is nonsense
+
+model::UtcNs now_utc_ns() noexcept {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+class Session;
+
+}  // namespace
+
+struct SonarServer::Core {
+  Core(asio::io_context& io_context, ServerOptions o, RecordProvider p)
+      : io(io_context), acceptor(io_context), options(std::move(o)), provider(std::move(p)) {}
+
+  asio::io_context& io;
+  tcp::acceptor acceptor;
+  ServerOptions options;
+  RecordProvider provider;
+  std::vector<std::shared_ptr<Session>> sessions;
+  Counters counters;
+  std::uint16_t next_transmission_id = 1;
+  bool running = false;
+
+  std::uint16_t transmission_id() noexcept {
+    const std::uint16_t id = next_transmission_id++;
+    if (next_transmission_id == 0) next_transmission_id = 1;
+    return id;
+  }
+  void accept_next(const std::shared_ptr<Core>& self);
+  void remove(const Session* s);
+};
+
+namespace {
+
+/// One client connection.
+class Session : public std::enable_shared_from_this<Session> {
+ public:
+  Session(std::shared_ptr<SonarServer::Core> core, tcp::socket socket)
+      : core_(std::move(core)),
+        socket_(std::move(socket)),
+        reassembler_([this](const NetworkFrame& nf, std::span<const std::uint8_t> rec) {
+          on_record(nf, rec);
+        }, kMaxCommandBytes) {
+    pending_.reserve(1U << 16U);
+    writing_.reserve(1U << 16U);
+    reply_.reserve(256);
+  }
+
+  void start() { read_next(); }
+
+  void close() {
+    if (closed_) return;
+    closed_ = true;
+    boost::system::error_code ignored;
+    socket_.shutdown(tcp::socket::shutdown_both, ignored);
+    socket_.close(ignored);
+  }
+
+  [[nodiscard]] bool subscribed(std::uint32_t type) const noexcept {
+    return std::find(subscriptions_.begin(), subscriptions_.end(), type) != subscriptions_.end();
+  }
+
+  /// Queues one record (fragmented). False when it was dropped for a full queue.
+  bool send_record(std::span<const std::uint8_t> record) {
+    if (closed_) return false;
+    const std::size_t packets =
+        (record.size() + (kMaxPacketBytes - kNetworkFrameSize) - 1) / (kMaxPacketBytes - kNetworkFrameSize);
+    const std::size_t bytes = record.size() + std::max<std::size_t>(packets, 1) * kNetworkFrameSize;
+    if (pending_.size() + writing_.size() + bytes > core_->options.max_queue_bytes) {
+      ++core_->counters.records_dropped;
+      if (++consecutive_drops_ >= core_->options.max_consecutive_drops) {
+        ++core_->counters.clients_dropped_slow;
+        close();
+        core_->remove(this);
+      }
+      return false;
+    }
+    consecutive_drops_ = 0;
+    Addressing a;
+    a.source_device = core_->options.device_id;
+    a.source_enumerator = core_->options.enumerator;
+    a.destination_device = client_device_;
+    a.destination_enumerator = client_enumerator_;
+    fragment(record, core_->transmission_id(), a, pending_);
+    kick();
+    return true;
+  }
+
+ private:
+  void read_next() {
+    socket_.async_read_some(asio::buffer(read_buf_),
+                            [self = shared_from_this()](const boost::system::error_code& ec, std::size_t n) {
+                              self->on_read(ec, n);
+                            });
+  }
+
+  void on_read(const boost::system::error_code& ec, std::size_t n) {
+    if (closed_) return;
+    if (ec) {
+      // Peer closed (possibly mid-frame) or a socket error: forget the partial data and leave.
+      close();
+      core_->remove(this);
+      return;
+    }
+    const auto before = reassembler_.counters().bad_frames + reassembler_.counters().sequence_errors +
+                        reassembler_.counters().oversize;
+    reassembler_.feed_stream(std::span<const std::uint8_t>(read_buf_.data(), n));
+    const auto after = reassembler_.counters().bad_frames + reassembler_.counters().sequence_errors +
+                       reassembler_.counters().oversize;
+    core_->counters.bad_frames += after - before;
+    if (!closed_) read_next();
+  }
+
+  void reply(const RemoteControl& rc, bool ack, std::uint32_t error_code) {
+    reply_.clear();
+    RemoteReply r;
+    r.ack = ack;
+    r.ticket = rc.ticket;
+    r.tracking = rc.tracking;
+    r.error_code = error_code;
+    Source src{core_->options.device_id, core_->options.enumerator, false};
+    encode_remote_reply(reply_, r, now_utc_ns(), src);
+    if (ack) ++core_->counters.commands_acked; else ++core_->counters.commands_naked;
+    send_record(reply_);
+  }
+
+  void on_record(const NetworkFrame& nf, std::span<const std::uint8_t> bytes) {
+    RecordView v;
+    RemoteControl rc;
+    if (parse_record(bytes, 0, v) != DecodeStatus::ok || v.frame.record_type != kRemoteControl ||
+        v.record.size() != bytes.size()) {
+      ++core_->counters.bad_records;
+      return;
+    }
+    client_device_ = nf.source_device;
+    client_enumerator_ = nf.source_enumerator;
+    const DecodeStatus s = decode_remote_control(v, rc);
+    if (s == DecodeStatus::bad_length) {  // not even a remote-control header: nothing to answer
+      ++core_->counters.bad_records;
+      return;
+    }
+    // The DRF must address this sonar (or the generic 7k sonar source id, or leave it open).
+    const std::uint32_t dev = v.frame.device_id;
+    if (dev != core_->options.device_id && dev != kSonarSourceDevice && dev != 0) {
+      reply(rc, false, kErrInvalidDeviceId);
+      return;
+    }
+    if (s != DecodeStatus::ok) {
+      reply(rc, false, kErrInvalidParameter);
+      return;
+    }
+    switch (rc.command_id) {
+      case kRcSingleRecord: {
+        record_.clear();
+        if (core_->provider && core_->provider(rc.record_types.front(), record_) && !record_.empty()) {
+          reply(rc, true, 0);
+          send_record(record_);
+        } else {
+          reply(rc, false, kErrRecordNotAvailable);
+        }
+        break;
+      }
+      case kRcSubscribe:
+        subscriptions_ = rc.record_types;
+        reply(rc, true, 0);
+        break;
+      case kRcUnsubscribeAll:
+        subscriptions_.clear();
+        reply(rc, true, 0);
+        break;
+      default:
+        reply(rc, false, kErrCommandNotFound);
+        break;
+    }
+  }
+
+  void kick() {
+    if (writing_active_ || pending_.empty() || closed_) return;
+    writing_.swap(pending_);
+    pending_.clear();
+    writing_active_ = true;
+    asio::async_write(socket_, asio::buffer(writing_),
+                      [self = shared_from_this()](const boost::system::error_code& ec, std::size_t n) {
+                        self->on_written(ec, n);
+                      });
+  }
+
+  void on_written(const boost::system::error_code& ec, std::size_t n) {
+    writing_active_ = false;
+    writing_.clear();
+    if (closed_) return;
+    if (ec) {
+      close();
+      core_->remove(this);
+      return;
+    }
+    core_->counters.bytes_sent += n;
+    kick();
+  }
+
+  std::shared_ptr<SonarServer::Core> core_;
+  tcp::socket socket_;
+  Reassembler reassembler_;
+  std::array<std::uint8_t, kReadChunk> read_buf_{};
+  std::vector<std::uint8_t> pending_;   // packets queued while a write is in flight
+  std::vector<std::uint8_t> writing_;   // packets being written
+  std::vector<std::uint8_t> reply_;
+  std::vector<std::uint8_t> record_;
+  std::vector<std::uint32_t> subscriptions_;
+  std::uint32_t client_device_ = 0;
+  std::uint16_t client_enumerator_ = 0;
+  std::size_t consecutive_drops_ = 0;
+  bool writing_active_ = false;
+  bool closed_ = false;
+};
+
+}  // namespace
+
+void SonarServer::Core::accept_next(const std::shared_ptr<Core>& self) {
+  acceptor.async_accept([self](const boost::system::error_code& ec, tcp::socket socket) {
+    if (!self->running) return;
+    if (!ec) {
+      if (self->sessions.size() >= self->options.max_clients) {
+        ++self->counters.clients_rejected;
+        boost::system::error_code ignored;
+        socket.close(ignored);
+      } else {
+        boost::system::error_code ignored;
+        socket.set_option(tcp::no_delay(true), ignored);  // DFD section 3: no Nagle
+        auto s = std::make_shared<Session>(self, std::move(socket));
+        self->sessions.push_back(s);
+        ++self->counters.clients_accepted;
+        s->start();
+      }
+    }
+    if (self->running) self->accept_next(self);
+  });
+}
+
+void SonarServer::Core::remove(const Session* s) {
+  const auto it = std::find_if(sessions.begin(), sessions.end(),
+                               [s](const std::shared_ptr<Session>& p) { return p.get() == s; });
+  if (it != sessions.end()) {
+    ++counters.clients_disconnected;
+    sessions.erase(it);
+  }
+}
+
+SonarServer::SonarServer(asio::io_context& io, ServerOptions options, RecordProvider provider)
+    : core_(std::make_shared<Core>(io, std::move(options), std::move(provider))) {}
+
+SonarServer::~SonarServer() { stop(); }
+
+void SonarServer::start() {
+  Core& c = *core_;
+  try {
+    const tcp::endpoint ep(asio::ip::make_address(c.options.bind_address), c.options.port);
+    c.acceptor.open(ep.protocol());
+    c.acceptor.set_option(tcp::acceptor::reuse_address(true));
+    c.acceptor.bind(ep);
+    c.acceptor.listen();
+  } catch (const std::exception& e) {
+    boost::system::error_code ignored;
+    c.acceptor.close(ignored);
+    throw std::runtime_error("7k server: cannot listen on " + c.options.bind_address + ":" +
+                             std::to_string(c.options.port) + ": " + e.what());
+  }
+  c.running = true;
+  c.accept_next(core_);
+}
+
+void SonarServer::stop() {
+  Core& c = *core_;
+  c.running = false;
+  boost::system::error_code ignored;
+  c.acceptor.close(ignored);
+  // Close every connection; pending handlers finish with errors and find the core still alive.
+  std::vector<std::shared_ptr<Session>> sessions;
+  sessions.swap(c.sessions);
+  for (const auto& s : sessions) s->close();
+  c.counters.clients_disconnected += sessions.size();
+}
+
+std::uint16_t SonarServer::port() const noexcept {
+  boost::system::error_code ec;
+  const auto ep = core_->acceptor.local_endpoint(ec);
+  return ec ? 0 : ep.port();
+}
+
+std::size_t SonarServer::publish(std::uint32_t record_type, std::span<const std::uint8_t> record) {
+  Core& c = *core_;
+  std::size_t n = 0;
+  // Iterate over a snapshot by index: a send may disconnect (and remove) a slow client.
+  for (std::size_t i = 0; i < c.sessions.size();) {
+    const std::shared_ptr<Session> s = c.sessions[i];
+    if (s->subscribed(record_type) && s->send_record(record)) {
+      ++n;
+      ++c.counters.records_published;
+    }
+    if (i < c.sessions.size() && c.sessions[i] == s) ++i;
+  }
+  return n;
+}
+
+SonarServer::Counters SonarServer::counters() const noexcept { return core_->counters; }
+std::size_t SonarServer::client_count() const noexcept { return core_->sessions.size(); }
+
+}  // namespace mbemu::protocols::s7k

@@ -1,0 +1,89 @@
+#pragma once
+// The 7k sonar TCP server (DFD sections 2.6-2.10, 10.62-10.64, 11.37-11.39): clients connect to
+// port 7000 (configurable), send 7500 remote-control records inside network frames and get 7501
+// (ACK, echoing ticket and tracking number) or 7502 (NAK with an Appendix D error code).
+//   1050 single record request -> 7501, then the current record of that type from the provider
+//                                 (7502 RECORD_NOT_AVAILABLE when the provider has none);
+//   1051 subscription          -> 7501; the client's subscription list becomes the given types;
+//   1052 end all subscriptions -> 7501; the list is cleared;
+//   anything else              -> 7502 REMOTE_COMMAND_NOT_FOUND.
+// publish() sends a record to every client subscribed to its type, fragmented into network
+// packets of at most 60 000 bytes, each transmission with a new identifier.
+//
+// Threading: runs on an io_context owned by the caller and run by ONE thread (the daemon's I/O
+// thread); it starts no threads. Every member function must be called from that thread.
+// Robustness: each client has a bounded send queue; a record that does not fit is dropped and
+// counted, and a client that keeps the queue full for `max_consecutive_drops` records is
+// disconnected, so a slow or dead client never blocks publish(). Nonsense input (bad frames,
+// records that are not valid 7500s) is counted and dropped; the connection stays up. Steady
+// state publishing does not allocate: per-client buffers keep their capacity.
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <boost/asio/io_context.hpp>
+
+#include "protocols/s7k/records.hpp"
+
+namespace mbemu::protocols::s7k {
+
+struct ServerOptions {
+  std::string bind_address = "127.0.0.1";
+  std::uint16_t port = 7000;                        ///< 0 = an ephemeral port (tests)
+  std::uint32_t device_id = kGenericMbesDevice;     ///< our DRF/NF source device id
+  std::uint16_t enumerator = 0;
+  std::size_t max_clients = 16;                     ///< further connections are closed at once
+  std::size_t max_queue_bytes = 8U << 20U;          ///< per-client send queue limit (bytes)
+  std::size_t max_consecutive_drops = 64;           ///< then the client is disconnected
+};
+
+/// Appends the current complete record (DRF .. checksum) of `record_type` to `out`; false when
+/// there is none. Called on the I/O thread for 1050 requests.
+using RecordProvider = std::function<bool(std::uint32_t record_type, std::vector<std::uint8_t>& out)>;
+
+class SonarServer {
+ public:
+  SonarServer(boost::asio::io_context& io, ServerOptions options, RecordProvider provider);
+  ~SonarServer();
+  SonarServer(const SonarServer&) = delete;
+  SonarServer& operator=(const SonarServer&) = delete;
+
+  /// Binds and starts accepting. Throws std::runtime_error naming address and port on failure.
+  void start();
+  /// Closes the acceptor and every client connection.
+  void stop();
+  /// The port actually bound (useful with port 0).
+  [[nodiscard]] std::uint16_t port() const noexcept;
+
+  /// Sends `record` (one complete 7k record) to the clients subscribed to `record_type`.
+  /// Returns the number of clients it was queued for.
+  std::size_t publish(std::uint32_t record_type, std::span<const std::uint8_t> record);
+
+  struct Counters {
+    std::uint64_t clients_accepted = 0;
+    std::uint64_t clients_rejected = 0;      ///< over max_clients
+    std::uint64_t clients_disconnected = 0;  ///< closed by the peer or by us
+    std::uint64_t clients_dropped_slow = 0;  ///< disconnected for a full queue
+    std::uint64_t commands_acked = 0;
+    std::uint64_t commands_naked = 0;
+    std::uint64_t bad_frames = 0;            ///< network frames that made no sense
+    std::uint64_t bad_records = 0;           ///< reassembled records that are not valid 7500s
+    std::uint64_t records_published = 0;     ///< record copies queued to clients
+    std::uint64_t records_dropped = 0;       ///< copies dropped for a full queue
+    std::uint64_t bytes_sent = 0;
+  };
+  [[nodiscard]] Counters counters() const noexcept;
+  [[nodiscard]] std::size_t client_count() const noexcept;
+
+  struct Core;  // shared with the connections (outlives pending handlers)
+
+ private:
+  std::shared_ptr<Core> core_;
+};
+
+}  // namespace mbemu::protocols::s7k

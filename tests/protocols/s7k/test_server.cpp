@@ -1,0 +1,288 @@
+// GCC 12 at -O3 reports -Wnull-dereference false positives inside Asio's scheduler.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wnull-dereference"
+#endif
+
+#include <catch2/catch.hpp>
+
+#include <chrono>
+#include <cstring>
+#include <functional>
+
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/write.hpp>
+
+#include "protocols/s7k/frame.hpp"
+#include "protocols/s7k/records.hpp"
+#include "protocols/s7k/server.hpp"
+#include "tests/protocols/s7k/s7k_test_util.hpp"
+
+using namespace mbemu;
+using namespace mbemu::protocols;
+using namespace mbemu::protocols::s7k;
+namespace asio = boost::asio;
+using asio::ip::tcp;
+
+namespace {
+
+constexpr std::uint32_t kDevice = 7125;
+
+/// A loopback 7k client with blocking connect/write and non-blocking reads.
+struct Client {
+  asio::io_context io;
+  tcp::socket sock{io};
+  std::vector<std::vector<std::uint8_t>> records;
+  std::vector<NetworkFrame> frames;
+  Reassembler reassembler{[this](const NetworkFrame& nf, std::span<const std::uint8_t> r) {
+    frames.push_back(nf);
+    records.emplace_back(r.begin(), r.end());
+  }};
+
+  explicit Client(std::uint16_t port) {
+    sock.connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), port));
+    sock.non_blocking(true);
+  }
+  void send_bytes(std::span<const std::uint8_t> b) {
+    sock.non_blocking(false);
+    asio::write(sock, asio::buffer(b.data(), b.size()));
+    sock.non_blocking(true);
+  }
+  void send(const RemoteControl& rc, std::uint32_t device = kDevice) {
+    std::vector<std::uint8_t> rec, packets;
+    encode_remote_control(rec, rc, {device, 0, false});
+    fragment(rec, 9, {}, packets);
+    send_bytes(packets);
+  }
+  void pump() {
+    std::array<std::uint8_t, 65536> buf{};
+    for (;;) {
+      boost::system::error_code ec;
+      const std::size_t n = sock.read_some(asio::buffer(buf), ec);
+      if (ec) return;  // would_block, or closed
+      reassembler.feed_stream(std::span<const std::uint8_t>(buf.data(), n));
+    }
+  }
+  [[nodiscard]] std::uint32_t type(std::size_t i) const {
+    std::uint32_t t = 0;
+    std::memcpy(&t, records.at(i).data() + 32, 4);
+    return t;
+  }
+};
+
+/// Runs the server's io_context and pumps the clients until `done` or the time limit (bounded).
+bool run_until(asio::io_context& io, std::vector<Client*> clients, const std::function<bool()>& done,
+               std::chrono::milliseconds limit = std::chrono::milliseconds(3000)) {
+  const auto deadline = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (io.stopped()) io.restart();
+    io.run_for(std::chrono::milliseconds(2));
+    for (Client* c : clients) c->pump();
+    if (done()) return true;
+  }
+  return false;
+}
+
+RemoteControl command(std::uint32_t id, std::uint32_t ticket, std::vector<std::uint32_t> types = {}) {
+  RemoteControl rc;
+  rc.command_id = id;
+  rc.ticket = ticket;
+  rc.tracking = {0xABCDEF0123456789ULL, ticket * 1000ULL};
+  rc.record_types = std::move(types);
+  return rc;
+}
+
+RemoteReply reply_of(const std::vector<std::uint8_t>& rec) {
+  RecordView v;
+  REQUIRE(parse_record(rec, 0, v) == DecodeStatus::ok);
+  RemoteReply r;
+  REQUIRE(decode_remote_reply(v, r) == DecodeStatus::ok);
+  return r;
+}
+
+const Source kSrc{kDevice, 0, false};
+
+ServerOptions options() {
+  ServerOptions o;
+  o.port = 0;  // ephemeral
+  o.device_id = kDevice;
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("A subscribed client receives 7501 then 7000, 7027 and 1003", "[protocol]") {
+  asio::io_context io;
+  SonarServer server(io, options(), nullptr);
+  server.start();
+  REQUIRE(server.port() != 0);
+  Client a(server.port());
+  Client b(server.port());
+  REQUIRE(run_until(io, {&a, &b}, [&] { return server.client_count() == 2; }));
+
+  a.send(command(kRcSubscribe, 5, {kSonarSettings, kRawDetection, kPosition}));
+  REQUIRE(run_until(io, {&a, &b}, [&] { return a.records.size() == 1; }));
+  CHECK(a.type(0) == kRemoteAck);
+  const RemoteReply ack = reply_of(a.records[0]);
+  CHECK(ack.ticket == 5);
+  CHECK(ack.tracking == command(kRcSubscribe, 5).tracking);
+  CHECK(a.frames[0].source_device == kDevice);
+
+  // A ping with 2000 beams: its 7027 exceeds one 60 000-byte packet.
+  const model::Ping ping = test7k::make_ping(3, 2000);
+  std::vector<std::uint8_t> r7000, r7027, r1003, r1013;
+  encode_sonar_settings(r7000, ping, kSrc);
+  encode_raw_detection(r7027, ping, kSrc);
+  encode_position(r1003, test7k::make_position(ping.t_utc_ns), kSrc);
+  encode_heading(r1013, test7k::make_attitude(ping.t_utc_ns, 1).front(), kSrc);
+  REQUIRE(r7027.size() > kMaxPacketBytes);
+  CHECK(server.publish(kSonarSettings, r7000) == 1);
+  CHECK(server.publish(kRawDetection, r7027) == 1);
+  CHECK(server.publish(kHeading, r1013) == 0);  // nobody subscribed to 1013
+  CHECK(server.publish(kPosition, r1003) == 1);
+  REQUIRE(run_until(io, {&a, &b}, [&] { return a.records.size() == 4; }));
+  CHECK(a.type(1) == kSonarSettings);
+  CHECK(a.type(2) == kRawDetection);
+  CHECK(a.type(3) == kPosition);
+  CHECK(a.records[2] == r7027);  // reassembled byte for byte
+  CHECK(a.frames[2].total_packets == 2);
+  CHECK(a.frames[1].transmission_id != a.frames[2].transmission_id);
+  CHECK(b.records.empty());  // b did not subscribe
+
+  // 1052 ends the subscriptions: ACK, then nothing more.
+  a.send(command(kRcUnsubscribeAll, 6));
+  REQUIRE(run_until(io, {&a, &b}, [&] { return a.records.size() == 5; }));
+  CHECK(a.type(4) == kRemoteAck);
+  CHECK(reply_of(a.records[4]).ticket == 6);
+  CHECK(server.publish(kSonarSettings, r7000) == 0);
+  // Let anything stray arrive (a bounded wait, not a timing assertion).
+  run_until(io, {&a, &b}, [] { return false; }, std::chrono::milliseconds(200));
+  CHECK(a.records.size() == 5);
+  CHECK(server.counters().commands_acked == 2);
+}
+
+TEST_CASE("A single record request is answered with 7501 and the record, or 7502", "[protocol]") {
+  asio::io_context io;
+  const model::Ping ping = test7k::make_ping(1, 16);
+  SonarServer server(io, options(), [&](std::uint32_t type, std::vector<std::uint8_t>& out) {
+    if (type != kSonarSettings) return false;
+    encode_sonar_settings(out, ping, kSrc);
+    return true;
+  });
+  server.start();
+  Client c(server.port());
+  c.send(command(kRcSingleRecord, 11, {kSonarSettings}));
+  REQUIRE(run_until(io, {&c}, [&] { return c.records.size() == 2; }));
+  CHECK(c.type(0) == kRemoteAck);
+  CHECK(reply_of(c.records[0]).ticket == 11);
+  CHECK(c.type(1) == kSonarSettings);
+  RecordView v;
+  REQUIRE(parse_record(c.records[1], 0, v) == DecodeStatus::ok);
+  model::Ping got;
+  REQUIRE(decode_sonar_settings(v, got) == DecodeStatus::ok);
+  CHECK(got.ping_counter == 1);
+
+  c.send(command(kRcSingleRecord, 12, {7999}));  // a record type the provider does not have
+  REQUIRE(run_until(io, {&c}, [&] { return c.records.size() == 3; }));
+  CHECK(c.type(2) == kRemoteNak);
+  const RemoteReply nak = reply_of(c.records[2]);
+  CHECK(nak.ticket == 12);
+  CHECK(nak.error_code == 0x7002);  // RECORD_NOT_AVAILABLE (DFD Appendix D)
+
+  c.send(command(1099, 13));  // a command this sonar does not implement
+  REQUIRE(run_until(io, {&c}, [&] { return c.records.size() == 4; }));
+  CHECK(reply_of(c.records[3]).error_code == 0x7007);  // REMOTE_COMMAND_NOT_FOUND
+}
+
+TEST_CASE("Nonsense and truncated input is counted and dropped; the connection survives", "[protocol]") {
+  asio::io_context io;
+  SonarServer server(io, options(), nullptr);
+  server.start();
+  Client c(server.port());
+  REQUIRE(run_until(io, {&c}, [&] { return server.client_count() == 1; }));
+
+  // Garbage bytes.
+  std::vector<std::uint8_t> garbage(5000);
+  for (std::size_t i = 0; i < garbage.size(); ++i) garbage[i] = static_cast<std::uint8_t>(i * 37 + 11);
+  c.send_bytes(garbage);
+  // A well-framed record that is not a 7500.
+  std::vector<std::uint8_t> rec, packets;
+  encode_heading(rec, test7k::make_attitude(test7k::kT0, 1).front(), kSrc);
+  fragment(rec, 3, {}, packets);
+  c.send_bytes(packets);
+  // A 7500 whose RTH is cut short (checksum valid, RTH 8 bytes instead of 24).
+  {
+    std::vector<std::uint8_t> shortrc, p2;
+    RecordBuilder bld(shortrc);
+    RecordFrame f;
+    f.record_type = kRemoteControl;
+    f.device_id = kDevice;
+    bld.begin(f);
+    shortrc.insert(shortrc.end(), 8, 0x01);
+    bld.end();
+    fragment(shortrc, 4, {}, p2);
+    c.send_bytes(p2);
+  }
+  // A 7500 addressed to another device: 7502 INVALID_DEVICE_ID.
+  c.send(command(kRcSubscribe, 21, {kRawDetection}), 7101);
+  REQUIRE(run_until(io, {&c}, [&] { return c.records.size() == 1; }));
+  CHECK(c.type(0) == kRemoteNak);
+  CHECK(reply_of(c.records[0]).error_code == 0x7009);
+  // The same connection still works.
+  c.send(command(kRcSubscribe, 22, {kRawDetection}));
+  REQUIRE(run_until(io, {&c}, [&] { return c.records.size() == 2; }));
+  CHECK(c.type(1) == kRemoteAck);
+  const SonarServer::Counters k = server.counters();
+  CHECK(k.bad_frames >= 1);
+  CHECK(k.bad_records == 2);
+  CHECK(k.commands_naked == 1);
+  CHECK(server.client_count() == 1);
+
+  SECTION("a client that disconnects mid-frame leaves the server serving others") {
+    {
+      Client quitter(server.port());
+      std::vector<std::uint8_t> r2, p3;
+      encode_remote_control(r2, command(kRcSubscribe, 1, {kPosition}), {kDevice, 0, false});
+      fragment(r2, 5, {}, p3);
+      quitter.send_bytes(std::span<const std::uint8_t>(p3).first(p3.size() / 2));
+      REQUIRE(run_until(io, {&c}, [&] { return server.client_count() == 2; }));
+    }  // closed here, half a frame sent
+    REQUIRE(run_until(io, {&c}, [&] { return server.client_count() == 1; }));
+    std::vector<std::uint8_t> r7027;
+    encode_raw_detection(r7027, test7k::make_ping(1, 8), kSrc);
+    CHECK(server.publish(kRawDetection, r7027) == 1);
+    REQUIRE(run_until(io, {&c}, [&] { return c.records.size() == 3; }));
+    CHECK(c.type(2) == kRawDetection);
+  }
+}
+
+TEST_CASE("A client that never reads is dropped without blocking publish", "[protocol]") {
+  asio::io_context io;
+  ServerOptions o = options();
+  o.max_queue_bytes = 256U << 10U;
+  o.max_consecutive_drops = 16;
+  SonarServer server(io, o, nullptr);
+  server.start();
+  Client sleeper(server.port());
+  Client reader(server.port());
+  sleeper.send(command(kRcSubscribe, 1, {kRawDetection}));
+  reader.send(command(kRcSubscribe, 2, {kRawDetection}));
+  REQUIRE(run_until(io, {&reader}, [&] { return reader.records.size() == 1 && server.client_count() == 2; }));
+  std::vector<std::uint8_t> r7027;
+  encode_raw_detection(r7027, test7k::make_ping(2, 1500), kSrc);  // ~81 kB
+  // Publish up to 2000 records (~160 MB offered); the sleeper's socket and queue fill and it is
+  // disconnected, while publish returns at once each time and the reader keeps up.
+  int published = 0;
+  for (; published < 2000 && server.counters().clients_dropped_slow == 0; ++published) {
+    server.publish(kRawDetection, r7027);
+    io.poll();
+    reader.pump();
+  }
+  CHECK(server.counters().clients_dropped_slow == 1);
+  CHECK(server.counters().records_dropped >= 16);
+  CHECK(server.client_count() == 1);
+  // The reader receives what is published after that.
+  const std::size_t before = reader.records.size();
+  server.publish(kRawDetection, r7027);
+  REQUIRE(run_until(io, {&reader}, [&] { return reader.records.size() > before; }));
+  CHECK(reader.records.back() == r7027);
+}
