@@ -7,4 +7,5 @@ list(APPEND MBEMU_DRIVERS_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/nav_format.cpp
   ${CMAKE_CURRENT_LIST_DIR}/nav_log.cpp
   ${CMAKE_CURRENT_LIST_DIR}/nav_generator.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/transports.cpp
 )
