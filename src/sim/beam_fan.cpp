@@ -26,18 +26,22 @@ std::vector<RayOffset> ray_offsets(int rays, double half_along_rad, double half_
   if (rays < 1) return out;
   out.reserve(static_cast<std::size_t>(rays));
   out.push_back(RayOffset{0.0, 0.0, 1.0});
-  const int n = rays - 1;
-  // Golden angle in radians: pi * (3 - sqrt(5)).
-  const double golden = kPi * (3.0 - std::sqrt(5.0));
-  for (int k = 0; k < n; ++k) {
-    const double r = std::sqrt((static_cast<double>(k) + 0.5) / static_cast<double>(n));
+  // The other rays in mirrored pairs (so the pattern's centroid is the axis, for any count):
+  // a sunflower (Vogel) spiral of m points over the unit disc and their mirror images; an odd
+  // remainder is one more ray on the axis.
+  const int m = (rays - 1) / 2;
+  const double golden = kPi * (3.0 - std::sqrt(5.0));  // golden angle (rad)
+  for (int k = 0; k < m; ++k) {
+    const double r = std::sqrt((static_cast<double>(k) + 0.5) / static_cast<double>(m));
     const double phi = golden * static_cast<double>(k);
     const double ua = r * std::cos(phi);  // in units of the half widths
     const double uc = r * std::sin(phi);
     // One-way -3 dB at r = 1: power factor exp(-ln2 r^2) per way, two ways.
     const double w = std::exp(-2.0 * std::log(2.0) * (ua * ua + uc * uc));
     out.push_back(RayOffset{ua * half_along_rad, uc * half_across_rad, w});
+    out.push_back(RayOffset{-ua * half_along_rad, -uc * half_across_rad, w});
   }
+  if ((rays - 1) % 2 == 1) out.push_back(RayOffset{0.0, 0.0, 1.0});
   return out;
 }
 

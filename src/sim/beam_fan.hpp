@@ -23,7 +23,8 @@ struct RayOffset {
 };
 
 /// `rays` offsets over an ellipse of half-widths (half_along_rad, half_across_rad): the axis,
-/// then a sunflower (Vogel) spiral that covers the ellipse uniformly for any count.
+/// then mirrored pairs from a sunflower (Vogel) spiral that covers the ellipse uniformly; the
+/// centroid is the axis for any count.
 /// Weights: a Gaussian two-way pattern, -6 dB at the -3 dB one-way edge.
 [[nodiscard]] std::vector<RayOffset> ray_offsets(int rays, double half_along_rad,
                                                  double half_across_rad);

@@ -25,8 +25,9 @@ YAML::Node parse_document(const std::string& text, const std::string& file) {
 }
 
 YamlMap::YamlMap(const YAML::Node& node, std::string file, std::string path)
-    : node_(node), file_(std::move(file)), path_(std::move(path)) {
-  if (node_.IsDefined() && !node_.IsNull()) {
+    : node_(node.IsDefined() ? node : YAML::Node()), file_(std::move(file)), path_(std::move(path)) {
+  // An absent key gives an invalid node (its Type() throws): keep a valid null node instead.
+  if (!node_.IsNull()) {
     line_ = mark_line(node_);
     if (!node_.IsMap()) fail("", "expected a map of keys");
   }

@@ -1,0 +1,61 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "src/sim/acoustics.hpp"
+#include "src/sim/frames.hpp"
+
+using namespace mbemu::sim;
+
+namespace {
+// Ainslie & McColm (1998), J. Acoust. Soc. Am. 103(3): a simplified absorption formula written
+// independently here (f kHz, z km) as the reference for Francois-Garrison.
+double ainslie_mccolm_db_per_km(double f, double t, double s, double z_km, double ph) {
+  const double f1 = 0.78 * std::sqrt(s / 35.0) * std::exp(t / 26.0);
+  const double f2 = 42.0 * std::exp(t / 17.0);
+  const double f_2 = f * f;
+  return 0.106 * f1 * f_2 / (f1 * f1 + f_2) * std::exp((ph - 8.0) / 0.56) +
+         0.52 * (1.0 + t / 43.0) * (s / 35.0) * f2 * f_2 / (f2 * f2 + f_2) * std::exp(-z_km / 6.0) +
+         0.00049 * f_2 * std::exp(-(t / 27.0 + z_km / 17.0));
+}
+}  // namespace
+
+TEST_CASE("Francois-Garrison absorption agrees with an independent formula", "[sim]") {
+  const double f_khz = GENERATE(12.0, 30.0, 70.0, 200.0, 300.0, 400.0);
+  const double t = GENERATE(4.0, 10.0, 20.0);
+  const double fg = francois_garrison_db_per_km(f_khz * 1e3, t, 35.0, 0.0, 8.0);
+  const double am = ainslie_mccolm_db_per_km(f_khz, t, 35.0, 0.0, 8.0);
+  // The two published fits agree within about 15 % over this range.
+  CHECK(fg == Approx(am).epsilon(0.15));
+}
+
+TEST_CASE("Absorption rises with frequency and falls with depth", "[sim]") {
+  double prev = 0.0;
+  for (double f = 1e3; f <= 1e6; f *= 2.0) {
+    const double a = francois_garrison_db_per_km(f, 10.0, 35.0, 0.0, 8.0);
+    CHECK(a > prev);
+    prev = a;
+  }
+  CHECK(francois_garrison_db_per_km(3e5, 10.0, 35.0, 1000.0, 8.0) <
+        francois_garrison_db_per_km(3e5, 10.0, 35.0, 0.0, 8.0));
+  CHECK(std::isnan(francois_garrison_db_per_km(0.0, 10.0, 35.0, 0.0, 8.0)));
+}
+
+TEST_CASE("Backscatter is Lambertian away from the specular lobe", "[sim]") {
+  const double w = deg2rad(10.0);
+  CHECK(backscatter_db(deg2rad(60.0), -15.0, -30.0, w) ==
+        Approx(-30.0 + 10.0 * std::log10(0.25)).margin(1e-6));
+  // At normal incidence both parts add.
+  CHECK(backscatter_db(0.0, -15.0, -30.0, w) ==
+        Approx(10.0 * std::log10(std::pow(10.0, -1.5) + std::pow(10.0, -3.0))));
+  CHECK(transmission_loss_db(100.0, 50.0) == Approx(40.0 + 5.0));
+}
+
+TEST_CASE("The ensonified area is beam limited at nadir and pulse limited obliquely", "[sim]") {
+  const double w = deg2rad(1.0);
+  // Nadir, 100 m: (100 w)^2.
+  CHECK(ensonified_area_m2(100.0, 0.0, w, w, 1e-4, 1500.0) == Approx(100.0 * w * 100.0 * w));
+  // 60 deg, 200 m: r w c tau / (2 sin).
+  CHECK(ensonified_area_m2(200.0, deg2rad(60.0), w, w, 1e-4, 1500.0) ==
+        Approx(200.0 * w * 1500.0 * 1e-4 / (2.0 * std::sin(deg2rad(60.0)))));
+}

@@ -1,0 +1,397 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <numeric>
+#include <vector>
+
+#include "src/core/svp_layers.hpp"
+#include "src/sim/frames.hpp"
+#include "src/sim/sonar.hpp"
+#include "tests/sim/sim_fixtures.hpp"
+
+using namespace mbemu;
+using sim::deg2rad;
+
+namespace {
+
+double dbl(float v) { return static_cast<double>(v); }
+
+constexpr model::UtcNs kT0 = 1'700'000'000LL * model::kNsPerSecond;
+
+struct Scene {
+  double depth_m;
+  std::shared_ptr<const core::HeightField> field;
+  std::shared_ptr<const geo::Terrain> terrain;
+  std::shared_ptr<const core::Tracer> tracer;
+  explicit Scene(double d) : depth_m(d), field(test::flat_field(d)), terrain(test::place(field)),
+                             tracer(std::make_shared<test::FlatTracer>(d, field)) {}
+};
+
+sim::SonarConfig config_of(const sim::SonarPreset& p, std::uint64_t seed = 7) {
+  sim::SonarConfig c;
+  c.preset = p;
+  c.installation = test::plain_installation();
+  c.seed = seed;
+  return c;
+}
+
+// A linear SVP 1520 - 0.05 z down to 1000 m, then constant: rays bend (speed decreasing).
+core::SvpLayers gradient_svp() {
+  const std::vector<double> z{0.0, 1000.0};
+  const std::vector<double> c{1520.0, 1470.0};
+  return core::SvpLayers(z, c);
+}
+
+}  // namespace
+
+TEST_CASE("With no errors and the true SVP a centre ray measures a flat seabed to under 1 mm",
+          "[sim]") {
+  const Scene scene(200.0);
+  const bool bent = GENERATE(false, true);
+  const core::SvpLayers svp = bent ? gradient_svp() : core::SvpLayers::constant(1500.0);
+  sim::NavBuffer nav;
+  test::fill_track(nav, *scene.terrain, kT0, 10.0, 0.0, [](double) { return 0.0; });
+  sim::Sonar sonar(config_of(test::test_preset(61, 65.0, 1)), scene.tracer, scene.terrain, svp);
+  model::Ping ping;
+  REQUIRE(sonar.ping(kT0 + model::kNsPerSecond, nav, ping) == sim::PingStatus::ok);
+  REQUIRE(ping.soundings.size() == 61);
+  REQUIRE(ping.valid_soundings() == 61);
+  for (std::size_t b = 0; b < ping.soundings.size(); ++b) {
+    const model::Sounding& s = ping.soundings[b];
+    CHECK(std::fabs(dbl(s.z_m) - scene.depth_m) < 1e-3);
+    const sim::BeamTruth& t = sonar.last_truth()[b];
+    REQUIRE(t.valid);
+    CHECK(std::fabs(dbl(s.y_m) - t.p_surface.y()) < 1e-3);
+    CHECK(std::fabs(dbl(s.x_m) - t.p_surface.x()) < 1e-3);
+    CHECK(t.p_surface.z() == Approx(scene.depth_m).margin(1e-6));
+  }
+  // With straight rays the across distance is depth * tan(angle) (independent of the sonar).
+  if (!bent) {
+    for (const model::Sounding& s : ping.soundings) {
+      const double beta = deg2rad(static_cast<double>(s.beam_angle_re_vertical_deg));
+      CHECK(dbl(s.y_m) == Approx(scene.depth_m * std::tan(beta)).margin(2e-3));
+    }
+  }
+}
+
+TEST_CASE("Footprint errors of a wide beam grow with the number of rays and the beam angle",
+          "[sim]") {
+  const Scene scene(200.0);
+  sim::NavBuffer nav;
+  test::fill_track(nav, *scene.terrain, kT0, 10.0, 0.0, [](double) { return 0.0; });
+  auto preset = test::test_preset(31, 60.0, 25, sim::DetectionMode::energy_weighted);
+  preset.beam_width_across_deg = 2.0;
+  preset.beam_width_along_deg = 2.0;
+  sim::Sonar sonar(config_of(preset), scene.tracer, scene.terrain, core::SvpLayers::constant(1500.0));
+  model::Ping ping;
+  REQUIRE(sonar.ping(kT0 + model::kNsPerSecond, nav, ping) == sim::PingStatus::ok);
+  const model::Sounding& nadir = ping.soundings[15];
+  const model::Sounding& outer = ping.soundings[30];
+  const double err_nadir = std::fabs(dbl(nadir.z_m) - 200.0);
+  const double err_outer = std::fabs(dbl(outer.z_m) - 200.0);
+  // A footprint spreads over range: the energy-weighted travel time differs from the axis'
+  // one while the sonar traces its nominal angle; the effect grows away from nadir. Bound:
+  // the range spread over half a 2-degree beam at 60 degrees, 200 m * (1/cos(61) - 1/cos(60)),
+  // seen vertically (cos 60).
+  CHECK(err_outer > err_nadir);
+  CHECK(err_outer > 1e-3);
+  CHECK(err_outer < 0.5 * 200.0 * (1.0 / std::cos(deg2rad(61.0)) - 1.0 / std::cos(deg2rad(60.0))));
+}
+
+TEST_CASE("A roll bias gives the analytic across-track depth error y tan(delta)", "[sim]") {
+  const Scene scene(100.0);
+  const double delta_deg = GENERATE(0.1, -0.2);
+  sim::NavBuffer nav;
+  test::fill_track(nav, *scene.terrain, kT0, 10.0, 0.0, [](double) { return 0.0; });
+  auto cfg = config_of(test::test_preset(41, 60.0, 1));
+  cfg.errors.roll_deg.bias = delta_deg;  // the sensor reads roll delta too starboard-down
+  sim::Sonar sonar(cfg, scene.tracer, scene.terrain, core::SvpLayers::constant(1500.0));
+  model::Ping ping;
+  REQUIRE(sonar.ping(kT0 + model::kNsPerSecond, nav, ping) == sim::PingStatus::ok);
+  const double d = deg2rad(delta_deg);
+  for (const model::Sounding& s : ping.soundings) {
+    REQUIRE(s.valid());
+    const double beta = deg2rad(static_cast<double>(s.beam_angle_re_vertical_deg));
+    // Exact for straight rays: the beam truly points at beta + delta; the sonar converts the
+    // range D / cos(beta + delta) along beta.
+    const double z_exact = 100.0 * std::cos(beta) / std::cos(beta + d);
+    CHECK(dbl(s.z_m) == Approx(z_exact).margin(1e-4));
+  }
+  // Small-angle form: the swath tilts; its antisymmetric part (which cancels the symmetric
+  // second-order term D delta^2 / 2) is y tan(delta). Sign: an over-read roll (delta > 0)
+  // deepens the starboard side.
+  const std::size_t n = ping.soundings.size();
+  for (std::size_t i = 0; i < n / 2; ++i) {
+    const model::Sounding& port = ping.soundings[i];
+    const model::Sounding& stbd = ping.soundings[n - 1 - i];
+    const double tilt_err = 0.5 * (dbl(stbd.z_m) - dbl(port.z_m));
+    const double half_width = 0.5 * (dbl(stbd.y_m) - dbl(port.y_m));
+    INFO("beam angle " << stbd.beam_angle_re_vertical_deg);
+    CHECK(tilt_err == Approx(half_width * std::tan(d)).epsilon(0.01));
+    if (delta_deg > 0) CHECK(stbd.z_m > port.z_m);
+  }
+}
+
+TEST_CASE("A latency gives the error the vessel's motion predicts", "[sim]") {
+  const Scene scene(100.0);
+  const double roll_rate_deg_s = 2.0;  // the vessel rolls steadily to starboard
+  const double speed_m_s = 5.0;        // heading north
+  const double latency_s = 0.05;
+  sim::NavBuffer nav;
+  test::fill_track(nav, *scene.terrain, kT0, 20.0, speed_m_s,
+                   [&](double t_s) { return -10.0 + roll_rate_deg_s * t_s; });
+  auto cfg = config_of(test::test_preset(41, 60.0, 1));
+  cfg.errors.latency_s = latency_s;
+  sim::Sonar sonar(cfg, scene.tracer, scene.terrain, core::SvpLayers::constant(1500.0));
+  sim::Sonar exact(config_of(test::test_preset(41, 60.0, 1)), scene.tracer, scene.terrain,
+                   core::SvpLayers::constant(1500.0));
+  model::Ping ping, ref;
+  const model::UtcNs t = kT0 + 5 * model::kNsPerSecond;
+  REQUIRE(sonar.ping(t, nav, ping) == sim::PingStatus::ok);
+  REQUIRE(exact.ping(t, nav, ref) == sim::PingStatus::ok);
+  // The sonar's roll lags by rate * latency: the beams truly point delta = -rate * latency
+  // re their nominal angles (to port), so the starboard side reads shallower.
+  const double d = -deg2rad(roll_rate_deg_s * latency_s);
+  for (const model::Sounding& s : ping.soundings) {
+    REQUIRE(s.valid());
+    const double beta = deg2rad(static_cast<double>(s.beam_angle_re_vertical_deg));
+    CHECK(dbl(s.z_m) == Approx(100.0 * std::cos(beta) / std::cos(beta + d)).margin(1e-4));
+  }
+  // The position lags too: the ping is placed speed * latency behind (south of) the truth.
+  const double m_per_deg_lat = 111'132.954 - 559.822 * std::cos(2.0 * deg2rad(test::kLat0Deg));
+  const double behind_m = (ref.lat_deg - ping.lat_deg) * m_per_deg_lat;
+  CHECK(behind_m == Approx(speed_m_s * latency_s).epsilon(0.01));
+}
+
+TEST_CASE("A wrong SVP bends the swath up or down as the paper's Figure 10 shows", "[sim]") {
+  const Scene scene(500.0);
+  sim::NavBuffer nav;
+  test::fill_track(nav, *scene.terrain, kT0, 10.0, 0.0, [](double) { return 0.0; });
+  const core::SvpLayers true_svp = gradient_svp();
+  const auto run = [&](double offset_m_s, double gradient_per_s) {
+    auto cfg = config_of(test::test_preset(41, 60.0, 1));
+    cfg.errors.svp_offset_m_s = offset_m_s;
+    cfg.errors.svp_gradient_per_s = gradient_per_s;
+    sim::Sonar sonar(cfg, scene.tracer, scene.terrain, true_svp);
+    model::Ping ping;
+    REQUIRE(sonar.ping(kT0 + model::kNsPerSecond, nav, ping) == sim::PingStatus::ok);
+    std::vector<double> err;
+    for (const model::Sounding& s : ping.soundings) err.push_back(dbl(s.z_m) - 500.0);
+    return err;
+  };
+  const std::vector<double> exact = run(0.0, 0.0);
+  const std::vector<double> greater = run(5.0, 0.01);  // faster and steeper than the truth
+  const std::vector<double> smaller = run(-5.0, -0.01);
+  // Sign (Figure 10b/c, depth positive down): with the greater SVP every computed depth
+  // exceeds the true one, most at nadir, and the swath's edges curve up (their error shrinks
+  // with the beam angle as the stronger bending of the sonar's rays shortens their depth); with
+  // the smaller SVP every depth is too shallow and the edges curve down.
+  const std::size_t nadir = 20;
+  CHECK(std::fabs(exact[nadir]) < 1e-3);
+  for (std::size_t i = 0; i < greater.size(); ++i) {
+    CHECK(greater[i] > 0.0);
+    CHECK(smaller[i] < 0.0);
+  }
+  for (std::size_t i = nadir; i + 1 < greater.size(); ++i) {
+    CHECK(greater[i + 1] < greater[i]);
+    CHECK(smaller[i + 1] > smaller[i]);
+    CHECK(greater[40 - i - 1] < greater[40 - i]);
+    CHECK(smaller[40 - i - 1] > smaller[40 - i]);
+  }
+  // At nadir the ray is straight in both: the depth error is the ratio of the mean speeds over
+  // the water column, offset 5 m/s plus gradient 0.01/s over half the depth.
+  CHECK(greater[nadir] == Approx(500.0 * (5.0 + 0.01 * 250.0) / (1520.0 - 0.05 * 250.0)).epsilon(0.01));
+}
+
+TEST_CASE("A constant SVP offset scales every sounding by the speed ratio", "[sim]") {
+  const Scene scene(300.0);
+  sim::NavBuffer nav;
+  test::fill_track(nav, *scene.terrain, kT0, 10.0, 0.0, [](double) { return 0.0; });
+  auto cfg = config_of(test::test_preset(21, 60.0, 1));
+  cfg.errors.svp_offset_m_s = 15.0;
+  sim::Sonar sonar(cfg, scene.tracer, scene.terrain, core::SvpLayers::constant(1500.0));
+  model::Ping ping;
+  REQUIRE(sonar.ping(kT0 + model::kNsPerSecond, nav, ping) == sim::PingStatus::ok);
+  // Straight rays in both profiles: range scales by 1515 / 1500 along the right angle.
+  for (const model::Sounding& s : ping.soundings) {
+    const double beta = deg2rad(static_cast<double>(s.beam_angle_re_vertical_deg));
+    CHECK(dbl(s.z_m) == Approx(300.0 * 1515.0 / 1500.0).margin(2e-3));
+    CHECK(dbl(s.y_m) == Approx(300.0 * 1515.0 / 1500.0 * std::tan(beta)).margin(2e-3));
+  }
+}
+
+TEST_CASE("The same seed gives the same ping bit for bit and other seeds independent noise",
+          "[sim]") {
+  const Scene scene(100.0);
+  sim::NavBuffer nav;
+  test::fill_track(nav, *scene.terrain, kT0, 30.0, 3.0,
+                   [](double t_s) { return 3.0 * std::sin(t_s); });
+  auto make = [&](std::uint64_t seed) {
+    auto cfg = config_of(test::test_preset(101, 65.0, 9, sim::DetectionMode::automatic), seed);
+    cfg.errors.roll_deg.white_sigma = 0.02;
+    cfg.errors.heave_m.gauss_markov_sigma = 0.05;
+    cfg.errors.twtt_noise_scale = 1.0;
+    cfg.errors.speckle = true;
+    return std::make_unique<sim::Sonar>(cfg, scene.tracer, scene.terrain,
+                                        core::SvpLayers::constant(1500.0));
+  };
+  auto a = make(11), b = make(11), c = make(12);
+  // Independence of the travel-time noise alone (the attitude errors are common to a ping).
+  auto make_twtt_only = [&](std::uint64_t seed) {
+    auto cfg = config_of(test::test_preset(101, 65.0, 9, sim::DetectionMode::automatic), seed);
+    cfg.errors.twtt_noise_scale = 1.0;
+    return std::make_unique<sim::Sonar>(cfg, scene.tracer, scene.terrain,
+                                        core::SvpLayers::constant(1500.0));
+  };
+  auto na = make_twtt_only(11), nc = make_twtt_only(12);
+  model::Ping pna, pnc;
+  auto ref = std::make_unique<sim::Sonar>(
+      config_of(test::test_preset(101, 65.0, 9, sim::DetectionMode::automatic)), scene.tracer,
+      scene.terrain, core::SvpLayers::constant(1500.0));
+  model::Ping pa, pb, pc, pr;
+  std::vector<double> noise_a, noise_c;
+  for (int k = 0; k < 20; ++k) {
+    const model::UtcNs t = kT0 + model::kNsPerSecond + k * 200'000'000LL;
+    a->ping(t, nav, pa);
+    b->ping(t, nav, pb);
+    c->ping(t, nav, pc);
+    ref->ping(t, nav, pr);
+    na->ping(t, nav, pna);
+    nc->ping(t, nav, pnc);
+    REQUIRE(pa.soundings.size() == pb.soundings.size());
+    CHECK(std::memcmp(pa.soundings.data(), pb.soundings.data(),
+                      pa.soundings.size() * sizeof(model::Sounding)) == 0);
+    CHECK(pa.si_samples_cdb == pb.si_samples_cdb);
+    CHECK(pa.roll_deg == pb.roll_deg);
+    CHECK(pa.roll_deg != pc.roll_deg);
+    for (std::size_t i = 0; i < pa.soundings.size(); ++i) {
+      // Standardised by the beam's stated travel-time sigma (from its vertical uncertainty).
+      const model::Sounding& s = pr.soundings[i];
+      const double beta = deg2rad(dbl(s.beam_angle_re_vertical_deg));
+      const double sigma_t = 2.0 * dbl(s.uncertainty_vertical_m) / (1500.0 * std::cos(beta));
+      noise_a.push_back((dbl(pna.soundings[i].twtt_s) - dbl(s.twtt_s)) / sigma_t);
+      noise_c.push_back((dbl(pnc.soundings[i].twtt_s) - dbl(s.twtt_s)) / sigma_t);
+    }
+  }
+  // Travel-time noise of seeds 11 and 12 against the noise-free sonar: present, uncorrelated.
+  const auto mean = [](const std::vector<double>& v) {
+    return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+  };
+  const double ma = mean(noise_a), mc = mean(noise_c);
+  double sab = 0, saa = 0, scc = 0;
+  for (std::size_t i = 0; i < noise_a.size(); ++i) {
+    sab += (noise_a[i] - ma) * (noise_c[i] - mc);
+    saa += (noise_a[i] - ma) * (noise_a[i] - ma);
+    scc += (noise_c[i] - mc) * (noise_c[i] - mc);
+  }
+  // The noise has the standard deviation the sonar reports (unit variance once standardised).
+  CHECK(std::sqrt(saa / static_cast<double>(noise_a.size())) == Approx(1.0).epsilon(0.1));
+  CHECK(std::sqrt(scc / static_cast<double>(noise_c.size())) == Approx(1.0).epsilon(0.1));
+  const double r = sab / std::sqrt(saa * scc);
+  // 2020 samples: the standard error of r is about 0.022; this bound is ~4.5 sigma.
+  CHECK(std::fabs(r) < 0.1);
+}
+
+TEST_CASE("Beams without a seabed are invalid with their reason, never fake depths", "[sim]") {
+  SECTION("a hole in the terrain") {
+    const auto n = std::size_t{401};
+    std::vector<float> d(n * n, 100.0F);
+    // No data east of y = 50 m.
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = 0; j < n; ++j)
+        if (-2000.0 + 10.0 * static_cast<double>(j) > 50.0) d[i * n + j] = std::nanf("");
+    auto field = std::make_shared<core::HeightField>(n, n, -2000.0, -2000.0, 10.0, d);
+    auto terrain = test::place(field);
+    auto tracer = std::make_shared<test::FlatTracer>(100.0, field);
+    sim::NavBuffer nav;
+    test::fill_track(nav, *terrain, kT0, 10.0, 0.0, [](double) { return 0.0; });
+    sim::Sonar sonar(config_of(test::test_preset(21, 60.0, 1)), tracer, terrain,
+                     core::SvpLayers::constant(1500.0));
+    model::Ping ping;
+    sonar.ping(kT0 + model::kNsPerSecond, nav, ping);
+    CHECK(ping.soundings.front().valid());
+    CHECK(ping.soundings.back().invalid_reason == model::InvalidReason::hole);
+    CHECK(ping.soundings.back().z_m == 0.0F);
+    CHECK_FALSE(sonar.last_truth().back().valid);
+  }
+  SECTION("rays turning in a strong gradient") {
+    const Scene scene(1500.0);
+    // Speed increasing fast with depth: the outer rays turn above 1500 m.
+    const std::vector<double> z{0.0, 1000.0};
+    const std::vector<double> c{1480.0, 1580.0};
+    sim::NavBuffer nav;
+    test::fill_track(nav, *scene.terrain, kT0, 10.0, 0.0, [](double) { return 0.0; });
+    sim::Sonar sonar(config_of(test::test_preset(21, 75.0, 1)), scene.tracer, scene.terrain,
+                     core::SvpLayers(z, c));
+    model::Ping ping;
+    sonar.ping(kT0 + model::kNsPerSecond, nav, ping);
+    CHECK(ping.soundings[10].valid());
+    CHECK(ping.soundings.back().invalid_reason == model::InvalidReason::refracted);
+  }
+  SECTION("beyond the range gate") {
+    const Scene scene(100.0);
+    auto preset = test::test_preset(21, 70.0, 1);
+    preset.max_range_m = 200.0;  // 100 / cos(70) = 292 m at the edge
+    sim::NavBuffer nav;
+    test::fill_track(nav, *scene.terrain, kT0, 10.0, 0.0, [](double) { return 0.0; });
+    sim::Sonar sonar(config_of(preset), scene.tracer, scene.terrain, core::SvpLayers::constant(1500.0));
+    model::Ping ping;
+    sonar.ping(kT0 + model::kNsPerSecond, nav, ping);
+    CHECK(ping.soundings[10].valid());
+    CHECK(ping.soundings.back().invalid_reason == model::InvalidReason::out_of_range);
+  }
+  SECTION("no navigation") {
+    const Scene scene(100.0);
+    sim::NavBuffer nav;
+    sim::Sonar sonar(config_of(test::test_preset(21, 60.0, 1)), scene.tracer, scene.terrain,
+                     core::SvpLayers::constant(1500.0));
+    model::Ping ping;
+    CHECK(sonar.ping(kT0, nav, ping) == sim::PingStatus::nav_invalid);
+    REQUIRE(ping.soundings.size() == 21);
+    CHECK(ping.valid_soundings() == 0);
+    CHECK(ping.soundings[0].invalid_reason == model::InvalidReason::nav_invalid);
+  }
+}
+
+TEST_CASE("The ping interval follows the longest beam's travel time", "[sim]") {
+  const Scene scene(300.0);
+  sim::NavBuffer nav;
+  test::fill_track(nav, *scene.terrain, kT0, 10.0, 0.0, [](double) { return 0.0; });
+  auto preset = test::test_preset(21, 60.0, 1);
+  preset.ping_overhead_s = 0.01;
+  preset.max_ping_rate_hz = 50.0;
+  sim::Sonar sonar(config_of(preset), scene.tracer, scene.terrain, core::SvpLayers::constant(1500.0));
+  model::Ping ping;
+  sonar.ping(kT0 + model::kNsPerSecond, nav, ping);
+  // Outer beam at 60 degrees: 2 * 300 / cos(60) / 1500 = 0.8 s.
+  CHECK(sonar.next_ping_interval_s() == Approx(0.8 + 0.01).margin(1e-4));
+  // Shallow water: capped by the maximum ping rate.
+  const Scene shallow(2.0);
+  sim::Sonar fast(config_of(preset), shallow.tracer, shallow.terrain, core::SvpLayers::constant(1500.0));
+  fast.ping(kT0 + model::kNsPerSecond, nav, ping);
+  CHECK(fast.next_ping_interval_s() == Approx(1.0 / 50.0));
+}
+
+TEST_CASE("Backscatter follows the Lambert-type angular response", "[sim]") {
+  const Scene scene(100.0);
+  sim::NavBuffer nav;
+  test::fill_track(nav, *scene.terrain, kT0, 10.0, 0.0, [](double) { return 0.0; });
+  auto preset = test::test_preset(21, 60.0, 1);
+  sim::Sonar sonar(config_of(preset), scene.tracer, scene.terrain, core::SvpLayers::constant(1500.0));
+  model::Ping ping;
+  sonar.ping(kT0 + model::kNsPerSecond, nav, ping);
+  // Flat seabed, straight rays: incidence equals the beam angle. Far from the specular lobe
+  // the level is bs_oblique + 10 log10(cos^2).
+  const model::Sounding& s = ping.soundings.back();
+  CHECK(static_cast<double>(s.incidence_angle_deg) == Approx(60.0).margin(1e-3));
+  CHECK(static_cast<double>(s.reflectivity_db) ==
+        Approx(preset.bs_oblique_db + 20.0 * std::log10(0.5)).margin(0.01));
+  // Near nadir the specular lobe dominates.
+  CHECK(ping.soundings[10].reflectivity_db > s.reflectivity_db + 10.0F);
+  // Seabed-image slices lie inside the sample array.
+  for (const model::Sounding& x : ping.soundings) {
+    CHECK(x.si_num_samples >= 1);
+    CHECK(x.si_first_sample + x.si_num_samples <= ping.si_samples_cdb.size());
+  }
+}
