@@ -276,7 +276,7 @@ void encode_surface_sound_speed(DatagramBuilder& b, const model::SurfaceSoundSpe
   b.end();
 }
 
-void encode_xyz88(DatagramBuilder& b, const model::Ping& p) {
+void encode_xyz88(DatagramBuilder& b, const model::Ping& p, double waterline_z_m) {
   b.begin('X', p.model_number, p.t_utc_ns, ping_counter16(p),
           static_cast<std::uint16_t>(p.serial_number));
   ByteWriter& w = b.writer();
@@ -291,7 +291,7 @@ void encode_xyz88(DatagramBuilder& b, const model::Ping& p) {
   w.put<float>(p.sample_rate_hz);
   w.put<std::uint8_t>(0);  // scanning info (EM 2040 only)
   w.zeros(3);
-  const double z_tx = tx_z_re_ref_m(p);
+  const double z_tx = waterline_z_m + static_cast<double>(p.tx_transducer_depth_m);
   for (std::size_t i = 0; i < n; ++i) {
     const model::Sounding& s = p.soundings[i];
     const std::uint8_t info = detection_info(s);

@@ -58,8 +58,10 @@ void encode_clock(DatagramBuilder& b, const model::ClockSample& clock, SystemIds
 /// 'G' surface sound speed, one entry.
 void encode_surface_sound_speed(DatagramBuilder& b, const model::SurfaceSoundSpeed& ss,
                                 SystemIds ids, std::uint16_t counter);
-/// 'X' XYZ 88 of a ping (all beams, in beam order).
-void encode_xyz88(DatagramBuilder& b, const model::Ping& ping);
+/// 'X' XYZ 88 of a ping (all beams, in beam order). z is written re the transmit transducer at
+/// waterline_z_m + ping.tx_transducer_depth_m below the reference point; pass the WLZ the
+/// recording's 'I' states so that a decoder recovers z re the reference point exactly.
+void encode_xyz88(DatagramBuilder& b, const model::Ping& ping, double waterline_z_m);
 /// 'N' raw range and angle 78 of a ping.
 void encode_raw_range_angle78(DatagramBuilder& b, const model::Ping& ping);
 

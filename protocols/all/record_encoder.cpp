@@ -82,6 +82,8 @@ void RecordEncoder::encode(const Record& record, const Emit& emit) {
 }
 
 void RecordEncoder::encode_ping(const model::Ping& p, const Emit& emit) {
+  // The ping states the waterline it was computed with: the 'I' carries it as WLZ.
+  if (!started_) installation_.waterline_z_m = static_cast<double>(p.z_water_level_re_ref_m);
   start(p.t_utc_ns, emit);
   last_heading_deg_ = static_cast<double>(p.heading_deg);
   const SystemIds sys{p.model_number, static_cast<std::uint16_t>(p.serial_number)};
@@ -134,7 +136,7 @@ void RecordEncoder::encode_ping(const model::Ping& p, const Emit& emit) {
   }
   {
     DatagramBuilder b(buf_, framing_);
-    encode_xyz88(b, p);
+    encode_xyz88(b, p, installation_.waterline_z_m);
     out(emit);
   }
   {

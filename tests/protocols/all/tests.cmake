@@ -2,4 +2,7 @@
 mbemu_add_test(test_protocols_all
   SOURCES
     ${CMAKE_CURRENT_LIST_DIR}/test_all_sample.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/test_all_roundtrip.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/test_all_fuzz.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/test_all_udp.cpp
   LIBS mbemu::protocols)
