@@ -3,3 +3,8 @@
 foreach(fmt kmall all s7k)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${fmt}/tests.cmake OPTIONAL)
 endforeach()
+
+# `mbemu convert` / `mbemu decode` end to end across the three codecs (runs the built tool).
+mbemu_add_test(test_protocols_convert SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_convert.cpp
+  LIBS mbemu::protocols)
+add_dependencies(test_protocols_convert mbemu)
