@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <stdexcept>
 
 #include <boost/asio/ip/tcp.hpp>
@@ -333,6 +334,40 @@ std::size_t SonarServer::publish(std::uint32_t record_type, std::span<const std:
     if (i < c.sessions.size() && c.sessions[i] == s) ++i;
   }
   return n;
+}
+
+std::size_t SonarServer::publish(std::span<const std::uint8_t> record) {
+  if (record.size() < kDrfSize) return 0;
+  std::uint32_t type = 0;
+  std::memcpy(&type, record.data() + 32, sizeof type);
+  return publish(type, record);
+}
+
+void LatestRecords::keep(std::span<const std::uint8_t> record) {
+  if (record.size() < kDrfSize) return;
+  std::uint32_t type = 0;
+  std::memcpy(&type, record.data() + 32, sizeof type);
+  for (auto& [t, bytes] : records_) {
+    if (t == type) {
+      bytes.assign(record.begin(), record.end());
+      return;
+    }
+  }
+  records_.emplace_back(type, std::vector<std::uint8_t>(record.begin(), record.end()));
+}
+
+bool LatestRecords::get(std::uint32_t record_type, std::vector<std::uint8_t>& out) const {
+  for (const auto& [t, bytes] : records_) {
+    if (t == record_type) {
+      out.insert(out.end(), bytes.begin(), bytes.end());
+      return true;
+    }
+  }
+  return false;
+}
+
+RecordProvider LatestRecords::provider() const {
+  return [this](std::uint32_t type, std::vector<std::uint8_t>& out) { return get(type, out); };
 }
 
 SonarServer::Counters SonarServer::counters() const noexcept { return core_->counters; }

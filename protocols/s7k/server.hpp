@@ -46,6 +46,21 @@ struct ServerOptions {
 /// there is none. Called on the I/O thread for 1050 requests.
 using RecordProvider = std::function<bool(std::uint32_t record_type, std::vector<std::uint8_t>& out)>;
 
+/// The latest record of each type, kept for answering 1050 single record requests. Copies reuse
+/// their buffers, so keeping a record of a size seen before does not allocate. Not thread safe.
+class LatestRecords {
+ public:
+  /// Keeps a copy of `record` (one complete 7k record); its type is read from its DRF.
+  void keep(std::span<const std::uint8_t> record);
+  /// Appends the latest record of `record_type` to `out`; false when none was kept.
+  bool get(std::uint32_t record_type, std::vector<std::uint8_t>& out) const;
+  /// A provider for SonarServer reading from this object (which must outlive the server).
+  [[nodiscard]] RecordProvider provider() const;
+
+ private:
+  std::vector<std::pair<std::uint32_t, std::vector<std::uint8_t>>> records_;
+};
+
 class SonarServer {
  public:
   SonarServer(boost::asio::io_context& io, ServerOptions options, RecordProvider provider);
@@ -63,6 +78,8 @@ class SonarServer {
   /// Sends `record` (one complete 7k record) to the clients subscribed to `record_type`.
   /// Returns the number of clients it was queued for.
   std::size_t publish(std::uint32_t record_type, std::span<const std::uint8_t> record);
+  /// The same, with the record type read from the record's DRF (0 clients for a short record).
+  std::size_t publish(std::span<const std::uint8_t> record);
 
   struct Counters {
     std::uint64_t clients_accepted = 0;

@@ -264,3 +264,39 @@ TEST_CASE("Random corruption of an s7k file never crashes or hangs the decoder",
   }
   CHECK(bad_reports > 0);
 }
+
+TEST_CASE("Unknown records are listed as unsupported and a damaged record is skipped", "[protocol]") {
+  std::vector<std::uint8_t> file = write_file(sample_records());
+  // Append a record of a type the decoder does not translate (7058), then a valid 7610.
+  std::vector<std::uint8_t> extra;
+  RecordBuilder b(extra);
+  RecordFrame f;
+  f.record_type = 7058;
+  f.t_utc_ns = test7k::kT0;
+  b.begin(f);
+  extra.insert(extra.end(), 40, 0x11);
+  b.end();
+  model::SurfaceSoundSpeed ss;
+  ss.t_utc_ns = test7k::kT0;
+  ss.speed_m_s = 1490.0;
+  encode_surface_sound_speed(extra, ss, {});
+  const std::size_t start = file.size();
+  file.insert(file.end(), extra.begin(), extra.end());
+  std::vector<Decoded> d = decode_all(file);
+  REQUIRE(d.size() >= 2);
+  CHECK(d[d.size() - 2].info.type == "7058");
+  CHECK(d[d.size() - 2].info.status == DecodeStatus::unsupported);
+  CHECK(d[d.size() - 2].info.offset == start);
+  CHECK(d[d.size() - 2].info.size == 64 + 40 + 4);
+  CHECK(d.back().info.status == DecodeStatus::ok);
+
+  // Damage a byte inside the unsupported record's data: its checksum fails, it is reported as
+  // bad at its offset, and the 7610 after it still decodes.
+  file[start + 70] ^= 0xFF;
+  d = decode_all(file);
+  CHECK(d[d.size() - 2].info.status == DecodeStatus::bad_checksum);
+  CHECK(d[d.size() - 2].info.offset == start);
+  CHECK(d.back().info.type == "7610");
+  CHECK(d.back().info.status == DecodeStatus::ok);
+  CHECK(std::holds_alternative<model::SurfaceSoundSpeed>(d.back().record));
+}

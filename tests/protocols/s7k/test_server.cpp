@@ -163,11 +163,14 @@ TEST_CASE("A subscribed client receives 7501 then 7000, 7027 and 1003", "[protoc
 TEST_CASE("A single record request is answered with 7501 and the record, or 7502", "[protocol]") {
   asio::io_context io;
   const model::Ping ping = test7k::make_ping(1, 16);
-  SonarServer server(io, options(), [&](std::uint32_t type, std::vector<std::uint8_t>& out) {
-    if (type != kSonarSettings) return false;
-    encode_sonar_settings(out, ping, kSrc);
-    return true;
-  });
+  LatestRecords latest;
+  std::vector<std::uint8_t> rec;
+  encode_sonar_settings(rec, test7k::make_ping(0, 16), kSrc);
+  latest.keep(rec);  // an older ping's settings, replaced below
+  rec.clear();
+  encode_sonar_settings(rec, ping, kSrc);
+  latest.keep(rec);
+  SonarServer server(io, options(), latest.provider());
   server.start();
   Client c(server.port());
   c.send(command(kRcSingleRecord, 11, {kSonarSettings}));
