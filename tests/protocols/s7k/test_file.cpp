@@ -233,10 +233,16 @@ TEST_CASE("The real EM 2040 ping survives kmall -> s7k -> model", "[protocol]") 
 
 TEST_CASE("Random corruption of an s7k file never crashes or hangs the decoder", "[protocol]") {
   const std::vector<std::uint8_t> good = write_file(sample_records());
+  // A copy whose records do not claim a valid checksum, so that mutated contents reach the
+  // record decoders instead of stopping at the checksum.
+  std::vector<std::uint8_t> unchecked = good;
+  for (std::size_t off = 0; off + 64 <= unchecked.size(); off += at<std::uint32_t>(unchecked, off + 8)) {
+    unchecked[off + 48] = static_cast<std::uint8_t>(unchecked[off + 48] & 0xFEU);
+  }
   std::mt19937 rng(20261212);
   std::size_t bad_reports = 0;
   for (int iter = 0; iter < 2000; ++iter) {
-    std::vector<std::uint8_t> b = good;
+    std::vector<std::uint8_t> b = (iter / 4) % 2 == 0 ? good : unchecked;
     const int kind = iter % 4;
     const int edits = 1 + static_cast<int>(rng() % 8);
     for (int e = 0; e < edits; ++e) {

@@ -198,3 +198,32 @@ TEST_CASE("Adjacent transmissions carry distinct identifiers and small records o
   CHECK(at<std::uint16_t>(a, 10) != at<std::uint16_t>(b, 10));
   CHECK(std::equal(rec.begin(), rec.end(), a.begin() + 36));
 }
+
+TEST_CASE("Random bytes and mutated packets never crash or stall the reassembler", "[protocol]") {
+  const std::vector<std::uint8_t> rec = record_of_size(70'000, 8);
+  std::vector<std::uint8_t> packets;
+  fragment(rec, 5, {}, packets);
+  std::mt19937 rng(77);
+  std::size_t delivered = 0;
+  Reassembler r([&](const NetworkFrame&, std::span<const std::uint8_t> got) {
+    ++delivered;
+    CHECK(got.size() <= kMaxRecordBytes);
+  });
+  for (int iter = 0; iter < 500; ++iter) {
+    std::vector<std::uint8_t> b = packets;
+    for (int e = 0; e < 1 + static_cast<int>(rng() % 6); ++e) b[rng() % b.size()] = static_cast<std::uint8_t>(rng());
+    if (iter % 5 == 0) b.resize(rng() % b.size());
+    std::size_t p = 0;
+    while (p < b.size()) {
+      const std::size_t k = std::min<std::size_t>(b.size() - p, 1 + rng() % 20'000);
+      r.feed_stream(std::span<const std::uint8_t>(b).subspan(p, k));
+      p += k;
+    }
+    // The buffer never holds more than one packet's worth of unprocessed bytes.
+    CHECK(r.pending_bytes() <= 65'536);
+    r.reset();
+  }
+  // Intact transmissions still come through after all that.
+  r.feed_stream(packets);
+  CHECK(delivered >= 1);
+}
