@@ -16,6 +16,26 @@ constexpr double kDepthResolutionM = 1e-9;
 /// Phase 3 stops when the ray is this close (m) to the bilinear surface.
 constexpr double kOnSurfaceM = 1e-10;
 
+/// Powers of two for the pyramid's cell sizes (std::ldexp is a library call).
+constexpr std::array<double, 64> kPow2 = [] {
+  std::array<double, 64> a{};
+  double v = 1.0;
+  for (double& x : a) {
+    x = v;
+    v *= 2.0;
+  }
+  return a;
+}();
+constexpr std::array<double, 64> kInvPow2 = [] {
+  std::array<double, 64> a{};
+  double v = 1.0;
+  for (double& x : a) {
+    x = v;
+    v *= 0.5;
+  }
+  return a;
+}();
+
 /// The bilinear surface along the ray's horizontal line inside one cell: a quadratic in
 /// tau = h - h_entry (m), exact (no approximation).
 struct CellLine {
@@ -255,7 +275,7 @@ Hit Walk::run() noexcept {
   // Cell of a level holding coordinate `x` (level-0 units), ties broken along the direction.
   const auto index_of = [](double x, double dx, std::size_t level, std::size_t n,
                            std::size_t first, std::size_t last) {
-    const double s = std::ldexp(x, -static_cast<int>(level));
+    const double s = x * kInvPow2[level];
     double f = std::floor(s);
     if (s == f && dx < 0.0 && f > 0.0) f -= 1.0;
     auto k = static_cast<std::size_t>(std::max(0.0, f));
@@ -272,7 +292,7 @@ Hit Walk::run() noexcept {
   for (std::size_t visit = 0; visit < max_cells; ++visit) {
     ++stats_.cells;
     // Where the line leaves this cell.
-    const double size = std::ldexp(1.0, static_cast<int>(level));
+    const double size = kPow2[level];
     const double u_lo = static_cast<double>(i) * size;
     const double u_hi = std::min(u_lo + size, u_max);
     const double v_lo = static_cast<double>(j) * size;
@@ -322,6 +342,8 @@ Hit Walk::run() noexcept {
       return hit;
     }
     h_cur = h_exit;
+    const std::size_t parent_i = i >> 1;
+    const std::size_t parent_j = j >> 1;
     if (exit_u <= exit_v) {
       if (du_ > 0.0) {
         if (++i >= pyr_.rows(level)) return hit;
@@ -338,7 +360,10 @@ Hit Walk::run() noexcept {
         --j;
       }
     }
-    if (level < top) {
+    // Leaving the parent block: test the next block at the coarser level. Within the block the
+    // walk stays at this level, so cells are visited in order along the line and a rounding of
+    // the point onto a shared edge can never send it back into a cell it has left.
+    if (level < top && ((i >> 1) != parent_i || (j >> 1) != parent_j)) {
       ++level;
       i >>= 1;
       j >>= 1;

@@ -34,9 +34,14 @@ namespace mbemu::core::layer {
 
 /// log1p(u) / u, continuous at u = 0 (value 1).
 [[nodiscard]] inline double log1p_over(double u) noexcept {
-  if (std::fabs(u) < 1e-3) {
-    // Alternating series; the first omitted term u^6 / 7 is below 2e-19.
-    return 1.0 + u * (-1.0 / 2.0 + u * (1.0 / 3.0 + u * (-1.0 / 4.0 + u * (1.0 / 5.0 - u / 6.0))));
+  if (std::fabs(u) < 1e-2) {
+    // Alternating series to u^8 / 9; the first omitted term u^9 / 10 is below 1e-19.
+    return 1.0 +
+           u * (-1.0 / 2.0 +
+                u * (1.0 / 3.0 +
+                     u * (-1.0 / 4.0 +
+                          u * (1.0 / 5.0 +
+                               u * (-1.0 / 6.0 + u * (1.0 / 7.0 + u * (-1.0 / 8.0 + u / 9.0)))))));
   }
   return std::log1p(u) / u;
 }
@@ -45,9 +50,10 @@ namespace mbemu::core::layer {
 [[nodiscard]] inline double atan2_over(double x, double y) noexcept {
   if (y > 0.0) {
     const double r = x / y;
-    if (std::fabs(r) < 1e-3) {
+    if (std::fabs(r) < 1e-2) {
+      // Series to r^8 / 9; the first omitted term r^10 / 11 is below 1e-21.
       const double r2 = r * r;
-      return (1.0 + r2 * (-1.0 / 3.0 + r2 * (1.0 / 5.0 - r2 / 7.0))) / y;
+      return (1.0 + r2 * (-1.0 / 3.0 + r2 * (1.0 / 5.0 + r2 * (-1.0 / 7.0 + r2 / 9.0)))) / y;
     }
   }
   return x != 0.0 ? std::atan2(x, y) / x : 1.0 / y;

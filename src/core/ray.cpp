@@ -60,6 +60,7 @@ bool Ray::start(const SvpLayers& svp, const Eigen::Vector3d& p0_ned, double sin0
   if (nodes_.capacity() < n + 2) nodes_.reserve(n + 2);  // the only allocation, amortised
   nodes_.clear();
   nodes_.push_back(Node{z0, c0, cos0, 0.0, 0.0, 0.0, g0});
+  hint_ = 0;
   complete_ = (next_point_ == n);
 
   // Turning depth: the first profile point below the start where p c >= 1 ends the segment in
@@ -67,7 +68,8 @@ bool Ray::start(const SvpLayers& svp, const Eigen::Vector3d& p0_ned, double sin0
   turning_depth_m_ = kInf;
   double z_top = z0;
   double c_top = c0;
-  for (std::size_t j = next_point_; j < n; ++j) {
+  const bool may_turn = next_point_ < n && p_ * svp.max_speed_from(next_point_) >= 1.0;
+  for (std::size_t j = may_turn ? next_point_ : n; j < n; ++j) {
     if (p_ * speed[j] >= 1.0) {
       // Speed grows in this segment (p c_top < 1 <= p c_bottom); g <= 0 only by rounding for a
       // ray launched horizontally, which then turns at once.
@@ -119,10 +121,14 @@ void Ray::cover_depth(double depth_m) const noexcept {
 }
 
 std::size_t Ray::segment_of_depth(double depth_m) const noexcept {
+  // Queries come in runs at nearby depths: try the last answer first.
+  const std::size_t h = hint_;
+  if (h + 1 < nodes_.size() && nodes_[h].z_m <= depth_m && depth_m < nodes_[h + 1].z_m) return h;
   const auto it = std::upper_bound(nodes_.begin(), nodes_.end(), depth_m,
                                    [](double z, const Node& n) { return z < n.z_m; });
   const auto k = static_cast<std::size_t>(it - nodes_.begin());
-  return k == 0 ? 0 : k - 1;
+  hint_ = k == 0 ? 0 : k - 1;
+  return hint_;
 }
 
 double Ray::h_at_depth(double depth_m, double* tan_theta) const noexcept {

@@ -102,6 +102,7 @@ class Ray {
   mutable std::vector<Node> nodes_;
   mutable std::size_t next_point_ = 0;  ///< index of the next profile point below the table
   mutable bool complete_ = true;        ///< no node left to add
+  mutable std::size_t hint_ = 0;        ///< segment of the last depth query
 };
 
 /// What a sonar computes: the point reached after a one-way travel time t_oneway_s along a ray

@@ -36,6 +36,10 @@ SvpLayers::SvpLayers(std::span<const double> depth_m, std::span<const double> sp
   for (std::size_t k = 0; k + 1 < depth_m_.size(); ++k) {
     gradient_per_s_[k] = (speed_m_s_[k + 1] - speed_m_s_[k]) / (depth_m_[k + 1] - depth_m_[k]);
   }
+  max_speed_from_ = speed_m_s_;
+  for (std::size_t k = max_speed_from_.size() - 1; k-- > 0;) {
+    max_speed_from_[k] = std::max(max_speed_from_[k], max_speed_from_[k + 1]);
+  }
 }
 
 SvpLayers SvpLayers::constant(double speed_m_s) {

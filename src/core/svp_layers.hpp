@@ -31,11 +31,15 @@ class SvpLayers {
   [[nodiscard]] std::span<const double> speed_m_s() const noexcept { return speed_m_s_; }
   /// Gradient of layer k between points k and k+1 (1/s); size depth_m().size() - 1.
   [[nodiscard]] std::span<const double> gradient_per_s() const noexcept { return gradient_per_s_; }
+  /// Highest speed among points k and deeper (m/s): a ray with p max_speed_from(k) < 1 cannot
+  /// turn below point k - 1. Size depth_m().size(); k must be below that.
+  [[nodiscard]] double max_speed_from(std::size_t k) const noexcept { return max_speed_from_[k]; }
 
  private:
   std::vector<double> depth_m_;
   std::vector<double> speed_m_s_;
   std::vector<double> gradient_per_s_;
+  std::vector<double> max_speed_from_;
 };
 
 }  // namespace mbemu::core

@@ -11,3 +11,7 @@ mbemu_add_test(test_core_engine
   LIBS mbemu::core mbemu_test_reference_tracer)
 
 include(baselines.cmake OPTIONAL)
+
+# Timing of the engine (benchmark scene of the paper's Table 2); not registered with CTest.
+add_executable(engine_timing engine_timing.cpp)
+target_link_libraries(engine_timing PRIVATE mbemu::core mbemu_warnings mbemu_opt)
