@@ -4,7 +4,11 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
 #include <vector>
 
 #include "protocols/codec.hpp"
@@ -399,4 +403,72 @@ TEST_CASE("The kmall file writer emits IIP, IOP, sensors and pings that decode i
   CHECK(std::count(types.begin(), types.end(), "#SKM") == 3);
   CHECK(std::count(types.begin(), types.end(), "#IOP") == 1);
   CHECK(std::count(types.begin(), types.end(), "#MRZ") == 2);
+}
+
+TEST_CASE("A recording with every datagram type mbemu emits decodes completely", "[protocol]") {
+  // Also left in the build directory (test_output/mbemu_all_types.kmall) for the independent
+  // readers of docs/interop-kmall.md.
+  std::vector<std::uint8_t> file;
+  auto sink = protocols::kmall_codec().make_writer(
+      [&](std::span<const std::uint8_t> b) { file.insert(file.end(), b.begin(), b.end()); },
+      test::make_installation());
+  model::SoundVelocityProfile svp;
+  svp.t_utc_ns = test::kT0 - 600 * model::kNsPerSecond;
+  svp.lat_deg = 59.45;
+  svp.lon_deg = 10.48;
+  for (int i = 0; i <= 20; ++i) svp.points.push_back({i * 5.0, 1470.0 + 0.4 * i, 9.0 - 0.2 * i, 34.0});
+  sink->write(protocols::Record{svp});
+  for (int second = 0; second < 3; ++second) {
+    const model::UtcNs t = test::kT0 + second * model::kNsPerSecond;
+    model::ClockSample clock;
+    clock.t_utc_ns = t;
+    clock.t_received_utc_ns = t + 1'000'000;
+    clock.pps_in_use = true;
+    clock.raw_sentence = "$GPZDA,221320.00,14,11,2023,00,00*6B";
+    sink->write(protocols::Record{clock});
+    model::PositionSample fix;
+    fix.t_utc_ns = t;
+    fix.t_received_utc_ns = t + 5'000'000;
+    fix.lat_deg = 59.4518976 + 1e-6 * second;
+    fix.lon_deg = 10.4830397;
+    fix.ellipsoid_height_m = 40.0;
+    fix.sog_m_s = 2.0F;
+    fix.cog_deg = 187.0F;
+    fix.raw_sentence = "$GPGGA,221320.00,5927.11386,N,01028.98238,E,4,12,0.8,1.5,M,38.5,M,1.0,0000*4A";
+    sink->write(protocols::Record{fix});
+    sink->write(protocols::Record{model::SurfaceSoundSpeed{t, 1457.5, 9.5, 34.0, 20'000.0}});
+    protocols::AttitudeBlock att;
+    for (int i = 0; i < 50; ++i) {
+      model::AttitudeSample a;
+      a.t_utc_ns = t + i * 20'000'000LL;
+      a.roll_deg = 1.5;
+      a.pitch_deg = -0.5;
+      a.heading_deg = 187.25;
+      a.heave_up_m = 0.25;
+      att.push_back(a);
+    }
+    sink->write(protocols::Record{att});
+    model::Ping ping = test::make_ping(second == 1 ? 1024 : 256, 20, static_cast<std::uint32_t>(second));
+    ping.t_utc_ns = t + 500'000'000;
+    sink->write(protocols::Record{ping});
+  }
+  sink->finish();
+
+  std::map<std::string, int> counts;
+  std::size_t bytes_seen = 0;
+  protocols::kmall_codec().decode(file, [&](const protocols::Decoded& d) {
+    CHECK(d.info.status == protocols::DecodeStatus::ok);
+    ++counts[d.info.type];
+    bytes_seen += d.info.size;
+  });
+  CHECK(bytes_seen == file.size());
+  for (const char* type : {"#IIP", "#IOP", "#SVP", "#SCL", "#SPO", "#SVT", "#SKM", "#MRZ"})
+    CHECK(counts[type] >= 1);
+  CHECK(counts["#MRZ"] == 3);
+  CHECK(counts["#SKM"] == 3);
+
+  const std::filesystem::path dir = std::filesystem::path(MBEMU_BUILD_DIR) / "test_output";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "mbemu_all_types.kmall", std::ios::binary)
+      .write(reinterpret_cast<const char*>(file.data()), static_cast<std::streamsize>(file.size()));
 }
