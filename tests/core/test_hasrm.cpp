@@ -283,3 +283,25 @@ TEST_CASE("trace_batch gives the same hits as tracing one ray at a time", "[core
   for (const Hit& h : one) hits += h.ok() ? 1 : 0;
   CHECK(hits > rays.size() / 2);
 }
+
+TEST_CASE("Random rays over steep random relief find the same first contact as the reference",
+          "[core]") {
+  const int which_svp = GENERATE(0, 1);
+  const SvpLayers svp = which_svp == 0 ? munk_svp() : thermocline_svp();
+  GridSpec g;
+  g.rows_north = 121;
+  g.cols_east = 121;
+  g.cell_m = 10.0;
+  // +/- 70 m of relief on 10 m cells: slopes well beyond 45 degrees at the finest octaves.
+  const HasrmTracer tracer(rough_terrain(g, 160.0, 70.0, 99 + static_cast<unsigned>(which_svp)));
+  auto scratch = tracer.make_scratch();
+  std::mt19937_64 rng(1234 + static_cast<unsigned>(which_svp));
+  std::uniform_real_distribution<double> pos(400.0, 800.0);
+  std::uniform_real_distribution<double> depth(1.0, 20.0);
+  std::uniform_real_distribution<double> theta(0.0, 78.0);
+  std::uniform_real_distribution<double> az(0.0, 360.0);
+  for (int k = 0; k < 120; ++k) {
+    const Eigen::Vector3d p0(pos(rng), pos(rng), depth(rng));
+    compare(tracer, svp, launch(p0, theta(rng), az(rng)), *scratch);
+  }
+}
