@@ -5,6 +5,8 @@
 // interface and loopback settings.
 // The socket is non-blocking: send() never waits; a full socket buffer drops the datagram (all its
 // remaining parts) and counts it. Steady state does not allocate (one part buffer, reserved).
+// Feeding it from records: kmall_codec().make_writer(out, installation) calls `out` once per whole
+// datagram, so `[&](auto bytes) { sender.send(bytes); }` streams a record sequence over UDP.
 // Not thread safe: use from the thread that runs the io_context (or one thread only).
 
 #include <cstddef>
