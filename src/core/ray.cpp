@@ -109,9 +109,10 @@ bool Ray::extend() const noexcept {
     complete_ = (next_point_ == depth.size());
   }
   const double dz = b.z_m - a.z_m;
-  b.h_m = a.h_m + layer::dh_m(p_, dz, a.c_m_s, b.c_m_s, a.cos, b.cos);
-  b.t_s = a.t_s + layer::dt_s(a.g_per_s, dz, a.c_m_s, b.c_m_s, a.cos, b.cos);
-  b.s_m = a.s_m + layer::ds_m(p_, a.g_per_s, dz, a.c_m_s, b.c_m_s, a.cos, b.cos);
+  const layer::Step st = layer::step(p_, a.g_per_s, dz, a.c_m_s, b.c_m_s, a.cos, b.cos);
+  b.h_m = a.h_m + st.dh_m;
+  b.t_s = a.t_s + st.dt_s;
+  b.s_m = a.s_m + st.ds_m;
   nodes_.push_back(b);
   return true;
 }
@@ -154,10 +155,11 @@ void Ray::point_in_segment(const Node& n, double depth_m, double cos2,
                            RayPoint& out) const noexcept {
   const double dz = depth_m - n.z_m;
   const double c2 = n.c_m_s + n.g_per_s * dz;
+  const layer::Step st = layer::step(p_, n.g_per_s, dz, n.c_m_s, c2, n.cos, cos2);
   out.depth_m = depth_m;
-  out.h_m = n.h_m + layer::dh_m(p_, dz, n.c_m_s, c2, n.cos, cos2);
-  out.t_s = n.t_s + layer::dt_s(n.g_per_s, dz, n.c_m_s, c2, n.cos, cos2);
-  out.path_m = n.s_m + layer::ds_m(p_, n.g_per_s, dz, n.c_m_s, c2, n.cos, cos2);
+  out.h_m = n.h_m + st.dh_m;
+  out.t_s = n.t_s + st.dt_s;
+  out.path_m = n.s_m + st.ds_m;
   out.theta_rad = std::atan2(p_ * c2, cos2);
 }
 
