@@ -10,6 +10,7 @@
 #include <catch2/catch.hpp>
 
 #include <chrono>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -17,6 +18,7 @@
 #include <boost/asio/ip/udp.hpp>
 #include <boost/asio/socket_base.hpp>
 
+#include "protocols/codec.hpp"
 #include "protocols/kmall/encoder.hpp"
 #include "protocols/kmall/partition.hpp"
 #include "protocols/kmall/udp_sender.hpp"
@@ -106,4 +108,31 @@ TEST_CASE("The UDP sender refuses impossible settings with the key named", "[pro
   cfg = {};
   cfg.max_datagram_bytes = 70'000;
   CHECK_THROWS_WITH(km::UdpSender(io, cfg), Catch::Contains("max_datagram_bytes"));
+}
+
+TEST_CASE("The record writer feeds the UDP sender one datagram at a time", "[protocol]") {
+  boost::asio::io_context io;
+  ip::udp::socket rx(io, ip::udp::endpoint(ip::make_address("127.0.0.1"), 0));
+  rx.set_option(boost::asio::socket_base::receive_buffer_size(1 << 20));
+  rx.non_blocking(true);
+  km::UdpSenderConfig cfg;
+  cfg.port = rx.local_endpoint().port();
+  km::UdpSender tx(io, cfg);
+  auto sink = protocols::kmall_codec().make_writer(
+      [&](std::span<const std::uint8_t> b) { CHECK(tx.send(b)); }, test::make_installation());
+  model::PositionSample fix;
+  fix.t_utc_ns = test::kT0;
+  fix.raw_sentence = "$GPGGA,1";
+  sink->write(protocols::Record{fix});
+  sink->write(protocols::Record{test::make_ping(512, 40)});
+  // #IIP, #SPO, #IOP, then the ping in two parts.
+  const auto got = receive(rx, 5);
+  REQUIRE(got.size() == 5);
+  auto type = [](const std::vector<std::uint8_t>& b) { return std::string(b.begin() + 4, b.begin() + 8); };
+  CHECK(type(got[0]) == "#IIP");
+  CHECK(type(got[1]) == "#SPO");
+  CHECK(type(got[2]) == "#IOP");
+  CHECK(type(got[3]) == "#MRZ");
+  CHECK(type(got[4]) == "#MRZ");
+  CHECK(tx.stats().datagrams_sent == 4);
 }
