@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <random>
@@ -11,7 +12,9 @@
 
 #include "protocols/codec.hpp"
 #include "protocols/kmall/decoder.hpp"
+#include "protocols/byte_io.hpp"
 #include "protocols/kmall/encoder.hpp"
+#include "protocols/kmall/format.hpp"
 #include "tests/protocols/kmall/kmall_test_util.hpp"
 #include "tests/test_data.hpp"
 
@@ -129,4 +132,26 @@ TEST_CASE("Garbage between datagrams is reported once and the next datagram is f
   ok = 0;
   for (const auto& d : out) ok += d.info.status == protocols::DecodeStatus::ok ? 1 : 0;
   CHECK(ok == clean_ok - 1);
+}
+
+TEST_CASE("Datagram types without a translation are listed as unsupported with type, time, size",
+          "[protocol]") {
+  std::vector<std::uint8_t> b;
+  protocols::ByteWriter w(b);
+  const std::size_t start = km::begin_datagram(w, "#MWC", 2, 1, 2040, test::kT0);
+  w.put<std::uint16_t>(1);  // partition 1 of 1, as in a file
+  w.put<std::uint16_t>(1);
+  w.zeros(33);
+  const std::size_t size = km::end_datagram(w, start);
+  CHECK(size == 20 + 40 + 4);
+  km::encode_svt(model::SurfaceSoundSpeed{}, {}, b);  // a known one after it
+  std::vector<protocols::Decoded> out;
+  km::decode_stream(b, [&](const protocols::Decoded& d) { out.push_back(d); });
+  REQUIRE(out.size() == 2);
+  CHECK(out[0].info.type == "#MWC");
+  CHECK(out[0].info.status == protocols::DecodeStatus::unsupported);
+  CHECK(out[0].info.t_utc_ns == test::kT0);
+  CHECK(out[0].info.size == 64);
+  CHECK(out[1].info.type == "#SVT");
+  CHECK(out[1].info.status == protocols::DecodeStatus::ok);
 }
