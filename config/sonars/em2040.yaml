@@ -14,8 +14,8 @@ min_frequency_hz: 200000
 max_frequency_hz: 400000
 bandwidth_hz: 12000
 pulse_length_s: 0.0001
-source_level_db: 210
-noise_level_db: 45
+source_level_db: 215
+noise_level_db: -30
 detection_threshold_db: 10
 max_ping_rate_hz: 50
 ping_overhead_s: 0.003

@@ -14,7 +14,7 @@ max_frequency_hz: 34000
 bandwidth_hz: 2000
 pulse_length_s: 0.002
 source_level_db: 236
-noise_level_db: 50
+noise_level_db: -40
 detection_threshold_db: 10
 max_ping_rate_hz: 10
 ping_overhead_s: 0.05

@@ -14,7 +14,7 @@ max_frequency_hz: 100000
 bandwidth_hz: 5000
 pulse_length_s: 0.0005
 source_level_db: 222
-noise_level_db: 45
+noise_level_db: -35
 detection_threshold_db: 10
 max_ping_rate_hz: 30
 ping_overhead_s: 0.01

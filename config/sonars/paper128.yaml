@@ -15,7 +15,7 @@ max_frequency_hz: 100000
 bandwidth_hz: 2000
 pulse_length_s: 0.002
 source_level_db: 232
-noise_level_db: 50
+noise_level_db: -40
 detection_threshold_db: 6
 max_ping_rate_hz: 5
 ping_overhead_s: 0.05

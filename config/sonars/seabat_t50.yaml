@@ -14,7 +14,7 @@ max_frequency_hz: 420000
 bandwidth_hz: 20000
 pulse_length_s: 0.00005
 source_level_db: 220
-noise_level_db: 45
+noise_level_db: -20
 detection_threshold_db: 10
 max_ping_rate_hz: 50
 ping_overhead_s: 0.003

@@ -39,7 +39,8 @@ struct SonarPreset {
   double bandwidth_hz = 10'000.0;
   double pulse_length_s = 1.0e-4;
   double source_level_db = 210.0;     ///< re 1 uPa at 1 m
-  double noise_level_db = 40.0;       ///< receiver noise in the beam (dB re 1 uPa)
+  double noise_level_db = -30.0;      ///< effective noise in the beam after array and processing
+                                      ///< gain (dB re 1 uPa): calibrates the coverage
   double detection_threshold_db = 10.0;  ///< minimum SNR of a valid detection
   double max_ping_rate_hz = 50.0;
   double ping_overhead_s = 0.005;     ///< processing/transmit overhead added to the longest TWTT

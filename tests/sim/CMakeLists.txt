@@ -2,3 +2,8 @@ mbemu_add_test(test_sim
   SOURCES test_frames.cpp test_nav_buffer.cpp test_error_model.cpp test_acoustics.cpp
           test_preset.cpp test_sonar.cpp test_steady_state.cpp
   LIBS mbemu::sim)
+
+# Benchmark of the ping simulation (not a test: timings never go into tests).
+add_executable(bench_sim bench_sim.cpp)
+target_link_libraries(bench_sim PRIVATE mbemu::sim mbemu_warnings mbemu_opt)
+target_include_directories(bench_sim PRIVATE ${PROJECT_SOURCE_DIR})
