@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <optional>
 
 #include "drivers/nmea.hpp"
 
@@ -211,6 +212,105 @@ std::string translate_sentence(std::string_view sentence, double dlat_deg, doubl
   out.append(body);
   appendf(out, "*%02X", static_cast<unsigned>(nmea::checksum(body)));
   return out;
+}
+
+namespace {
+
+/// "hhmmss" plus `decimals` digits of the fraction (truncated) of a time of day.
+void append_tod_decimals(std::string& out, std::int64_t tod_ns, int decimals) {
+  const auto s = tod_ns / model::kNsPerSecond;
+  appendf(out, "%02d%02d%02d", static_cast<int>(s / 3600), static_cast<int>(s / 60 % 60),
+          static_cast<int>(s % 60));
+  if (decimals <= 0) return;
+  std::int64_t frac = tod_ns % model::kNsPerSecond;
+  char digits[10];
+  for (int i = 8; i >= 0; --i) {
+    digits[i] = static_cast<char>('0' + frac % 10);
+    frac /= 10;
+  }
+  out.push_back('.');
+  out.append(digits, static_cast<std::size_t>(std::min(decimals, 9)));
+  for (int i = 9; i < decimals; ++i) out.push_back('0');
+}
+
+int decimals_of(std::string_view v) {
+  const auto dot = v.find('.');
+  return dot == std::string_view::npos ? 0 : static_cast<int>(v.size() - dot - 1);
+}
+
+std::int64_t floor_mod(std::int64_t a, std::int64_t b) {
+  const std::int64_t r = a % b;
+  return r < 0 ? r + b : r;
+}
+
+}  // namespace
+
+std::string retime_sentence(std::string_view sentence, std::int64_t shift_ns) {
+  while (!sentence.empty() && (sentence.back() == '\n' || sentence.back() == '\r'))
+    sentence.remove_suffix(1);
+  nmea::Fields f;
+  if (shift_ns == 0 || nmea::split(sentence, f) != ParseStatus::ok) return std::string(sentence);
+  const std::string_view type = nmea::sentence_type(f[0]);
+  std::size_t tod_at = 1;
+  if (type == "GLL") tod_at = 5;
+  else if (type == "PASHR") {
+    if (f[1].empty() || f[1][0] < '0' || f[1][0] > '9') return std::string(sentence);
+  } else if (type != "GGA" && type != "RMC" && type != "ZDA" && type != "GST" && type != "GNS")
+    return std::string(sentence);
+  const auto tod = nmea::parse_time_of_day(f[tod_at]);
+  if (!tod) return std::string(sentence);
+
+  // The full time where the sentence has a date; the time of day alone otherwise.
+  std::optional<model::UtcNs> full;
+  if (type == "ZDA" || type == "RMC") {
+    NavMessage m;
+    if (nmea::parse(sentence, m) != ParseStatus::ok && !m.has(field::kUtc)) return std::string(sentence);
+    if (m.has(field::kUtc)) full = m.t_utc_ns + shift_ns;
+  }
+  const std::int64_t new_tod = full ? model::ns_since_midnight(*full)
+                                    : floor_mod(*tod + shift_ns, model::kNsPerDay);
+  const model::CivilTime c = model::to_civil(full.value_or(0));
+
+  std::string body;
+  body.reserve(sentence.size() + 4);
+  for (std::size_t i = 0; i < f.n; ++i) {
+    if (i > 0) body.push_back(',');
+    if (i == tod_at) {
+      append_tod_decimals(body, new_tod, decimals_of(f[i]));
+    } else if (full && type == "RMC" && i == 9) {
+      appendf(body, "%02d%02d%02d", c.day, c.month, c.year % 100);
+    } else if (full && type == "ZDA" && i == 2) {
+      appendf(body, "%02d", c.day);
+    } else if (full && type == "ZDA" && i == 3) {
+      appendf(body, "%02d", c.month);
+    } else if (full && type == "ZDA" && i == 4) {
+      appendf(body, "%04d", c.year);
+    } else {
+      body.append(f[i]);
+    }
+  }
+  std::string out;
+  out.reserve(body.size() + 4);
+  out.push_back(sentence.front());
+  out.append(body);
+  appendf(out, "*%02X", static_cast<unsigned>(nmea::checksum(body)));
+  return out;
+}
+
+void retime_kmb(std::span<std::uint8_t> frame, std::int64_t shift_ns) noexcept {
+  if (frame.size() < 132) return;
+  for (std::size_t at : {std::size_t{8}, std::size_t{120}}) {
+    std::uint32_t sec = 0, ns = 0;
+    std::memcpy(&sec, frame.data() + at, 4);
+    std::memcpy(&ns, frame.data() + at + 4, 4);
+    if (sec == 0 && ns == 0) continue;  // delayed heave time not set
+    const std::int64_t t = static_cast<std::int64_t>(sec) * model::kNsPerSecond + ns + shift_ns;
+    if (t < 0) continue;
+    sec = static_cast<std::uint32_t>(t / model::kNsPerSecond);
+    ns = static_cast<std::uint32_t>(t % model::kNsPerSecond);
+    std::memcpy(frame.data() + at, &sec, 4);
+    std::memcpy(frame.data() + at + 4, &ns, 4);
+  }
 }
 
 void translate_kmb(std::span<std::uint8_t> frame, double dlat_deg, double dlon_deg) noexcept {

@@ -43,6 +43,14 @@ void append_em3000(std::string& out, const model::AttitudeSample& a);
 /// clamped to +-90. No CR LF is added or kept.
 [[nodiscard]] std::string translate_sentence(std::string_view sentence, double dlat_deg,
                                              double dlon_deg);
+/// The sentence with its time moved by `shift_ns` (and a new checksum): the time of day of GGA,
+/// RMC, ZDA, GST, GNS, GLL and $PASHR, and the date of RMC and ZDA. Fields keep their number of
+/// decimals (digits beyond them are truncated, so shift by whole seconds for exact results);
+/// a time of day without a date wraps around midnight. Other input is returned unchanged.
+[[nodiscard]] std::string retime_sentence(std::string_view sentence, std::int64_t shift_ns);
+/// Moves the times (UTC and delayed-heave time) in a KM binary frame in place.
+void retime_kmb(std::span<std::uint8_t> frame, std::int64_t shift_ns) noexcept;
+
 /// Moves the position in a KM binary frame (132+ bytes) in place.
 void translate_kmb(std::span<std::uint8_t> frame, double dlat_deg, double dlon_deg) noexcept;
 

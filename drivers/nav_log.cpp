@@ -37,6 +37,8 @@ void for_each_line(std::string_view content, Fn&& fn) {
   }
 }
 
+constexpr std::int64_t kNsPerSecondI = model::kNsPerSecond;
+
 bool is_comment(std::string_view line) noexcept {
   if (line.find_first_not_of(" \t") == std::string_view::npos) return true;
   return line.front() == '#' && line.substr(0, 4) != "#KMB";
@@ -173,6 +175,10 @@ NavReplay::NavReplay(const NavLog& log, ReplayOptions options) : log_(log), opti
       break;
     }
   }
+  if (options_.start_utc_ns && t0_utc_ns_ != 0) {
+    const std::int64_t d = *options_.start_utc_ns - t0_utc_ns_;
+    dt_ns_ = static_cast<std::int64_t>(std::llround(static_cast<double>(d) / 1e9)) * kNsPerSecondI;
+  }
   if (options_.origin_lat_deg && options_.origin_lon_deg && !log_.positions.empty()) {
     dlat_deg_ = *options_.origin_lat_deg - log_.positions.front().lat_deg;
     dlon_deg_ = *options_.origin_lon_deg - log_.positions.front().lon_deg;
@@ -209,16 +215,17 @@ std::optional<ReplayItem> NavReplay::next() {
     offset = std::max(offset, scaled);
   }
   last_offset_ns_ = offset;
-  ReplayItem item{&e, e.frame, offset};
+  ReplayItem item{&e, e.frame, offset, e.t_utc_ns != 0 ? e.t_utc_ns + dt_ns_ : 0};
   const bool shift = dlat_deg_ != 0.0 || dlon_deg_ != 0.0;
-  if (shift && e.kind == FrameKind::nmea && frame_intact(e.status)) {
-    scratch_ = format::translate_sentence(e.frame, dlat_deg_, dlon_deg_);
+  if ((shift || dt_ns_ != 0) && e.kind == FrameKind::nmea && frame_intact(e.status)) {
+    scratch_ = shift ? format::translate_sentence(e.frame, dlat_deg_, dlon_deg_) : e.frame;
+    if (dt_ns_ != 0) scratch_ = format::retime_sentence(scratch_, dt_ns_);
     item.bytes = scratch_;
-  } else if (shift && e.kind == FrameKind::kmb) {
+  } else if ((shift || dt_ns_ != 0) && e.kind == FrameKind::kmb) {
     scratch_ = e.frame;
-    format::translate_kmb(
-        std::span<std::uint8_t>(reinterpret_cast<std::uint8_t*>(scratch_.data()), scratch_.size()),
-        dlat_deg_, dlon_deg_);
+    const std::span<std::uint8_t> b(reinterpret_cast<std::uint8_t*>(scratch_.data()), scratch_.size());
+    if (shift) format::translate_kmb(b, dlat_deg_, dlon_deg_);
+    if (dt_ns_ != 0) format::retime_kmb(b, dt_ns_);
     item.bytes = scratch_;
   }
   return item;

@@ -79,6 +79,10 @@ struct ReplayOptions {
   /// KMB position is shifted by the same lat/lon difference (sentences get new checksums).
   std::optional<double> origin_lat_deg;
   std::optional<double> origin_lon_deg;
+  /// Move the log in time so that its first frame is at this UTC (e.g. now, for a live
+  /// consumer): sentence times and dates (GGA/RMC/ZDA/GST/GNS/GLL/PASHR) and KMB times are
+  /// rewritten. The shift is rounded to a whole second so that times keep their resolution.
+  std::optional<model::UtcNs> start_utc_ns;
   bool include_unsupported = true;  ///< also send intact frames we do not decode (GSV, AIS ...)
   bool include_broken = false;      ///< also send frames that failed their checksum or framing
 };
@@ -86,8 +90,9 @@ struct ReplayOptions {
 /// One frame to send at `offset_ns` after the replay started (steady clock).
 struct ReplayItem {
   const LogEntry* entry = nullptr;
-  std::string_view bytes;       ///< the frame, translated when an origin is set, no CR LF
+  std::string_view bytes;       ///< the frame, moved in space/time when asked, no CR LF
   std::int64_t offset_ns = 0;   ///< non-decreasing
+  model::UtcNs t_utc_ns = 0;    ///< the entry's log time, moved by time_shift_ns()
 };
 
 class NavReplay {
@@ -98,6 +103,7 @@ class NavReplay {
   void rewind() noexcept;
   [[nodiscard]] double shift_lat_deg() const noexcept { return dlat_deg_; }
   [[nodiscard]] double shift_lon_deg() const noexcept { return dlon_deg_; }
+  [[nodiscard]] std::int64_t time_shift_ns() const noexcept { return dt_ns_; }
   /// Replay length at the chosen rate (ns).
   [[nodiscard]] std::int64_t duration_ns() const noexcept;
 
@@ -110,6 +116,7 @@ class NavReplay {
   std::int64_t last_offset_ns_ = 0;
   double dlat_deg_ = 0.0;
   double dlon_deg_ = 0.0;
+  std::int64_t dt_ns_ = 0;
   std::string scratch_;
 };
 

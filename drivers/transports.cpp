@@ -340,7 +340,7 @@ struct FileReplayInput::Impl : std::enable_shared_from_this<FileReplayInput::Imp
 
   void deliver(const ReplayItem& item) {
     ArrivalStamp t = clock();
-    if (stamp_with_log_time) t.utc_ns = item.entry->t_utc_ns;
+    if (stamp_with_log_time) t.utc_ns = item.t_utc_ns;
     line.assign(item.bytes);
     if (item.entry->kind == FrameKind::nmea || item.entry->kind == FrameKind::tss1) line += "\r\n";
     decoder.feed(bytes_of(reinterpret_cast<const std::uint8_t*>(line.data()), line.size()), t);

@@ -122,7 +122,8 @@ class TcpClientInput {
 };
 
 /// Replays a NavLog into a decoder with the log's timing (NavReplay), as if it arrived live.
-/// Arrival stamps are the log's times when `stamp_with_log_time` (the default: samples keep the
+/// Arrival stamps are the log's times (moved by ReplayOptions::start_utc_ns) when
+/// `stamp_with_log_time` (the default: samples keep the
 /// times the log states) or the clock's otherwise. Timers run on absolute deadlines.
 class FileReplayInput {
  public:

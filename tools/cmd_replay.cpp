@@ -2,7 +2,7 @@
 // `mbemu navgen --stamped` output) to UDP, one datagram per sentence or frame, with the log's
 // original timing, N times faster, or as fast as possible; optionally moved so that its first
 // position lands on a chosen origin (positions in GGA/RMC/GLL/GNS/KMB are shifted, checksums
-// recomputed). Prints the log's counters when done.
+// recomputed) and, with --start, moved in time (sentence times and dates rewritten). Prints the log's counters when done.
 // Exit 0 on success, 1 when the log cannot be read, 2 on bad usage.
 
 #include <chrono>
@@ -49,6 +49,16 @@ int run_replay(const Args& args) {
   ro.rate = args.flag("fast") ? 0.0 : args.number_or("rate", 1.0);
   if (ro.rate < 0.0) throw UsageError("--rate must be >= 0");
   if (auto origin = args.get("origin")) parse_origin(*origin, ro);
+  if (auto start = args.get("start")) {
+    if (*start == "now") {
+      ro.start_utc_ns = drivers::system_stamp().utc_ns;
+    } else {
+      std::string_view rest;
+      const auto t = drivers::parse_logger_stamp(*start + " ", rest);
+      if (!t) throw UsageError("--start: '" + *start + "' is not YYYY-MM-DDThh:mm:ss[.f]Z or now");
+      ro.start_utc_ns = *t;
+    }
+  }
   ro.include_unsupported = !args.flag("decoded-only");
   ro.include_broken = args.flag("include-broken");
 
@@ -59,7 +69,8 @@ int run_replay(const Args& args) {
   if (!quiet)
     std::cerr << "replay: " << log.entries.size() << " frames, "
               << static_cast<double>(replay.duration_ns()) * 1e-9 << " s at rate "
-              << ro.rate << (ro.origin_lat_deg ? ", moved to the origin" : "") << '\n';
+              << ro.rate << (ro.origin_lat_deg ? ", moved to the origin" : "")
+              << (ro.start_utc_ns ? ", moved in time" : "") << '\n';
 
   const auto wall0 = std::chrono::steady_clock::now();
   std::string datagram;
@@ -96,6 +107,7 @@ const Registrar kReplay{Command{
         {"rate", "N", "N times the original speed, default 1"},
         {"fast", "", "as fast as possible"},
         {"origin", "LAT,LON", "move the track so that its first position is here (deg)"},
+        {"start", "TIME", "move the log in time to start at TIME (YYYY-MM-DDThh:mm:ssZ) or now"},
         {"binary", "", "the log is a binary stream (EM3000/KMB), not lines"},
         {"decoded-only", "", "send only frames of types mbemu decodes"},
         {"include-broken", "", "also send frames that fail their checksum"},

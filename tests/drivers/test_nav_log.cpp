@@ -276,3 +276,41 @@ TEST_CASE("Logger time stamps parse with any number of decimals", "[driver]") {
 TEST_CASE("A missing log file is a configuration error naming the file", "[driver]") {
   CHECK_THROWS_WITH(read_nav_log("/nonexistent/nav.log"), Catch::Contains("/nonexistent/nav.log"));
 }
+
+TEST_CASE("Replay moved in time rewrites sentence times and dates across midnight", "[driver]") {
+  MBEMU_REQUIRE_DATA(path, "navlogs/NBP1406_s330-2014-08-01");
+  const NavLog log = read_nav_log(path);
+  // The log starts at 2014-08-01T00:00:00.285 (logger); ask for 2014-07-31T23:59:30.285: -30 s,
+  // so the first minute falls on the previous day.
+  ReplayOptions o;
+  o.rate = 0.0;
+  o.start_utc_ns = k20140801 - 30 * kNsPerSecond + 285'000'000;
+  NavReplay r(log, o);
+  CHECK(r.time_shift_ns() == -30 * kNsPerSecond);
+  std::vector<mbemu::model::PositionSample> pos;
+  std::vector<mbemu::model::ClockSample> clk;
+  NavHandlers h;
+  h.position = [&](const mbemu::model::PositionSample& p) { pos.push_back(p); };
+  h.clock = [&](const mbemu::model::ClockSample& c) { clk.push_back(c); };
+  NavDecoder dec({}, h);
+  bool first = true;
+  while (auto item = r.next()) {
+    if (first) {
+      // "$INZDA,000000.17,01,08,2014,,*7E" becomes 23:59:30.17 on 31 July.
+      CHECK(item->bytes.rfind("$INZDA,235930.17,31,07,2014,,*", 0) == 0);
+      first = false;
+    }
+    const std::string line = std::string(item->bytes) + "\r\n";
+    dec.feed(std::span(reinterpret_cast<const std::uint8_t*>(line.data()), line.size()),
+             ArrivalStamp{item->t_utc_ns, 0});
+  }
+  CHECK(dec.counters().rejected() == 0);
+  REQUIRE(pos.size() == log.positions.size());
+  REQUIRE(clk.size() == log.clocks.size());
+  for (std::size_t i = 0; i < pos.size(); ++i) {
+    CHECK(pos[i].t_utc_ns == log.positions[i].t_utc_ns - 30 * kNsPerSecond);
+    CHECK(pos[i].lat_deg == log.positions[i].lat_deg);
+  }
+  for (std::size_t i = 0; i < clk.size(); ++i)
+    CHECK(clk[i].t_utc_ns == log.clocks[i].t_utc_ns - 30 * kNsPerSecond);
+}
