@@ -239,16 +239,19 @@ TEST_CASE("The same seed gives the same ping bit for bit and other seeds indepen
   auto a = make(11), b = make(11), c = make(12);
   // Independence of the travel-time noise alone (the attitude errors are common to a ping).
   auto make_twtt_only = [&](std::uint64_t seed) {
-    auto cfg = config_of(test::test_preset(101, 65.0, 9, sim::DetectionMode::automatic), seed);
+    auto preset = test::test_preset(101, 65.0, 9, sim::DetectionMode::automatic);
+    preset.noise_level_db = 60.0;  // low SNR: a travel-time sigma far above float resolution
+    auto cfg = config_of(preset, seed);
     cfg.errors.twtt_noise_scale = 1.0;
     return std::make_unique<sim::Sonar>(cfg, scene.tracer, scene.terrain,
                                         core::SvpLayers::constant(1500.0));
   };
   auto na = make_twtt_only(11), nc = make_twtt_only(12);
   model::Ping pna, pnc;
-  auto ref = std::make_unique<sim::Sonar>(
-      config_of(test::test_preset(101, 65.0, 9, sim::DetectionMode::automatic)), scene.tracer,
-      scene.terrain, core::SvpLayers::constant(1500.0));
+  auto ref_preset = test::test_preset(101, 65.0, 9, sim::DetectionMode::automatic);
+  ref_preset.noise_level_db = 60.0;
+  auto ref = std::make_unique<sim::Sonar>(config_of(ref_preset), scene.tracer, scene.terrain,
+                                          core::SvpLayers::constant(1500.0));
   model::Ping pa, pb, pc, pr;
   std::vector<double> noise_a, noise_c;
   for (int k = 0; k < 20; ++k) {
