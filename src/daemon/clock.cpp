@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <chrono>
 
-#include <boost/asio/steady_timer.hpp>
-
 namespace mbemu::daemon {
 namespace {
 

@@ -16,8 +16,7 @@
 #include <memory>
 #include <vector>
 
-#include <boost/asio/io_context.hpp>
-
+#include "src/daemon/asio.hpp"
 #include "src/model/time.hpp"
 
 namespace mbemu::daemon {

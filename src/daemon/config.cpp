@@ -192,9 +192,21 @@ InputConfig read_input(MapReader m, const std::string& base_dir) {
   in.name = m.text("name", "");
   if (in.name.empty()) m.fail("name", m.child("name"), "every input needs a name");
   const std::string type = m.choice("type", {"builtin", "udp", "tcp", "serial", "file"});
-  in.sets_clock = m.scalar<bool>("sets_clock", false);
   in.max_line_bytes =
       static_cast<std::uint32_t>(m.integer("max_line_bytes", in.max_line_bytes, 16, 1 << 20));
+  if (const YAML::Node formats = m.child("formats")) {
+    if (!formats.IsSequence() || formats.size() == 0)
+      m.fail("formats", formats, "expected a list of nmea, tss1, em3000, kmb");
+    in.nmea = in.tss1 = in.em3000 = in.kmb = false;
+    for (const auto& f : formats) {
+      const std::string v = f.IsScalar() ? f.Scalar() : std::string();
+      if (v == "nmea") in.nmea = true;
+      else if (v == "tss1") in.tss1 = true;
+      else if (v == "em3000") in.em3000 = true;
+      else if (v == "kmb") in.kmb = true;
+      else m.fail("formats", f, "'" + v + "' is not one of: nmea, tss1, em3000, kmb");
+    }
+  }
   if (type == "builtin") {
     in.type = InputType::builtin;
     if (!m.has("builtin")) m.fail("builtin", {}, "a builtin input needs its 'builtin' section");

@@ -16,6 +16,7 @@ namespace mbemu::daemon {
 struct Endpoint {
   std::string address = "127.0.0.1";  ///< IPv4/IPv6 literal
   std::uint16_t port = 0;
+  bool operator==(const Endpoint&) const = default;
 };
 
 enum class InputType : std::uint8_t { builtin, udp, tcp, serial, file };
@@ -36,6 +37,7 @@ struct BuiltinNavConfig {
   double yaw_amplitude_deg = 0.5;
   double yaw_period_s = 20.0;
   std::uint64_t seed = 1;
+  bool operator==(const BuiltinNavConfig&) const = default;
 };
 
 struct InputConfig {
@@ -61,9 +63,13 @@ struct InputConfig {
   std::optional<std::pair<double, double>> translate_to_deg;  ///< move the track's start here
   // builtin
   BuiltinNavConfig builtin;
-  // every type
-  bool sets_clock = false;       ///< ZDA from this input sets the sonar clock
-  std::uint32_t max_line_bytes = 4096;///< longer text lines are dropped (counted)
+  // every type except builtin: which framings the byte lexer looks for
+  bool nmea = true;              ///< NMEA 0183 sentences (and $PSXN, $PASHR)
+  bool tss1 = true;              ///< TSS1 attitude
+  bool em3000 = false;           ///< Kongsberg EM attitude 3000 binary
+  bool kmb = false;              ///< Kongsberg KM binary #KMB
+  std::uint32_t max_line_bytes = 512;  ///< longer text lines are dropped (counted)
+  bool operator==(const InputConfig&) const = default;
 };
 
 struct SonarConfig {
@@ -73,6 +79,7 @@ struct SonarConfig {
   std::string ship_name = "MBEMU";
   double max_angle_port_deg = 0.0;  ///< swath limit (0 = the preset's)
   double max_angle_stbd_deg = 0.0;
+  bool operator==(const SonarConfig&) const = default;
 };
 
 struct TerrainConfig {
@@ -80,6 +87,7 @@ struct TerrainConfig {
   bool depth_positive = false;   ///< the raster holds depth instead of elevation
   double cell_m = 0.0;           ///< resampling of geographic grids (0 = automatic)
   int band = 1;
+  bool operator==(const TerrainConfig&) const = default;
 };
 
 struct SoundVelocityConfig {
@@ -88,6 +96,7 @@ struct SoundVelocityConfig {
   std::string watch_file;          ///< re-read when it changes ("" = no watch)
   double watch_interval_s = 1.0;
   std::optional<Endpoint> udp_listen;  ///< profiles received as datagrams (ASVP/CSV text)
+  bool operator==(const SoundVelocityConfig&) const = default;
 };
 
 struct PingConfig {
@@ -95,12 +104,14 @@ struct PingConfig {
   double max_rate_hz = 0.0;      ///< 0 = the model's maximum only
   bool start_pinging = true;
   int job_slots = 4;             ///< preallocated ping jobs (pings in flight), 2..64
+  bool operator==(const PingConfig&) const = default;
 };
 
 struct NavigationConfig {
   double stale_after_s = 1.0;    ///< an input older than this is stale
   OnStale on_stale = OnStale::stop;
   std::vector<InputConfig> inputs;
+  bool operator==(const NavigationConfig&) const = default;
 };
 
 struct UdpOutputConfig {
@@ -108,12 +119,14 @@ struct UdpOutputConfig {
   Endpoint destination;
   int multicast_ttl = 1;          ///< used when destination is a multicast group
   std::string multicast_interface_address;  ///< "" = the system's default
+  bool operator==(const UdpOutputConfig&) const = default;
 };
 
 struct S7kServerConfig {
   bool enabled = false;
   Endpoint bind{"127.0.0.1", 7000};
   int max_clients = 8;
+  bool operator==(const S7kServerConfig&) const = default;
 };
 
 struct RecordingConfig {
@@ -124,6 +137,7 @@ struct RecordingConfig {
   bool s7k = false;
   double rotate_after_s = 3600.0;  ///< start a new file after this long (0 = never)
   double rotate_after_mb = 1024.0; ///< or after this size (MB = 10^6 bytes; 0 = never)
+  bool operator==(const RecordingConfig&) const = default;
 };
 
 struct OutputsConfig {
@@ -131,12 +145,14 @@ struct OutputsConfig {
   UdpOutputConfig all_udp{false, {"127.0.0.1", 6021}, 1, ""};
   S7kServerConfig s7k_server;
   RecordingConfig recording;
+  bool operator==(const OutputsConfig&) const = default;
 };
 
 struct ModbusConfig {
   bool enabled = false;
   Endpoint bind{"127.0.0.1", 1502};
   int max_clients = 4;
+  bool operator==(const ModbusConfig&) const = default;
 };
 
 /// Faults that can also be switched at run time through Modbus.
@@ -146,12 +162,14 @@ struct FaultConfig {
   double roll_bias_deg = 0.0;        ///< attitude bias added to the sonar's roll
   double pitch_bias_deg = 0.0;
   double datagram_loss_percent = 0.0;  ///< share of outgoing datagrams not sent, 0..100
+  bool operator==(const FaultConfig&) const = default;
 };
 
 struct StatusConfig {
   double log_interval_s = 1.0;   ///< status counters to the log
   bool console_status = false;   ///< one refreshed status line on stdout (the demo)
   std::string log_level = "info";
+  bool operator==(const StatusConfig&) const = default;
 };
 
 struct DaemonConfig {
@@ -165,6 +183,7 @@ struct DaemonConfig {
   ModbusConfig modbus;
   FaultConfig faults;
   StatusConfig status;
+  bool operator==(const DaemonConfig&) const = default;
 };
 
 /// Reads and checks a configuration file. Throws model::ConfigError.

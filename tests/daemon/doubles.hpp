@@ -1,0 +1,94 @@
+#pragma once
+// Test doubles of the daemon's edges (tests only): an engine that reports the navigation it is
+// given as a one-beam ping over a flat 50 m seabed, and an output that keeps what it receives.
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "src/daemon/daemon.hpp"
+#include "src/sim/nav_buffer.hpp"
+
+namespace mbemu::test {
+
+class FlatEngine final : public daemon::PingEngine {
+ public:
+  explicit FlatEngine(std::shared_ptr<sim::NavBuffer> nav, double interval_s = 0.05)
+      : nav_(std::move(nav)), interval_s_(interval_s) {}
+  void compute(daemon::PingJob& job) noexcept override {
+    model::Ping& p = job.ping;
+    p.clear();
+    p.t_utc_ns = job.request.t_utc_ns;
+    p.ping_counter = static_cast<std::uint32_t>(job.request.sequence);
+    const sim::NavPosition pos = nav_->position_at(p.t_utc_ns);
+    const sim::NavAttitude att = nav_->attitude_at(p.t_utc_ns);
+    job.nav_valid = pos.usable() && att.usable();
+    p.lat_deg = pos.lat_deg;
+    p.lon_deg = pos.lon_deg;
+    p.heading_deg = static_cast<float>(att.heading_deg);
+    p.roll_deg = static_cast<float>(att.roll_deg + job.request.controls.faults.roll_bias_deg);
+    p.sound_speed_at_tx_m_s = job.request.svp && !job.request.svp->points.empty()
+                                  ? static_cast<float>(job.request.svp->points.front().speed_m_s)
+                                  : 0.0F;
+    model::Sounding s;
+    s.z_m = 50.0F;
+    s.invalid_reason = job.nav_valid ? model::InvalidReason::none : model::InvalidReason::nav_invalid;
+    p.soundings.push_back(s);
+    job.next_interval_s = interval_s_;
+  }
+  [[nodiscard]] double initial_interval_s() const noexcept override { return interval_s_; }
+
+ private:
+  std::shared_ptr<sim::NavBuffer> nav_;
+  double interval_s_;
+};
+
+/// What a CaptureOutput saw; shared so a test keeps it after the daemon owns the output.
+struct Captured {
+  std::vector<model::Ping> pings;
+  std::vector<model::PositionSample> positions;
+  std::size_t attitudes = 0;
+  std::vector<model::SoundVelocityProfile> svps;
+  int installations = 0;
+  bool closed = false;
+  std::uint64_t losses = 0;
+};
+
+class CaptureOutput final : public daemon::Output {
+ public:
+  CaptureOutput(std::string name, std::shared_ptr<Captured> c) : name_(std::move(name)), c_(std::move(c)) {}
+  [[nodiscard]] const std::string& name() const noexcept override { return name_; }
+  void installation(const model::Installation&) override { ++c_->installations; }
+  void ping(const model::Ping& p) override { c_->pings.push_back(p); }
+  void position(const model::PositionSample& f) override { c_->positions.push_back(f); }
+  void attitude(std::span<const model::AttitudeSample> s) override { c_->attitudes += s.size(); }
+  void svp(const model::SoundVelocityProfile& s) override { c_->svps.push_back(s); }
+  void count_injected_loss() noexcept override { ++c_->losses; }
+  [[nodiscard]] daemon::OutputCounters counters() const override {
+    daemon::OutputCounters oc;
+    oc.sent = c_->pings.size();
+    oc.dropped = c_->losses;
+    return oc;
+  }
+  void close() noexcept override { c_->closed = true; }
+
+ private:
+  std::string name_;
+  std::shared_ptr<Captured> c_;
+};
+
+/// Polls the io_context until the daemon has no job in flight (bounded: 10 s of real time).
+inline void settle(boost::asio::io_context& io, const daemon::Daemon& d) {
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  for (;;) {
+    io.poll();
+    io.restart();
+    if (d.idle() || std::chrono::steady_clock::now() > give_up) return;
+    std::this_thread::sleep_for(std::chrono::microseconds(50));
+  }
+}
+
+}  // namespace mbemu::test
