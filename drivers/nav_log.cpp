@@ -179,6 +179,10 @@ NavReplay::NavReplay(const NavLog& log, ReplayOptions options) : log_(log), opti
     const std::int64_t d = *options_.start_utc_ns - t0_utc_ns_;
     dt_ns_ = static_cast<std::int64_t>(std::llround(static_cast<double>(d) / 1e9)) * kNsPerSecondI;
   }
+  model::UtcNs last = t0_utc_ns_;
+  for (const LogEntry& e : log_.entries)
+    if (wanted(e) && e.t_utc_ns > last) last = e.t_utc_ns;
+  lap_ns_ = ((last - t0_utc_ns_) / kNsPerSecondI + 2) * kNsPerSecondI;  // span + 1 s, rounded up
   if (options_.origin_lat_deg && options_.origin_lon_deg && !log_.positions.empty()) {
     dlat_deg_ = *options_.origin_lat_deg - log_.positions.front().lat_deg;
     dlon_deg_ = *options_.origin_lon_deg - log_.positions.front().lon_deg;
@@ -194,6 +198,9 @@ bool NavReplay::wanted(const LogEntry& e) const noexcept {
 void NavReplay::rewind() noexcept {
   next_ = 0;
   last_offset_ns_ = 0;
+  if (laps_ > 0) dt_ns_ -= static_cast<std::int64_t>(laps_) * lap_ns_;
+  laps_ = 0;
+  lap_offset_ns_ = 0;
 }
 
 std::int64_t NavReplay::duration_ns() const noexcept {
@@ -206,12 +213,23 @@ std::int64_t NavReplay::duration_ns() const noexcept {
 
 std::optional<ReplayItem> NavReplay::next() {
   while (next_ < log_.entries.size() && !wanted(log_.entries[next_])) ++next_;
-  if (next_ >= log_.entries.size()) return std::nullopt;
+  if (next_ >= log_.entries.size()) {
+    if (!options_.loop || t0_utc_ns_ == 0) return std::nullopt;
+    // Next lap: later in log time by lap_ns_, and in replay time by the same (scaled).
+    next_ = 0;
+    ++laps_;
+    dt_ns_ += lap_ns_;
+    if (options_.rate > 0.0)
+      lap_offset_ns_ += static_cast<std::int64_t>(static_cast<double>(lap_ns_) / options_.rate);
+    while (next_ < log_.entries.size() && !wanted(log_.entries[next_])) ++next_;
+    if (next_ >= log_.entries.size()) return std::nullopt;
+  }
   const LogEntry& e = log_.entries[next_++];
   std::int64_t offset = last_offset_ns_;
   if (options_.rate > 0.0 && e.t_utc_ns != 0) {
     const auto scaled =
-        static_cast<std::int64_t>(static_cast<double>(e.t_utc_ns - t0_utc_ns_) / options_.rate);
+        static_cast<std::int64_t>(static_cast<double>(e.t_utc_ns - t0_utc_ns_) / options_.rate) +
+        lap_offset_ns_;
     offset = std::max(offset, scaled);
   }
   last_offset_ns_ = offset;

@@ -83,6 +83,9 @@ struct ReplayOptions {
   /// consumer): sentence times and dates (GGA/RMC/ZDA/GST/GNS/GLL/PASHR) and KMB times are
   /// rewritten. The shift is rounded to a whole second so that times keep their resolution.
   std::optional<model::UtcNs> start_utc_ns;
+  /// Start again after the last frame, forever. Each lap is moved in time by the log's span
+  /// plus one second (rounded up to whole seconds), so times keep increasing.
+  bool loop = false;
   bool include_unsupported = true;  ///< also send intact frames we do not decode (GSV, AIS ...)
   bool include_broken = false;      ///< also send frames that failed their checksum or framing
 };
@@ -98,13 +101,15 @@ struct ReplayItem {
 class NavReplay {
  public:
   NavReplay(const NavLog& log, ReplayOptions options);
-  /// The next frame, or nullopt at the end. `bytes` stays valid until the next call.
+  /// The next frame, or nullopt at the end (never with loop, unless the log has no frame to
+  /// send). `bytes` stays valid until the next call.
   [[nodiscard]] std::optional<ReplayItem> next();
   void rewind() noexcept;
   [[nodiscard]] double shift_lat_deg() const noexcept { return dlat_deg_; }
   [[nodiscard]] double shift_lon_deg() const noexcept { return dlon_deg_; }
   [[nodiscard]] std::int64_t time_shift_ns() const noexcept { return dt_ns_; }
-  /// Replay length at the chosen rate (ns).
+  [[nodiscard]] std::uint64_t laps() const noexcept { return laps_; }
+  /// Replay length of one lap at the chosen rate (ns).
   [[nodiscard]] std::int64_t duration_ns() const noexcept;
 
  private:
@@ -117,6 +122,9 @@ class NavReplay {
   double dlat_deg_ = 0.0;
   double dlon_deg_ = 0.0;
   std::int64_t dt_ns_ = 0;
+  std::int64_t lap_ns_ = 0;         ///< log time between the starts of two laps
+  std::int64_t lap_offset_ns_ = 0;  ///< replay offset of the current lap's start
+  std::uint64_t laps_ = 0;
   std::string scratch_;
 };
 

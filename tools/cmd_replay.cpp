@@ -60,6 +60,7 @@ int run_replay(const Args& args) {
     }
   }
   ro.include_unsupported = !args.flag("decoded-only");
+  ro.loop = args.flag("loop");
   ro.include_broken = args.flag("include-broken");
 
   boost::asio::io_context io;
@@ -108,6 +109,7 @@ const Registrar kReplay{Command{
         {"fast", "", "as fast as possible"},
         {"origin", "LAT,LON", "move the track so that its first position is here (deg)"},
         {"start", "TIME", "move the log in time to start at TIME (YYYY-MM-DDThh:mm:ssZ) or now"},
+        {"loop", "", "start again at the end, each lap later in time (until interrupted)"},
         {"binary", "", "the log is a binary stream (EM3000/KMB), not lines"},
         {"decoded-only", "", "send only frames of types mbemu decodes"},
         {"include-broken", "", "also send frames that fail their checksum"},

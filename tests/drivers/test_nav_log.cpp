@@ -314,3 +314,38 @@ TEST_CASE("Replay moved in time rewrites sentence times and dates across midnigh
   for (std::size_t i = 0; i < clk.size(); ++i)
     CHECK(clk[i].t_utc_ns == log.clocks[i].t_utc_ns - 30 * kNsPerSecond);
 }
+
+TEST_CASE("A looped replay moves each lap later so that times keep increasing", "[driver]") {
+  MBEMU_REQUIRE_DATA(path, "navlogs/rst39.log");
+  const NavLog log = read_nav_log(path);
+  ReplayOptions o;
+  o.rate = 1.0;
+  o.loop = true;
+  NavReplay r(log, o);
+  // Log span: first frame 20:41:32.000 (PASHR), last 20:41:36.000 (ZDA): 4 s, so a lap is 6 s
+  // (the span + 1 s, rounded up to whole seconds).
+  std::vector<mbemu::model::AttitudeSample> att;
+  NavHandlers h;
+  h.attitude = [&](const mbemu::model::AttitudeSample& a) { att.push_back(a); };
+  NavDecoder dec({}, h);
+  std::int64_t last_offset = -1;
+  for (std::size_t i = 0; i < 2 * log.entries.size(); ++i) {
+    auto item = r.next();
+    REQUIRE(item);
+    CHECK(item->offset_ns >= last_offset);
+    last_offset = item->offset_ns;
+    const std::string line = std::string(item->bytes) + "\r\n";
+    dec.feed(std::span(reinterpret_cast<const std::uint8_t*>(line.data()), line.size()),
+             ArrivalStamp{item->t_utc_ns, 0});
+  }
+  CHECK(r.laps() == 1);
+  CHECK(dec.counters().rejected() == 0);
+  REQUIRE(att.size() == 2 * log.attitudes.size());
+  const std::size_t n = log.attitudes.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    CHECK(att[i].t_utc_ns == log.attitudes[i].t_utc_ns);
+    CHECK(att[n + i].t_utc_ns == log.attitudes[i].t_utc_ns + 6 * kNsPerSecond);
+  }
+  // Replay offsets of lap 2 start 6 s after lap 1's.
+  CHECK(last_offset == 6 * kNsPerSecond + 4 * kNsPerSecond);
+}
