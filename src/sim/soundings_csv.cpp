@@ -1,6 +1,6 @@
 #include "src/sim/soundings_csv.hpp"
 
-#include <cstdio>
+#include <charconv>
 
 namespace mbemu::sim {
 
@@ -18,44 +18,70 @@ const char* reason_name(model::InvalidReason r) noexcept {
   return "unknown";
 }
 
+namespace {
+
+/// Appends a number (fixed notation, `decimals` digits) and a separator. std::to_chars: no
+/// locale, no printf parsing, exact round-trip of what it prints.
+void put(std::string& out, double v, int decimals, char sep = ',') {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
+  out.append(buf, r.ptr);
+  out.push_back(sep);
+}
+
+void put(std::string& out, unsigned long v) {
+  char buf[24];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
+  out.push_back(',');
+}
+
+}  // namespace
+
 void append_soundings_csv(const model::Ping& ping, std::span<const BeamTruth> truth,
                           std::string& out) {
-  char buf[512];
-  const double t_s = static_cast<double>(ping.t_utc_ns / model::kNsPerSecond) +
-                     static_cast<double>(ping.t_utc_ns % model::kNsPerSecond) * 1e-9;
+  // Transmit time as seconds.micro: integer and fractional parts apart (no rounding of 1e9).
+  char tbuf[48];
+  const model::UtcNs sec = ping.t_utc_ns / model::kNsPerSecond;
+  const model::UtcNs us = (ping.t_utc_ns % model::kNsPerSecond) / 1000;
+  auto r = std::to_chars(tbuf, tbuf + 24, sec);
+  *r.ptr++ = '.';
+  for (model::UtcNs d = 100000; d > 0; d /= 10) *r.ptr++ = static_cast<char>('0' + (us / d) % 10);
+  const std::string_view t_text(tbuf, static_cast<std::size_t>(r.ptr - tbuf));
   for (std::size_t i = 0; i < ping.soundings.size(); ++i) {
     const model::Sounding& s = ping.soundings[i];
     const bool valid = s.valid();
-    int n = std::snprintf(buf, sizeof buf, "%u,%u,%.6f,%d,%s,", ping.ping_counter,
-                          static_cast<unsigned>(s.beam_index), t_s, valid ? 1 : 0,
-                          reason_name(s.invalid_reason));
-    out.append(buf, static_cast<std::size_t>(n));
+    put(out, static_cast<unsigned long>(ping.ping_counter));
+    put(out, static_cast<unsigned long>(s.beam_index));
+    out.append(t_text);
+    out.append(valid ? ",1," : ",0,");
+    out.append(reason_name(s.invalid_reason));
+    out.push_back(',');
     if (valid) {
-      n = std::snprintf(buf, sizeof buf, "%.9f,%.9f,%.4f,%.4f,%.4f,",
-                        ping.lat_deg + static_cast<double>(s.delta_lat_deg),
-                        ping.lon_deg + static_cast<double>(s.delta_lon_deg),
-                        static_cast<double>(s.x_m), static_cast<double>(s.y_m),
-                        static_cast<double>(s.z_m));
-      out.append(buf, static_cast<std::size_t>(n));
+      put(out, ping.lat_deg + static_cast<double>(s.delta_lat_deg), 9);
+      put(out, ping.lon_deg + static_cast<double>(s.delta_lon_deg), 9);
+      put(out, static_cast<double>(s.x_m), 4);
+      put(out, static_cast<double>(s.y_m), 4);
+      put(out, static_cast<double>(s.z_m), 4);
     } else {
       out.append(",,,,,");
     }
     if (i < truth.size() && truth[i].valid) {
-      n = std::snprintf(buf, sizeof buf, "%.4f,%.4f,%.4f,", truth[i].p_surface.x(),
-                        truth[i].p_surface.y(), truth[i].p_surface.z());
-      out.append(buf, static_cast<std::size_t>(n));
+      put(out, truth[i].p_surface.x(), 4);
+      put(out, truth[i].p_surface.y(), 4);
+      put(out, truth[i].p_surface.z(), 4);
     } else {
       out.append(",,,");
     }
     if (valid) {
-      n = std::snprintf(buf, sizeof buf, "%.7f,%.3f,%.2f\n", static_cast<double>(s.twtt_s),
-                        static_cast<double>(s.beam_angle_re_vertical_deg),
-                        static_cast<double>(s.reflectivity_db));
+      put(out, static_cast<double>(s.twtt_s), 7);
+      put(out, static_cast<double>(s.beam_angle_re_vertical_deg), 3);
+      put(out, static_cast<double>(s.reflectivity_db), 2, '\n');
     } else {
-      n = std::snprintf(buf, sizeof buf, ",%.3f,\n",
-                        static_cast<double>(s.beam_angle_re_vertical_deg));
+      out.push_back(',');
+      put(out, static_cast<double>(s.beam_angle_re_vertical_deg), 3);
+      out.push_back('\n');
     }
-    out.append(buf, static_cast<std::size_t>(n));
   }
 }
 

@@ -1,6 +1,7 @@
 mbemu_add_test(test_sim
   SOURCES test_frames.cpp test_nav_buffer.cpp test_error_model.cpp test_acoustics.cpp
           test_preset.cpp test_sonar.cpp test_steady_state.cpp
+          test_soundings_csv.cpp
   LIBS mbemu::sim)
 
 # Benchmark of the ping simulation (not a test: timings never go into tests).
