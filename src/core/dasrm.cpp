@@ -13,6 +13,7 @@ namespace mbemu::core {
 namespace {
 
 constexpr double kMaxNearChord_m = 10.0;
+constexpr double kChordOverlap = 1e-9;  // fraction of a chord
 
 TriangleMesh mesh_of(const std::shared_ptr<const HeightField>& field) {
   if (!field) throw std::invalid_argument("DasrmTracer: null height field");
@@ -70,9 +71,11 @@ Hit DasrmTracer::trace(const RayLaunch& launch, const SvpLayers& svp,
   const double z_bottom_m = mesh_.bounds_hi().z();
 
   double s_m = 0.0;
-  if (options_.start_at_top && mesh_.bounds_lo().z() > ray.origin_ned().z()) {
+  // Objects: start 1 m above the shallowest vertex (never on a surface itself).
+  const double top_z_m = mesh_.bounds_lo().z() - 1.0;
+  if (options_.start_at_top && top_z_m > ray.origin_ned().z()) {
     RayPoint top;
-    if (!ray.at_depth(mesh_.bounds_lo().z(), top)) {
+    if (!ray.at_depth(top_z_m, top)) {
       hit.status = HitStatus::turned;
       return hit;
     }
@@ -126,18 +129,22 @@ Hit DasrmTracer::trace(const RayLaunch& launch, const SvpLayers& svp,
     std::sort(sc.triangles.begin(), sc.triangles.end());
     sc.triangles.erase(std::unique(sc.triangles.begin(), sc.triangles.end()), sc.triangles.end());
 
+    // The chord is tested from slightly behind its start to slightly past its end, so that a
+    // surface exactly at a shared end point is found by one of the two chords.
+    const Eigen::Vector3d origin = wa - kChordOverlap * chord;
     double best_f = 2.0;
     std::uint32_t best_tri = 0;
     for (std::uint32_t t : sc.triangles) {
       TriangleHit th;
       ++sc.triangle_tests;
-      if (moller_trumbore(wa, chord, mesh_.vertex(t, 0), mesh_.vertex(t, 1), mesh_.vertex(t, 2),
-                          best_f < 1.0 ? best_f : 1.0, th) &&
+      if (moller_trumbore(origin, chord, mesh_.vertex(t, 0), mesh_.vertex(t, 1),
+                          mesh_.vertex(t, 2), std::min(best_f, 1.0 + 2.0 * kChordOverlap), th) &&
           th.t < best_f) {
         best_f = th.t;
         best_tri = t;
       }
     }
+    best_f = std::clamp(best_f - kChordOverlap, 0.0, best_f);
 
     if (best_f <= 1.0) {
       const Eigen::Vector3d& v0 = mesh_.vertex(best_tri, 0);

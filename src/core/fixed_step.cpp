@@ -1,5 +1,6 @@
 #include "src/core/fixed_step.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include <Eigen/Geometry>
@@ -77,8 +78,12 @@ Hit FixedStepBvhTracer::trace(const RayLaunch& launch, const SvpLayers& svp,
     if (scene.distance_m(wa) <= d_limit_m) {
       ++sc.bvh_queries;
       const Eigen::Vector3d chord = wb - wa;
+      // From slightly behind the start to slightly past the end: a surface exactly at a shared
+      // end point is found by one of the two chords.
+      constexpr double kOverlap = 1e-9;
       BvhHit bh;
-      if (bvh_.intersect(wa, chord, 1.0, bh)) {
+      if (bvh_.intersect(wa - kOverlap * chord, chord, 1.0 + 2.0 * kOverlap, bh)) {
+        bh.t = std::clamp(bh.t - kOverlap, 0.0, 1.0);
         const Eigen::Vector3d p = wa + bh.t * chord;
         const Eigen::Vector3d& v0 = mesh_.vertex(bh.triangle, 0);
         const Eigen::Vector3d normal =
