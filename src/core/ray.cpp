@@ -1,6 +1,8 @@
 #include "src/core/ray.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cstddef>
 #include <cmath>
 #include <limits>
 
@@ -103,7 +105,12 @@ bool Ray::extend() const noexcept {
   } else {
     b.z_m = depth[j];
     b.c_m_s = speed[j];
-    b.cos = layer::cos_theta_from(p_, a.g_per_s, b.z_m - a.z_m, a.c_m_s, b.c_m_s, a.cos);
+    // From the start, not from the previous boundary: exact (c_k - c0 has no rounding error,
+    // Sterbenz), and it keeps the boundaries independent so consecutive steps overlap in the CPU.
+    const Node& s0 = nodes_.front();
+    const double cos2 =
+        s0.cos * s0.cos - p_ * p_ * (b.c_m_s - s0.c_m_s) * (b.c_m_s + s0.c_m_s);
+    b.cos = cos2 > 0.0 ? std::sqrt(cos2) : 0.0;
     b.g_per_s = (j + 1 < depth.size()) ? grad[j] : 0.0;
     next_point_ = j + 1;
     complete_ = (next_point_ == depth.size());
@@ -117,8 +124,73 @@ bool Ray::extend() const noexcept {
   return true;
 }
 
+void Ray::extend_run(std::size_t count) const noexcept {
+  constexpr std::size_t kRun = 16;
+  const auto depth = svp_->depth_m();
+  const auto speed = svp_->speed_m_s();
+  const auto grad = svp_->gradient_per_s();
+  const std::size_t n = depth.size();
+  const std::size_t j = next_point_;
+  // Boundaries j .. j + m - 1, all above the turning depth; the turning node is scalar.
+  std::size_t m = std::min({count, kRun, n - j});
+  while (m > 0 && depth[j + m - 1] >= turning_depth_m_) --m;
+  if (m == 0) {
+    extend();
+    return;
+  }
+  const Node& s0 = nodes_.front();
+  const Node& a = nodes_.back();
+  const double cos0_sq = s0.cos * s0.cos;
+  const double c0 = s0.c_m_s;
+  const double p2 = p_ * p_;
+  std::array<double, kRun + 1> z;
+  std::array<double, kRun + 1> c;
+  std::array<double, kRun + 1> cos;
+  std::array<double, kRun + 1> g;
+  z[0] = a.z_m;
+  c[0] = a.c_m_s;
+  cos[0] = a.cos;
+  g[0] = a.g_per_s;
+  for (std::size_t i = 1; i <= m; ++i) {
+    const std::size_t q = j + i - 1;
+    z[i] = depth[q];
+    c[i] = speed[q];
+    g[i] = q + 1 < n ? grad[q] : 0.0;
+  }
+  // Cosines from the start (exact differences c - c0), independent of each other.
+  for (std::size_t i = 1; i <= m; ++i) {
+    cos[i] = std::sqrt(std::max(0.0, cos0_sq - p2 * (c[i] - c0) * (c[i] + c0)));
+  }
+  std::array<double, kRun> dh;
+  std::array<double, kRun> dt;
+  std::array<double, kRun> ds;
+  std::array<double, kRun> range;
+  layer::steps(m, p_, z.data(), c.data(), cos.data(), g.data(), dh.data(), dt.data(), ds.data(),
+               range.data());
+  double h = a.h_m;
+  double t = a.t_s;
+  double s = a.s_m;
+  for (std::size_t i = 0; i < m; ++i) {
+    h += dh[i];
+    t += dt[i];
+    s += ds[i];
+    nodes_.push_back(Node{z[i + 1], c[i + 1], cos[i + 1], h, t, s, g[i + 1]});
+  }
+  next_point_ = j + m;
+  complete_ = (next_point_ == n);
+}
+
 void Ray::cover_depth(double depth_m) const noexcept {
-  while (!complete_ && nodes_.back().z_m < depth_m) extend();
+  if (complete_ || nodes_.back().z_m >= depth_m) return;
+  // All boundaries above depth_m and the first one at or below it.
+  const auto depth = svp_->depth_m();
+  const auto below = static_cast<std::size_t>(
+      std::lower_bound(depth.begin() + static_cast<std::ptrdiff_t>(next_point_), depth.end(),
+                       depth_m) -
+      depth.begin());
+  while (!complete_ && nodes_.back().z_m < depth_m) {
+    extend_run(below >= next_point_ ? below + 1 - next_point_ : 1);
+  }
 }
 
 std::size_t Ray::segment_of_depth(double depth_m) const noexcept {
@@ -178,7 +250,7 @@ bool Ray::at_depth(double depth_m, RayPoint& out) const noexcept {
 
 bool Ray::at_path_length(double path_m, RayPoint& out) const noexcept {
   if (svp_ == nullptr || !(path_m >= 0.0) || !std::isfinite(path_m)) return false;
-  while (!complete_ && nodes_.back().s_m < path_m) extend();
+  while (!complete_ && nodes_.back().s_m < path_m) extend_run(4);
   if (path_m > nodes_.back().s_m && std::isfinite(turning_depth_m_)) return false;
   const auto it = std::upper_bound(nodes_.begin(), nodes_.end(), path_m,
                                    [](double s, const Node& n) { return s < n.s_m; });
@@ -204,7 +276,7 @@ bool Ray::at_path_length(double path_m, RayPoint& out) const noexcept {
 
 bool Ray::at_time(double t_s, RayPoint& out) const noexcept {
   if (svp_ == nullptr || !(t_s >= 0.0) || !std::isfinite(t_s)) return false;
-  while (!complete_ && nodes_.back().t_s < t_s) extend();
+  while (!complete_ && nodes_.back().t_s < t_s) extend_run(4);
   if (t_s > nodes_.back().t_s && std::isfinite(turning_depth_m_)) return false;
   const auto it = std::upper_bound(nodes_.begin(), nodes_.end(), t_s,
                                    [](double t, const Node& n) { return t < n.t_s; });

@@ -84,6 +84,8 @@ class Ray {
   bool start(const SvpLayers& svp, const Eigen::Vector3d& p0_ned, double sin0, double cos0) noexcept;
   /// Appends the next node; false when the table is complete.
   bool extend() const noexcept;
+  /// Appends up to `count` (>= 1) nodes at once, vectorised (the turning node alone).
+  void extend_run(std::size_t count) const noexcept;
   /// Builds the table down to depth_m (or to its end).
   void cover_depth(double depth_m) const noexcept;
   /// Index of the node starting the segment that holds depth_m (table covers depth_m).
