@@ -38,6 +38,44 @@ std::uint64_t NavCounters::rejected() const noexcept {
   return n;
 }
 
+void append_summary(std::string& out, const NavCounters& c, const LexerCounters& lx) {
+  bool first_type = true;
+  for (std::size_t t = 0; t < kMessageTypeCount; ++t) {
+    bool any = false;
+    for (std::size_t s = 0; s < kParseStatusCount; ++s) {
+      const std::uint64_t n = c.by_type[t][s];
+      if (n == 0) continue;
+      if (!any) {
+        if (!first_type) out += "; ";
+        out += to_string(static_cast<MessageType>(t));
+        any = true;
+        first_type = false;
+      }
+      out += ' ';
+      out += to_string(static_cast<ParseStatus>(s));
+      out += '=';
+      out += std::to_string(n);
+    }
+  }
+  const std::pair<const char*, std::uint64_t> lexer_counts[] = {
+      {"garbage_bytes", lx.garbage_bytes},     {"interrupted", lx.interrupted},
+      {"bad_chars", lx.bad_chars},             {"oversize_lines", lx.oversize_lines},
+      {"rejected_binary", lx.rejected_binary}, {"truncated_binary", lx.truncated_binary}};
+  bool lexer_any = false;
+  for (const auto& [name, n] : lexer_counts) {
+    if (n == 0) continue;
+    if (!lexer_any) {
+      if (!first_type) out += "; ";
+      out += "lexer";
+      lexer_any = true;
+    }
+    out += ' ';
+    out += name;
+    out += '=';
+    out += std::to_string(n);
+  }
+}
+
 NavDecoder::NavDecoder(NavDecoderOptions options, NavHandlers handlers)
     : options_(options), handlers_(std::move(handlers)), lexer_(options.lexer) {
   position_.raw_sentence.reserve(options_.lexer.max_line_bytes);

@@ -20,6 +20,7 @@
 #include <functional>
 #include <optional>
 #include <span>
+#include <string>
 
 #include "drivers/lexer.hpp"
 #include "drivers/nav_message.hpp"
@@ -79,6 +80,10 @@ struct NavCounters {
   /// Frames dropped as broken (bad checksum, missing checksum, bad framing, bad fields ...).
   [[nodiscard]] std::uint64_t rejected() const noexcept;
 };
+
+/// Appends the nonzero counts as one line for a status log, e.g.
+/// "GGA ok=10 bad_checksum=1; HDT ok=5; lexer garbage_bytes=3 oversize_lines=1".
+void append_summary(std::string& out, const NavCounters& counters, const LexerCounters& lexer);
 
 struct NavHandlers {
   std::function<void(const model::PositionSample&)> position;

@@ -242,3 +242,15 @@ TEST_CASE("A bare time of day rolls over midnight against the stream's reference
   CHECK(t[0] == 1704067200LL * 1'000'000'000LL - 500'000'000LL);
   CHECK(t[1] == 1704067200LL * 1'000'000'000LL + 500'000'000LL);
 }
+
+TEST_CASE("The counter summary lists nonzero counts by type, status and lexer reason",
+          "[driver]") {
+  NavDecoder dec;
+  dec.set_time_reference(1406851200LL * 1'000'000'000LL);
+  const std::string s = kSentences[4] + "\r\n" + kSentences[4] + "\r\n$INHDT,218.26,T*1B\r\n\x01\x02";
+  dec.feed(std::span(reinterpret_cast<const std::uint8_t*>(s.data()), s.size()), ArrivalStamp{});
+  std::string line;
+  append_summary(line, dec.counters(), dec.lexer_counters());
+  // A frame that fails its checksum is not trusted to say its type: it counts under "other".
+  CHECK(line == "other bad_checksum=1; HDT ok=2; lexer garbage_bytes=2");
+}
