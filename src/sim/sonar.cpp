@@ -374,6 +374,12 @@ PingStatus Sonar::ping(model::UtcNs t_tx, const NavBuffer& nav, model::Ping& out
     return std::acos(std::clamp(-arrival.dot(n_up), -1.0, 1.0));
   };
 
+  const double bs_normal_lin = std::pow(10.0, 0.1 * p.bs_normal_db);
+  const double bs_oblique_lin = std::pow(10.0, 0.1 * p.bs_oblique_db);
+  const double spec_w = deg2rad(p.specular_width_deg);
+  const double inv_two_w2 = 1.0 / (2.0 * spec_w * spec_w);
+  // Two-way absorption as an exponent: 10^(-2 a r / 10^4) = exp(-(2 a ln 10 / 10^4) r).
+  const double absorption_np_per_m2 = 2.0 * absorption_db_per_km_ * std::log(10.0) * 1e-4;
   const double w_along = deg2rad(p.beam_width_along_deg);
   const double w_across = deg2rad(p.beam_width_across_deg);
   double longest_twtt_s = 0.0;
@@ -398,7 +404,8 @@ PingStatus Sonar::ping(model::UtcNs t_tx, const NavBuffer& nav, model::Ping& out
       reject(model::InvalidReason::no_bottom);
       continue;
     }
-    // Per-ray energy: beam pattern, backscatter, two-way spreading and absorption.
+    // Per-ray energy (linear, relative): beam pattern, backscatter (the same law as
+    // backscatter_db), two-way spherical spreading r^-4 and absorption.
     const core::Hit* hits = &m.hits[b * rays];
     double sum_e = 0.0;
     std::size_t first = rays;
@@ -407,10 +414,11 @@ PingStatus Sonar::ping(model::UtcNs t_tx, const NavBuffer& nav, model::Ping& out
       if (!hits[k].ok()) continue;
       const double inc = incidence_of(hits[k], m.launches[b * rays + k].dir_ned);
       m.ray_incidence_rad[b * rays + k] = inc;
-      const double bs = backscatter_db(inc, p.bs_normal_db, p.bs_oblique_db,
-                                       deg2rad(p.specular_width_deg));
-      const double tl = transmission_loss_db(hits[k].path_m, absorption_db_per_km_);
-      const double e = rays_[k].weight * std::pow(10.0, 0.1 * (bs - 2.0 * tl));
+      const double ci = std::cos(inc);
+      const double bs_lin = bs_normal_lin * std::exp(-inc * inc * inv_two_w2) + bs_oblique_lin * ci * ci;
+      const double r = std::max(hits[k].path_m, 1.0);
+      const double r2 = r * r;
+      const double e = rays_[k].weight * bs_lin * std::exp(-absorption_np_per_m2 * r) / (r2 * r2);
       m.ray_energy[b * rays + k] = e;
       sum_e += e;
       if (first == rays || hits[k].t_oneway_s < hits[first].t_oneway_s) first = k;
