@@ -275,10 +275,10 @@ Hit Walk::run() noexcept {
   // Cell of a level holding coordinate `x` (level-0 units), ties broken along the direction.
   const auto index_of = [](double x, double dx, std::size_t level, std::size_t n,
                            std::size_t first, std::size_t last) {
-    const double s = x * kInvPow2[level];
-    double f = std::floor(s);
-    if (s == f && dx < 0.0 && f > 0.0) f -= 1.0;
-    auto k = static_cast<std::size_t>(std::max(0.0, f));
+    // x >= 0 inside the grid, so truncation is floor (std::floor is a library call here).
+    const double s = std::max(0.0, x * kInvPow2[level]);
+    auto k = static_cast<std::size_t>(s);
+    if (dx < 0.0 && k > 0 && s == static_cast<double>(k)) --k;
     k = std::min(k, n - 1);
     return std::clamp(k, first, last);
   };

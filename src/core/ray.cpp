@@ -17,18 +17,22 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 bool Ray::init(const SvpLayers& svp, const Eigen::Vector3d& p0_ned,
                const Eigen::Vector3d& dir_ned) noexcept {
   svp_ = nullptr;
-  if (!p0_ned.allFinite() || !dir_ned.allFinite()) return false;
-  const double norm = dir_ned.norm();
-  if (!(norm > 0.0) || !(dir_ned.z() > 0.0)) return false;
-  const double hxy = std::hypot(dir_ned.x(), dir_ned.y());
+  if (!p0_ned.allFinite() || !dir_ned.allFinite() || !(dir_ned.z() > 0.0)) return false;
+  // Scaled by the largest component first: no overflow or underflow (std::hypot is slow).
+  const double scale = std::max({std::fabs(dir_ned.x()), std::fabs(dir_ned.y()), dir_ned.z()});
+  const double dx = dir_ned.x() / scale;
+  const double dy = dir_ned.y() / scale;
+  const double dz = dir_ned.z() / scale;
+  const double hxy = std::sqrt(dx * dx + dy * dy);
+  const double norm = std::sqrt(hxy * hxy + dz * dz);
   if (hxy > 0.0) {
-    cos_az_ = dir_ned.x() / hxy;
-    sin_az_ = dir_ned.y() / hxy;
+    cos_az_ = dx / hxy;
+    sin_az_ = dy / hxy;
   } else {
     cos_az_ = 1.0;
     sin_az_ = 0.0;
   }
-  return start(svp, p0_ned, hxy / norm, dir_ned.z() / norm);
+  return start(svp, p0_ned, hxy / norm, dz / norm);
 }
 
 bool Ray::init_angle(const SvpLayers& svp, const Eigen::Vector3d& p0_ned, double theta0_rad,

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <vector>
 
 #include "src/core/hasrm.hpp"
@@ -46,20 +47,23 @@ int main(int argc, char** argv) {
   std::vector<Hit> hits(rays.size());
   for (const unsigned threads : {1U, 0U}) {
     std::vector<double> ms;
+    const std::clock_t cpu0 = std::clock();
     for (int k = 0; k < repeats; ++k) {
       const auto t0 = std::chrono::steady_clock::now();
       trace_batch(tracer, svp, rays, hits, threads);
       const auto t1 = std::chrono::steady_clock::now();
       ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
     }
+    const double cpu_ms = 1e3 * static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC / repeats;
     std::sort(ms.begin(), ms.end());
     const double median = ms[ms.size() / 2];
     std::size_t ok = 0;
     for (const Hit& h : hits) ok += h.ok() ? 1 : 0;
     std::printf("depth %.0f m, %zu rays (%d per beam), svp %zu points, threads %u: %.2f ms per ping "
-                "(min %.2f), %.2f M rays/s, %zu hits\n",
+                "(min %.2f), %.2f M rays/s, CPU %.2f ms per ping (%.0f ns per ray), %zu hits\n",
                 depth_m, rays.size(), side * side, svp.depth_m().size(), threads, median, ms.front(),
-                static_cast<double>(rays.size()) / median / 1e3, ok);
+                static_cast<double>(rays.size()) / median / 1e3, cpu_ms,
+                cpu_ms * 1e6 / static_cast<double>(rays.size()), ok);
   }
   // Work per ray, single thread.
   auto scratch = tracer.make_scratch();
