@@ -305,3 +305,19 @@ TEST_CASE("Random rays over steep random relief find the same first contact as t
     compare(tracer, svp, launch(p0, theta(rng), az(rng)), *scratch);
   }
 }
+
+TEST_CASE("HASRM stays exact through a dense 1 m CTD cast", "[core]") {
+  // 1000 layers of 1 m: rounding must not accumulate across the layer table.
+  const SvpLayers svp = dense_munk_svp(1.0, 1000.0);
+  GridSpec g;
+  g.rows_north = 61;
+  g.cols_east = 161;
+  g.cell_m = 10.0;
+  const HasrmTracer tracer(rough_terrain(g, 400.0, 30.0, 21));
+  auto scratch = tracer.make_scratch();
+  const Eigen::Vector3d p0(g.centre_x_m(), g.centre_y_m(), 4.5);
+  for (const double theta : {0.0, 12.0, 35.0, 55.0, 62.0}) {
+    compare(tracer, svp, launch(p0, theta, 90.0), *scratch);
+    compare(tracer, svp, launch(p0, theta, 270.0), *scratch);
+  }
+}
