@@ -6,3 +6,10 @@ mbemu_add_test(test_core_baselines
     ${CMAKE_CURRENT_LIST_DIR}/test_dasrm.cpp
     ${CMAKE_CURRENT_LIST_DIR}/test_scene.cpp
   LIBS mbemu::core mbemu_test_reference_tracer)
+
+# `mbemu bench --quick --json`: the JSON's shape, not its timings.
+if(TARGET mbemu)
+  add_test(NAME bench_quick_json
+    COMMAND ${CMAKE_COMMAND} -DMBEMU=$<TARGET_FILE:mbemu> -P ${CMAKE_CURRENT_LIST_DIR}/bench_json_check.cmake)
+  set_tests_properties(bench_quick_json PROPERTIES TIMEOUT 300 LABELS "core;tools")
+endif()

@@ -1,0 +1,312 @@
+// mbemu bench: the paper's Tables 1 and 2 (hasrm-paper.md, section 3) for HASRM, DASRM and the
+// fixed-step BVH + AABB baseline, measured in one run on this machine.
+// Table 1: random-relief terrains of mean depth 100, 500 and 1000 m (10 m cells), 128 beams over
+// 120 deg, 1 x 1 deg beams, 4 rays per beam. Table 2: the 1000 m terrain with 4, 16, 25, 100 and
+// 400 rays per beam. Each with all hardware threads and with one; a deep-water Munk profile of
+// 50 layers, and HASRM also with a dense 1 m cast (1000 layers). Prints ms per ping, rays per
+// second and each method's time ratio to HASRM in the same configuration; --json prints one JSON
+// array of rows instead.
+// Pings are taken along a straight north-going track (5 m apart) from the terrain's centre, the
+// transducer 5 m deep; every ping traces all its rays with trace_batch. Seeds fix the terrain.
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "src/core/height_field.hpp"
+#include "src/core/synthetic_svp.hpp"
+#include "src/core/synthetic_terrain.hpp"
+#include "src/core/tracer.hpp"
+#include "src/core/tracer_factory.hpp"
+#include "tools/cli.hpp"
+
+namespace mbemu::tools {
+namespace {
+
+constexpr int kBeams = 128;
+constexpr double kSwathDeg = 120.0;
+constexpr double kBeamWidthDeg = 1.0;
+constexpr double kCellM = 10.0;
+constexpr double kTransducerDepthM = 5.0;
+constexpr double kPingSpacingM = 5.0;
+
+struct Row {
+  int table = 1;
+  std::string method;
+  std::string svp;  // "munk_50" or "ctd_1m"
+  std::size_t layers = 0;
+  double depth_m = 0.0;
+  int rays_per_beam = 0;
+  unsigned threads = 1;
+  int pings = 0;
+  double ms_per_ping = 0.0;
+  double rays_per_s = 0.0;
+  double hit_fraction = 0.0;
+  double build_ms = 0.0;
+  double ratio_to_hasrm = 0.0;  // this row's time / HASRM's (same table, depth, rays, threads, svp)
+};
+
+/// A random-relief terrain wide enough for a 120 deg swath (plus refraction and the track).
+std::shared_ptr<const core::HeightField> bench_terrain(double mean_depth_m, std::uint64_t seed,
+                                                       int pings) {
+  const double relief_m = std::max(10.0, 0.1 * mean_depth_m);
+  const double half_swath_m = (mean_depth_m + relief_m) * std::tan(61.0 * std::numbers::pi / 180.0);
+  const double half_m = 1.1 * half_swath_m + 100.0 + 0.5 * kPingSpacingM * pings;
+  core::GridSpec g;
+  g.cell_m = kCellM;
+  g.rows_north = g.cols_east = static_cast<std::size_t>(std::ceil(2.0 * half_m / kCellM)) + 1;
+  return std::make_shared<const core::HeightField>(
+      core::rough_terrain(g, mean_depth_m, relief_m, seed));
+}
+
+/// One ping's rays: 128 beams equiangular over the swath (across track, in the east-down
+/// plane of a vessel heading north), each with n = k x k rays spread over its 1 deg cone by a
+/// concentric square-to-disc map of a k x k grid of cell centres.
+std::vector<core::RayLaunch> ping_rays(const Eigen::Vector3d& p0_ned, int rays_per_beam) {
+  const int k = std::max(1, static_cast<int>(std::lround(std::sqrt(rays_per_beam))));
+  const double deg = std::numbers::pi / 180.0;
+  const double cone_half_rad = 0.5 * kBeamWidthDeg * deg;
+  std::vector<core::RayLaunch> rays;
+  rays.reserve(static_cast<std::size_t>(kBeams * k * k));
+  for (int b = 0; b < kBeams; ++b) {
+    const double beam_rad = (-0.5 * kSwathDeg + kSwathDeg * b / (kBeams - 1)) * deg;
+    for (int i = 0; i < k; ++i) {
+      for (int j = 0; j < k; ++j) {
+        // Concentric map (Shirley-Chiu) of the cell centre to the unit disc.
+        const double a = 2.0 * (i + 0.5) / k - 1.0;
+        const double c = 2.0 * (j + 0.5) / k - 1.0;
+        double r = 0.0;
+        double phi = 0.0;
+        if (std::abs(a) > std::abs(c)) {
+          r = a;
+          phi = 0.25 * std::numbers::pi * (c / a);
+        } else if (c != 0.0) {
+          r = c;
+          phi = 0.5 * std::numbers::pi - 0.25 * std::numbers::pi * (a / c);
+        }
+        const double along = cone_half_rad * r * std::cos(phi);
+        const double across = beam_rad + cone_half_rad * r * std::sin(phi);
+        core::RayLaunch ray;
+        ray.p0_ned = p0_ned;
+        ray.dir_ned = Eigen::Vector3d(std::sin(along), std::cos(along) * std::sin(across),
+                                      std::cos(along) * std::cos(across));
+        rays.push_back(ray);
+      }
+    }
+  }
+  return rays;
+}
+
+struct Scene {
+  double depth_m = 0.0;
+  std::shared_ptr<const core::HeightField> field;
+};
+
+/// Times `pings` pings (after one untimed warm-up ping) of one tracer.
+Row measure(const core::Tracer& tracer, const core::SvpLayers& svp, const Scene& scene,
+            int rays_per_beam, unsigned threads, int pings) {
+  const double cx = scene.field->x0_m() + 0.5 * kCellM * static_cast<double>(scene.field->rows() - 1);
+  const double cy = scene.field->y0_m() + 0.5 * kCellM * static_cast<double>(scene.field->cols() - 1);
+  auto fan_at = [&](int p) {
+    const double x = cx + kPingSpacingM * (p - 0.5 * pings);
+    return ping_rays(Eigen::Vector3d(x, cy, kTransducerDepthM), rays_per_beam);
+  };
+  const std::vector<core::RayLaunch> warm_up = fan_at(0);
+  std::vector<std::vector<core::RayLaunch>> fans;
+  for (int p = 1; p <= pings; ++p) fans.push_back(fan_at(p));
+  std::vector<core::Hit> hits(warm_up.size());
+  core::trace_batch(tracer, svp, warm_up, hits, threads);  // warm-up: scratch, caches
+  std::size_t hit_count = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (const auto& fan : fans) {
+    core::trace_batch(tracer, svp, fan, hits, threads);
+    for (const core::Hit& h : hits) hit_count += h.ok() ? 1 : 0;
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  Row row;
+  row.method = tracer.name();
+  row.depth_m = scene.depth_m;
+  row.rays_per_beam = rays_per_beam;
+  row.threads = threads;
+  row.pings = pings;
+  row.ms_per_ping = 1e3 * seconds / pings;
+  const double rays = static_cast<double>(hits.size()) * pings;
+  row.rays_per_s = rays / seconds;
+  row.hit_fraction = static_cast<double>(hit_count) / rays;
+  row.layers = svp.depth_m().size() - 1;
+  return row;
+}
+
+std::string json_of(const std::vector<Row>& rows) {
+  std::ostringstream os;
+  os.setf(std::ios::fixed);
+  os << "[\n";
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const Row& r = rows[k];
+    os.precision(4);
+    os << "  {\"table\": " << r.table << ", \"method\": \"" << r.method << "\", \"depth_m\": "
+       << r.depth_m << ", \"rays_per_beam\": " << r.rays_per_beam << ", \"threads\": " << r.threads
+       << ", \"ms_per_ping\": " << r.ms_per_ping << ", \"rays_per_s\": ";
+    os.precision(0);
+    os << r.rays_per_s;
+    os.precision(4);
+    os << ", \"svp\": \"" << r.svp << "\", \"layers\": " << r.layers << ", \"pings\": " << r.pings
+       << ", \"beams\": " << kBeams << ", \"hit_fraction\": " << r.hit_fraction
+       << ", \"build_ms\": " << r.build_ms << ", \"ratio_to_hasrm\": " << r.ratio_to_hasrm << "}"
+       << (k + 1 < rows.size() ? ",\n" : "\n");
+  }
+  os << "]\n";
+  return os.str();
+}
+
+void print_table(std::ostream& os, const std::vector<Row>& rows, int table,
+                 const std::vector<double>& columns, unsigned threads, double table2_depth_m) {
+  const bool t1 = table == 1;
+  os << (t1 ? "Table 1" : "Table 2") << ", " << threads << (threads == 1 ? " thread" : " threads")
+     << ": ms per ping (time / HASRM's), ";
+  if (t1)
+    os << kBeams << " beams x 4 rays, by mean depth";
+  else
+    os << table2_depth_m << " m, by rays per beam";
+  os << "\n  method           ";
+  for (double c : columns) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, t1 ? "%10.0f m" : "%10.0f r", c);
+    os << buf << "          ";
+  }
+  os << '\n';
+  for (const char* label : {"bvh", "dasrm", "hasrm", "hasrm ctd_1m"}) {
+    const std::string name(label);
+    const std::string method = name.substr(0, name.find(' '));
+    const std::string svp = name.find("ctd") != std::string::npos ? "ctd_1m" : "munk_50";
+    char head[32];
+    std::snprintf(head, sizeof head, "  %-16s", label);
+    os << head;
+    for (double c : columns) {
+      const auto it = std::find_if(rows.begin(), rows.end(), [&](const Row& r) {
+        return r.table == table && r.method == method && r.svp == svp && r.threads == threads &&
+               (t1 ? r.depth_m == c : r.rays_per_beam == static_cast<int>(c));
+      });
+      char buf[48];
+      if (it == rows.end())
+        std::snprintf(buf, sizeof buf, "%12s        ", "-");
+      else
+        std::snprintf(buf, sizeof buf, "%10.3f (%7.1fx)", it->ms_per_ping, it->ratio_to_hasrm);
+      os << buf << "  ";
+    }
+    os << '\n';
+  }
+  os << '\n';
+}
+
+int run_bench(const Args& args) {
+  const bool quick = args.flag("quick");
+  const bool json = args.flag("json");
+  const long pings_opt = args.integer_or("pings", quick ? 2 : 20);
+  const long seed_opt = args.integer_or("seed", 1);
+  if (pings_opt < 1) throw UsageError("--pings must be at least 1");
+  if (seed_opt < 0) throw UsageError("--seed must be >= 0");
+  const int pings = static_cast<int>(pings_opt);
+  // The BVH baseline is two orders of magnitude slower: a tenth of the pings (at least one).
+  const int bvh_pings = std::max(1, pings / 10);
+  const auto seed = static_cast<std::uint64_t>(seed_opt);
+  const unsigned hw = std::max(1U, std::thread::hardware_concurrency());
+  std::vector<unsigned> thread_counts = {hw};
+  if (hw > 1) thread_counts.push_back(1);
+
+  const core::SvpLayers munk = core::munk_svp(51, 5000.0);
+  const core::SvpLayers ctd = core::dense_munk_svp(1.0, 1000.0);
+  const std::vector<double> depths = quick ? std::vector<double>{100.0}
+                                           : std::vector<double>{100.0, 500.0, 1000.0};
+  const double table2_depth = quick ? 100.0 : 1000.0;
+  const std::vector<int> table2_rays = quick ? std::vector<int>{4, 16}
+                                             : std::vector<int>{4, 16, 25, 100, 400};
+
+  std::vector<Row> rows;
+  auto run_scene = [&](int table, double depth_m, const std::vector<int>& rays_per_beam) {
+    Scene scene{depth_m, bench_terrain(depth_m, seed, pings)};
+    for (std::string_view method : core::kTracerMethods) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const auto tracer = core::make_tracer(method, scene.field);
+      const double build_ms =
+          1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const int n = method == "bvh" ? bvh_pings : pings;
+      for (int rpb : rays_per_beam) {
+        for (unsigned threads : thread_counts) {
+          Row r = measure(*tracer, munk, scene, rpb, threads, n);
+          r.table = table;
+          r.svp = "munk_50";
+          r.build_ms = build_ms;
+          rows.push_back(r);
+          if (method == "hasrm") {
+            Row d = measure(*tracer, ctd, scene, rpb, threads, n);
+            d.table = table;
+            d.svp = "ctd_1m";
+            d.build_ms = build_ms;
+            rows.push_back(d);
+          }
+          if (!json) std::cerr << '.' << std::flush;
+        }
+      }
+    }
+  };
+  for (double d : depths) run_scene(1, d, {4});
+  run_scene(2, table2_depth, table2_rays);
+  if (!json) std::cerr << '\n';
+
+  // Ratios to HASRM measured in the same run and configuration.
+  for (Row& r : rows) {
+    const auto it = std::find_if(rows.begin(), rows.end(), [&](const Row& h) {
+      return h.method == "hasrm" && h.table == r.table && h.depth_m == r.depth_m &&
+             h.rays_per_beam == r.rays_per_beam && h.threads == r.threads && h.svp == "munk_50";
+    });
+    r.ratio_to_hasrm = it != rows.end() && it->ms_per_ping > 0.0 ? r.ms_per_ping / it->ms_per_ping : 0.0;
+  }
+
+  if (json) {
+    std::cout << json_of(rows);
+    return 0;
+  }
+  std::cout << "mbemu bench: " << kBeams << " beams over " << kSwathDeg << " deg, "
+            << kBeamWidthDeg << " x " << kBeamWidthDeg << " deg beams, random relief, "
+            << kCellM << " m cells; Munk SVP " << munk.depth_m().size() - 1
+            << " layers (ctd_1m: " << ctd.depth_m().size() - 1 << " layers); " << pings
+            << " pings per row (bvh: " << bvh_pings << "); seed " << seed << "\n\n";
+  for (unsigned threads : thread_counts) print_table(std::cout, rows, 1, depths, threads, table2_depth);
+  std::vector<double> cols(table2_rays.begin(), table2_rays.end());
+  for (unsigned threads : thread_counts) print_table(std::cout, rows, 2, cols, threads, table2_depth);
+  std::cout << "all rows:\n  table method svp      depth_m rays/beam threads ms/ping    rays/s    "
+               "hits  build_ms  x hasrm\n";
+  for (const Row& r : rows) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "  %5d %-6s %-8s %7.0f %9d %7u %8.3f %9.3g %6.3f %9.1f %8.2f\n",
+                  r.table, r.method.c_str(), r.svp.c_str(), r.depth_m, r.rays_per_beam, r.threads,
+                  r.ms_per_ping, r.rays_per_s, r.hit_fraction, r.build_ms, r.ratio_to_hasrm);
+    std::cout << buf;
+  }
+  return 0;
+}
+
+const Registrar kBench(Command{
+    "bench",
+    "the paper's Tables 1 and 2: HASRM vs DASRM vs BVH + AABB, ms per ping and rays/s",
+    "",
+    {
+        {"json", "", "print one JSON array of result rows instead of tables"},
+        {"quick", "", "a small run (100 m terrain, 4 and 16 rays per beam, 2 pings): a smoke test"},
+        {"pings", "N", "timed pings per row (default 20; 2 with --quick); BVH: N/10, at least 1"},
+        {"seed", "S", "terrain seed (default 1)"},
+    },
+    run_bench,
+});
+
+}  // namespace
+}  // namespace mbemu::tools
