@@ -29,7 +29,9 @@
 //
 // Time: the receive time of beam i is predicted from that beam's travel time in the previous
 // ping (the first ping: the depth under the vessel), so each ray is traced once.
-// Sensor errors are sampled once per ping, at transmit.
+// Sensor errors are sampled once per ping, at transmit. Live use: a receive time past the
+// NavBuffer's extrapolation limit falls back to the attitude at transmit; a daemon that wants the
+// full receive-time motion calls ping() for a transmit time at least one TWTT in the past.
 //
 // Determinism: for the same configuration, seed, terrain, SVP and sequence of ping() calls the
 // output is identical bit for bit (trace_threads = 1, or any count: rays are independent).
