@@ -1,5 +1,6 @@
 #include "protocols/all/record_encoder.hpp"
 
+#include <cmath>
 #include <type_traits>
 #include <utility>
 
@@ -24,6 +25,8 @@ void RecordEncoder::start(model::UtcNs t_utc_ns, const Emit& emit) {
   if (t_utc_ns > last_t_utc_ns_) last_t_utc_ns_ = t_utc_ns;
   if (started_) return;
   started_ = true;
+  // WLZ goes out as text with 3 decimals: the 'X' depths use exactly that value.
+  installation_.waterline_z_m = std::round(installation_.waterline_z_m * 1e3) / 1e3;
   DatagramBuilder b(buf_, framing_);
   encode_installation(b, installation_, t_utc_ns, false);
   out(emit);

@@ -14,6 +14,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -59,7 +60,7 @@ class RecordEncoder {
   RuntimeKey runtime_{};
   model::UtcNs last_t_utc_ns_ = 0;
   model::UtcNs last_clock_utc_ns_ = 0;
-  double last_heading_deg_ = 0.0;
+  double last_heading_deg_ = std::numeric_limits<double>::quiet_NaN();  ///< NaN until known
   std::uint16_t position_counter_ = 0;
   std::uint16_t attitude_counter_ = 0;
   std::uint16_t clock_counter_ = 0;

@@ -397,3 +397,66 @@ TEST_CASE("Garbage between datagrams is reported once and decoding resumes after
   CHECK(cut.back().info.status == DecodeStatus::truncated);
   CHECK(cut.back().info.type == "i");
 }
+
+TEST_CASE("A recording of every datagram type is written for the independent readers", "[protocol]") {
+  // build-dir/interop/mbemu_em2040.all: read by hand with pyall and MB-System (docs/interop-all.md).
+  model::Installation inst;
+  inst.model_number = 2040;
+  inst.serial_number = 217;
+  inst.waterline_z_m = -1.25;
+  inst.tx = {0.5, 0.0, 3.0, 0.0, 0.0, 0.0, 0.0};
+  inst.rx = {0.4, 0.0, 3.0, 0.0, 0.0, 0.0, 0.0};
+  inst.ship_name = "MBEMU";
+  const model::UtcNs t0 = model::from_civil(2020, 5, 12, 8, 30, 0);
+  std::vector<protocols::Record> records;
+  model::SoundVelocityProfile svp;
+  svp.t_utc_ns = t0 - 3600 * model::kNsPerSecond;
+  for (int i = 0; i <= 20; ++i) svp.points.push_back({10.0 * i, 1487.0 + 0.2 * i, 0.0, 0.0});
+  records.emplace_back(svp);
+  for (int k = 0; k < 10; ++k) {
+    const model::UtcNs t = t0 + k * 500'000'000LL;
+    if (k % 2 == 0) {
+      model::ClockSample c;
+      c.t_utc_ns = t;
+      c.t_received_utc_ns = t + 2'000'000;
+      c.pps_in_use = true;
+      records.emplace_back(c);
+    }
+    model::PositionSample pos;
+    pos.t_utc_ns = t;
+    pos.lat_deg = 59.4287512 + 1e-5 * k;
+    pos.lon_deg = 10.4889013 + 2e-5 * k;
+    pos.sog_m_s = 2.5F;
+    pos.cog_deg = 45.0F;
+    records.emplace_back(pos);
+    protocols::AttitudeBlock att;
+    for (int j = 0; j < 50; ++j) {
+      model::AttitudeSample a;
+      a.t_utc_ns = t + j * 10'000'000LL;
+      a.roll_deg = 2.0 * std::sin(0.01 * (k * 50 + j));
+      a.pitch_deg = 0.5;
+      a.heave_up_m = 0.1;
+      a.heading_deg = 45.0;
+      att.push_back(a);
+    }
+    records.emplace_back(att);
+    model::Ping p = test::all::make_ping(256, t);
+    p.ping_counter = static_cast<std::uint32_t>(100 + k);
+    p.lat_deg = pos.lat_deg;
+    p.lon_deg = pos.lon_deg;
+    p.heading_deg = 45.0F;
+    records.emplace_back(p);
+  }
+  const auto file = write_file(records, inst);
+  const auto decoded = test::all::decode_all(file);
+  std::size_t pings = 0;
+  for (const Decoded& d : decoded) {
+    CHECK(d.info.status == DecodeStatus::ok);
+    pings += std::holds_alternative<model::Ping>(d.record) ? 1 : 0;
+  }
+  CHECK(pings == 10);
+  const std::filesystem::path dir = std::filesystem::path(MBEMU_BUILD_DIR) / "interop";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "mbemu_em2040.all", std::ios::binary)
+      .write(reinterpret_cast<const char*>(file.data()), static_cast<std::streamsize>(file.size()));
+}

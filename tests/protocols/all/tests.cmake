@@ -5,4 +5,5 @@ mbemu_add_test(test_protocols_all
     ${CMAKE_CURRENT_LIST_DIR}/test_all_roundtrip.cpp
     ${CMAKE_CURRENT_LIST_DIR}/test_all_fuzz.cpp
     ${CMAKE_CURRENT_LIST_DIR}/test_all_udp.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/test_all_convert.cpp
   LIBS mbemu::protocols)
