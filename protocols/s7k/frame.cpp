@@ -24,6 +24,11 @@ Time7k to_time7k(model::UtcNs t_utc_ns) noexcept {
 
 model::UtcNs from_time7k(const Time7k& t) noexcept {
   if (t.year == 0 && t.day == 0 && t.hours == 0 && t.minutes == 0 && t.seconds == 0.0F) return 0;
+  // Fields outside their DFD ranges (or a year outside what UtcNs holds) give 0 = "no time".
+  if (t.year < 1900 || t.year > 2200 || t.day < 1 || t.day > 366 || t.hours > 23 || t.minutes > 59 ||
+      !(t.seconds >= 0.0F && t.seconds <= 61.0F)) {
+    return 0;
+  }
   return model::from_year_day(t.year, t.day) +
          (static_cast<model::UtcNs>(t.hours) * 60 + t.minutes) * 60 * model::kNsPerSecond +
          model::seconds_to_ns(static_cast<double>(t.seconds));

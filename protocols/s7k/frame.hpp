@@ -41,7 +41,8 @@ struct Time7k {
 };
 
 [[nodiscard]] Time7k to_time7k(model::UtcNs t_utc_ns) noexcept;
-/// 0 for the all-zero "no time" tag.
+/// 0 for the all-zero "no time" tag and for fields out of range (year outside 1900-2200, day
+/// outside 1-366, hours > 23, minutes > 59, seconds outside 0-61 or NaN).
 [[nodiscard]] model::UtcNs from_time7k(const Time7k& t) noexcept;
 
 /// Sum of the bytes as unsigned values, modulo 2^32 (the DRF checksum).

@@ -59,6 +59,7 @@ model::UtcNs get_time(ByteReader& r) noexcept {
 }
 
 std::uint16_t latency_ms(double latency_s) noexcept {
+  if (!std::isfinite(latency_s)) return 0;
   const double ms = std::round(latency_s * 1000.0);
   return static_cast<std::uint16_t>(std::clamp(ms, 0.0, 65535.0));
 }
@@ -541,7 +542,9 @@ DecodeStatus decode_position(const RecordView& v, model::PositionSample& out) no
   const auto sats = r.get<std::uint8_t>();  // optional: absent in short records
   if (!r.ok() && r.pos() < 36) return DecodeStatus::bad_length;
   if (datum != 0 || type != 0) return DecodeStatus::unsupported;  // grid coordinates
-  out.t_utc_ns = v.frame.t_utc_ns - model::seconds_to_ns(static_cast<double>(latency_s));
+  // The latency moves the time of validity back; implausible values (garbage) are ignored.
+  const bool latency_ok = std::isfinite(latency_s) && std::fabs(latency_s) < 1000.0F;
+  out.t_utc_ns = v.frame.t_utc_ns - (latency_ok ? model::seconds_to_ns(static_cast<double>(latency_s)) : 0);
   out.t_received_utc_ns = 0;
   out.lat_deg = lat * kRadToDeg;
   out.lon_deg = lon * kRadToDeg;

@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include <cstring>
+#include <limits>
 #include <random>
 
 #include "protocols/byte_io.hpp"
@@ -52,6 +53,11 @@ TEST_CASE("7KTIME holds the UTC calendar fields of a time", "[protocol]") {
     CHECK(std::llabs(from_time7k(to_time7k(u)) - u) <= 4'000);
   }
   CHECK(from_time7k(Time7k{}) == 0);
+  // Out-of-range fields (garbage in a damaged record) give "no time", never an overflow.
+  CHECK(from_time7k(Time7k{133, 100, 1.0F, 1, 1}) == 0);
+  CHECK(from_time7k(Time7k{2020, 400, 1.0F, 1, 1}) == 0);
+  CHECK(from_time7k(Time7k{2020, 10, std::numeric_limits<float>::quiet_NaN(), 1, 1}) == 0);
+  CHECK(from_time7k(Time7k{2020, 10, 1e30F, 1, 1}) == 0);
 }
 
 TEST_CASE("A data record frame has the layout of DFD Table 5 and a byte-sum checksum", "[protocol]") {
@@ -101,7 +107,7 @@ TEST_CASE("Corrupt record frames are rejected with their reason", "[protocol]") 
     CHECK(parse_record(rec, 0, v) == DecodeStatus::bad_sync);
   }
   SECTION("a size beyond the input is truncation") {
-    rec.resize(rec.size() - 1);
+    rec.pop_back();
     CHECK(parse_record(rec, 0, v) == DecodeStatus::truncated);
   }
   SECTION("an impossible size") {
