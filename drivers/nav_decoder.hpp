@@ -13,7 +13,9 @@
 //    file input without arrival times, the latest time the stream stated.
 //
 // Samples go to the handlers (any may be empty). Handler arguments are valid during the call
-// only. Not thread safe: one decoder per input, used from one thread (the io_context's).
+// only. An AttitudeSample's heading_deg / heave_up_m are NaN when the format does not carry
+// them (TSS1 has no heading; $PSXN,23 may leave fields empty): merge heading from HDT.
+// PositionSample::sog_m_s is negative when no speed arrived within merge_max_age_s. Not thread safe: one decoder per input, used from one thread (the io_context's).
 
 #include <array>
 #include <cstdint>

@@ -254,3 +254,32 @@ TEST_CASE("The counter summary lists nonzero counts by type, status and lexer re
   // A frame that fails its checksum is not trusted to say its type: it counts under "other".
   CHECK(line == "other bad_checksum=1; HDT ok=2; lexer garbage_bytes=2");
 }
+
+TEST_CASE("Random bytes with every frame kind enabled never crash and every frame is counted",
+          "[driver]") {
+  std::mt19937 rng(99);
+  std::uniform_int_distribution<int> byte(0, 255);
+  std::string noise(1 << 20, '\0');
+  for (char& c : noise) c = static_cast<char>(byte(rng));
+  // Sprinkle start characters and sync bytes so that every lexer state is visited often.
+  const std::string starts("$!:#\x90\x91\x9a\xa0\n\r", 10);
+  for (std::size_t i = 0; i < noise.size(); i += 17) noise[i] = starts[i % starts.size()];
+  for (std::size_t i = 0; i + 4 < noise.size(); i += 4099) noise.replace(i, 4, "#KMB");
+  NavDecoderOptions opt;
+  opt.lexer.em3000 = true;
+  opt.lexer.kmb = true;
+  opt.lexer.max_line_bytes = 100;
+  NavDecoder dec(opt);
+  for (std::size_t i = 0; i < noise.size(); i += 1000)
+    dec.feed(std::span(reinterpret_cast<const std::uint8_t*>(noise.data()) + i,
+                       std::min<std::size_t>(1000, noise.size() - i)),
+             ArrivalStamp{1, 1});
+  dec.flush();
+  std::uint64_t frames = 0, statuses = 0;
+  for (auto n : dec.lexer_counters().frames) frames += n;
+  for (auto n : dec.counters().by_status) statuses += n;
+  CHECK(frames > 0);
+  CHECK(statuses == frames);  // each frame the lexer cut got exactly one status
+  CHECK(dec.lexer_counters().bytes == noise.size());
+  CHECK(dec.lexer_counters().garbage_bytes > noise.size() / 2);
+}
