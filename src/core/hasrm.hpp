@@ -5,8 +5,10 @@
 // skipping every cell the ray passes above. Phase 2: in the bilinear cell where the ray may meet
 // the seabed, bisect on depth, discarding halves whose depth range lies above the exact
 // surface's minimum along the ray, until the first crossing is bracketed alone. Phase 3: a
-// parametric (quadratic) fit of P = ray depth - terrain depth, then Newton steps on the exact
-// ray and the exact bilinear surface, so the reported hit lies on the terrain (|P| < 1e-9 m).
+// first-order parametric fit of P = ray depth - terrain depth through the bracket, then Newton
+// steps on the exact ray and the exact bilinear surface, so the reported hit lies on the terrain
+// (|P| < 1e-10 m). Conventions (holes, grid edge, turning, a start below the seabed): see
+// docs/engine.md. The scratch passed to trace() must come from this class's make_scratch().
 // Frame: north-east-down metres in the height field's grid frame.
 // Thread safety: trace() is const and thread safe; each thread uses its own scratch.
 

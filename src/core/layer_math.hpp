@@ -11,13 +11,6 @@
 
 namespace mbemu::core::layer {
 
-/// cos(theta) where sin(theta) = p c; 0 at and beyond the turning speed.
-[[nodiscard]] inline double cos_theta(double p_s_per_m, double c_m_s) noexcept {
-  const double pc = p_s_per_m * c_m_s;
-  const double cos2 = (1.0 - pc) * (1.0 + pc);  // 1 - (pc)^2 without cancellation near pc = 1
-  return cos2 > 0.0 ? std::sqrt(cos2) : 0.0;
-}
-
 /// cos(theta) at depth z1 + dz inside a layer from cos1 at z1: cos^2 = cos1^2 - p^2 g dz (c1 + c2)
 /// (exact for g = 0, no cancellation of 1 - (p c)^2 for near-horizontal rays); 0 past turning.
 [[nodiscard]] inline double cos_theta_from(double p_s_per_m, double g_per_s, double dz_m,
