@@ -259,6 +259,7 @@ DaemonConfig read_root(const YAML::Node& root, const std::string& name, const st
     MapReader m = top.map("sonar");
     c.sonar.preset = m.text("preset", c.sonar.preset);
     c.sonar.preset_file = resolve(base, m.text("preset_file", ""));
+    c.sonar.simulation_file = resolve(base, m.text("simulation_file", ""));
     c.sonar.seed = static_cast<std::uint64_t>(
         m.integer("seed", 1, 0, std::numeric_limits<long long>::max()));
     c.sonar.ship_name = m.text("ship_name", c.sonar.ship_name);

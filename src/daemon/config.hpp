@@ -75,6 +75,8 @@ struct InputConfig {
 struct SonarConfig {
   std::string preset = "em2040";  ///< a file config/sonars/<preset>.yaml, or
   std::string preset_file;        ///< an explicit preset file (overrides preset)
+  std::string simulation_file;    ///< a simulation config (preset, installation, water, errors,
+                                  ///< seed: config/sim-example.yaml); overrides the three above
   std::uint64_t seed = 1;         ///< error models' random seed
   std::string ship_name = "MBEMU";
   double max_angle_port_deg = 0.0;  ///< swath limit (0 = the preset's)

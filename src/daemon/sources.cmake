@@ -9,8 +9,17 @@ set(MBEMU_DAEMON_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/ping_worker.cpp
   ${CMAKE_CURRENT_LIST_DIR}/timing.cpp
   ${CMAKE_CURRENT_LIST_DIR}/daemon.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/outputs.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/sim_engine.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/inputs.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/svp_sources.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/mbemud.cpp
 )
 mbemu_library(daemon SOURCES ${MBEMU_DAEMON_SOURCES}
   PUBLIC_DEPS mbemu::sim mbemu::drivers mbemu::protocols mbemu::geo yaml-cpp Boost::boost
     Threads::Threads
   PRIVATE_DEPS mbemu_modbus)
+
+add_executable(mbemud ${CMAKE_CURRENT_LIST_DIR}/main.cpp)
+target_link_libraries(mbemud PRIVATE mbemu::daemon mbemu_warnings mbemu_opt)
+set_target_properties(mbemud PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

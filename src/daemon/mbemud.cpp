@@ -1,0 +1,113 @@
+#include "src/daemon/mbemud.hpp"
+
+#include <filesystem>
+
+#include "protocols/codec.hpp"
+#include "src/core/tracer_factory.hpp"
+#include "src/daemon/inputs.hpp"
+#include "src/daemon/outputs.hpp"
+#include "src/daemon/sim_engine.hpp"
+#include "src/geo/svp_file.hpp"
+#include "src/geo/terrain.hpp"
+#include "src/model/config_error.hpp"
+#include "src/sim/preset.hpp"
+#include "src/sim/sim_config.hpp"
+
+namespace mbemu::daemon {
+namespace {
+
+using model::ConfigError;
+
+model::SoundVelocityProfile constant_profile(double speed_m_s) {
+  model::SoundVelocityProfile p;
+  p.points = {{0.0, speed_m_s, 0.0, 0.0}, {12'000.0, speed_m_s, 0.0, 0.0}};
+  return p;
+}
+
+}  // namespace
+
+Environment load_environment(const DaemonConfig& c) {
+  Environment env;
+  // Sonar: a whole simulation file, or a preset with an ideal installation and no errors.
+  const std::string base = std::filesystem::path(c.file).parent_path().string();
+  if (!c.sonar.simulation_file.empty()) {
+    sim::SimulationConfig s = sim::load_simulation_config(c.sonar.simulation_file);
+    env.sonar = std::move(s.sonar);
+    env.sonar_source = s.file;
+  } else {
+    const std::string preset_path = sim::find_preset(
+        c.sonar.preset_file.empty() ? c.sonar.preset : c.sonar.preset_file,
+        {base, base + "/../config"}, c.file);
+    env.sonar.preset = sim::load_preset(preset_path);
+    env.sonar.installation.model_name = env.sonar.preset.model_name;
+    env.sonar.installation.model_number = env.sonar.preset.model_number;
+    env.sonar.seed = c.sonar.seed;
+    env.sonar_source = preset_path;
+  }
+  env.sonar.installation.ship_name = c.sonar.ship_name;
+
+  // Water.
+  if (!c.sound_velocity.profile_file.empty())
+    env.svp = geo::load_svp(c.sound_velocity.profile_file);
+  else
+    env.svp = constant_profile(c.sound_velocity.constant_speed_m_s);
+
+  // Terrain.
+  geo::TerrainOptions to;
+  to.depth_positive = c.terrain.depth_positive;
+  to.cell_m = c.terrain.cell_m;
+  to.band = c.terrain.band;
+  env.terrain = std::make_shared<const geo::Terrain>(geo::load_terrain(c.terrain.file, to));
+  return env;
+}
+
+Mbemud::Mbemud(boost::asio::io_context& io, Clock& clock, DaemonConfig config) {
+  env_ = load_environment(config);
+  std::shared_ptr<const core::Tracer> tracer;
+  try {
+    tracer = core::make_tracer("hasrm", env_.terrain->shared_height_field());
+  } catch (const std::exception& e) {
+    throw ConfigError(config.file, 0, "terrain.file", e.what());
+  }
+  auto nav = std::make_shared<sim::NavBuffer>(8192, 1.0);
+  auto engine = std::make_unique<SimEngine>(env_.sonar, tracer, env_.terrain,
+                                            geo::to_layers(env_.svp), nav);
+  const std::string file = config.file;
+  const DaemonConfig cfg = config;
+  daemon_ = std::make_unique<Daemon>(io, clock, std::move(config), std::move(engine), nav,
+                                     env_.sonar.installation, env_.svp);
+  const auto& out = cfg.outputs;
+  if (out.kmall_udp.enabled) daemon_->add_output(make_kmall_udp_output(io, out.kmall_udp, file));
+  if (out.all_udp.enabled)
+    daemon_->add_output(make_all_udp_output(io, out.all_udp, env_.sonar.installation, file));
+  if (out.s7k_server.enabled) daemon_->add_output(make_s7k_server_output(io, out.s7k_server, file));
+  if (out.recording.enabled) {
+    const std::string& ship = cfg.sonar.ship_name;
+    if (out.recording.kmall)
+      daemon_->add_output(make_recording_output(protocols::kmall_codec(), out.recording, ship, clock, file));
+    if (out.recording.all)
+      daemon_->add_output(make_recording_output(protocols::all_codec(), out.recording, ship, clock, file));
+    if (out.recording.s7k)
+      daemon_->add_output(make_recording_output(protocols::s7k_codec(), out.recording, ship, clock, file));
+  }
+  for (std::size_t i = 0; i < cfg.navigation.inputs.size(); ++i)
+    daemon_->add_input(make_input(io, clock, cfg.navigation.inputs[i], *daemon_, file, i));
+  if (!cfg.sound_velocity.watch_file.empty())
+    svp_watch_ = std::make_unique<SvpFileWatch>(io, clock, cfg.sound_velocity.watch_file,
+                                                cfg.sound_velocity.watch_interval_s, *daemon_);
+  if (cfg.sound_velocity.udp_listen)
+    svp_udp_ = std::make_unique<SvpUdpListener>(io, *cfg.sound_velocity.udp_listen, *daemon_, file);
+}
+
+Mbemud::~Mbemud() {
+  if (svp_watch_) svp_watch_->stop();
+  if (svp_udp_) svp_udp_->stop();
+}
+
+void Mbemud::shutdown(std::function<void()> done) {
+  if (svp_watch_) svp_watch_->stop();
+  if (svp_udp_) svp_udp_->stop();
+  daemon_->shutdown(std::move(done));
+}
+
+}  // namespace mbemu::daemon

@@ -1,0 +1,111 @@
+#include "src/daemon/svp_sources.hpp"
+
+#include <filesystem>
+#include <string_view>
+
+#include "src/daemon/daemon.hpp"
+#include "src/daemon/log.hpp"
+#include "src/geo/svp_file.hpp"
+#include "src/model/config_error.hpp"
+
+namespace mbemu::daemon {
+namespace {
+
+bool stat_file(const std::string& path, long long& mtime, long long& size) noexcept {
+  std::error_code ec;
+  const auto t = std::filesystem::last_write_time(path, ec);
+  if (ec) return false;
+  const auto s = std::filesystem::file_size(path, ec);
+  if (ec) return false;
+  mtime = static_cast<long long>(t.time_since_epoch().count());
+  size = static_cast<long long>(s);
+  return true;
+}
+
+}  // namespace
+
+SvpFileWatch::SvpFileWatch(boost::asio::io_context& io, Clock& clock, std::string path,
+                           double interval_s, Daemon& daemon)
+    : path_(std::move(path)), interval_ns_(model::seconds_to_ns(interval_s)), clock_(clock),
+      daemon_(daemon), timer_(clock.make_timer(io)) {
+  // What is there at start is the configured state, not a push.
+  if (!stat_file(path_, seen_mtime_, seen_size_)) seen_size_ = -1;
+  next_utc_ns_ = clock_.now_utc_ns() + interval_ns_;
+  timer_->wait_until(next_utc_ns_, [this] { check(); });
+}
+
+void SvpFileWatch::stop() noexcept {
+  stopped_ = true;
+  timer_->cancel();
+}
+
+void SvpFileWatch::check() {
+  if (stopped_) return;
+  long long mtime = 0;
+  long long size = -1;
+  if (stat_file(path_, mtime, size) && (mtime != seen_mtime_ || size != seen_size_)) {
+    if (mtime == pending_mtime_ && size == pending_size_) {
+      // Unchanged for a whole interval: read it.
+      seen_mtime_ = mtime;
+      seen_size_ = size;
+      try {
+        daemon_.set_svp(geo::load_svp(path_), path_);
+      } catch (const model::ConfigError& e) {
+        daemon_.count_svp_rejected();
+        MBEMU_LOG(LogLevel::error, "sound velocity: " << e.what() << " (the previous profile stays)");
+      }
+    } else {
+      pending_mtime_ = mtime;
+      pending_size_ = size;
+    }
+  }
+  next_utc_ns_ += interval_ns_;
+  const model::UtcNs now = clock_.now_utc_ns();
+  if (next_utc_ns_ <= now) next_utc_ns_ = now + interval_ns_;
+  timer_->wait_until(next_utc_ns_, [this] { check(); });
+}
+
+SvpUdpListener::SvpUdpListener(boost::asio::io_context& io, const Endpoint& listen,
+                               Daemon& daemon, const std::string& config_file)
+    : socket_(io), daemon_(daemon) {
+  boost::system::error_code ec;
+  const auto addr = boost::asio::ip::make_address(listen.address, ec);
+  if (ec)
+    throw model::ConfigError(config_file, 0, "sound_velocity.udp_listen_address",
+                             "'" + listen.address + "' is not an IP address");
+  const boost::asio::ip::udp::endpoint ep(addr, listen.port);
+  socket_.open(ep.protocol(), ec);
+  if (!ec) socket_.bind(ep, ec);
+  if (ec)
+    throw model::ConfigError(config_file, 0, "sound_velocity.udp_listen_port",
+                             "cannot bind " + listen.address + ":" + std::to_string(listen.port) +
+                                 ": " + ec.message());
+  port_ = socket_.local_endpoint().port();
+  receive();
+}
+
+void SvpUdpListener::stop() noexcept {
+  boost::system::error_code ignored;
+  socket_.close(ignored);
+}
+
+void SvpUdpListener::receive() {
+  socket_.async_receive_from(
+      boost::asio::buffer(buf_), sender_,
+      [this](const boost::system::error_code& ec, std::size_t n) {
+        if (ec == boost::asio::error::operation_aborted || !socket_.is_open()) return;
+        if (!ec) {
+          const std::string name = "udp:" + sender_.address().to_string() + ":" +
+                                   std::to_string(sender_.port());
+          try {
+            daemon_.set_svp(geo::parse_svp(std::string(buf_.data(), n), name), name);
+          } catch (const std::exception& e) {
+            daemon_.count_svp_rejected();
+            MBEMU_LOG(LogLevel::warning, "sound velocity: datagram rejected: " << e.what());
+          }
+        }
+        receive();
+      });
+}
+
+}  // namespace mbemu::daemon
