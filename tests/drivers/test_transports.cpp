@@ -10,6 +10,7 @@
 #include <thread>
 #include <vector>
 
+#include <sched.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -18,7 +19,9 @@
 #pragma GCC diagnostic ignored "-Wnull-dereference"
 #endif
 #include <boost/asio/io_context.hpp>
+#include <boost/asio/ip/multicast.hpp>
 #include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/ip/udp.hpp>
 #include <boost/asio/write.hpp>
 
 #include "drivers/transports.hpp"
@@ -227,4 +230,59 @@ TEST_CASE("Opening a serial device that does not exist names it", "[driver]") {
   so.device = "/dev/mbemu-no-such-tty";
   SerialInput in(io, so, dec);
   CHECK_THROWS_WITH(in.start(), Catch::Contains("/dev/mbemu-no-such-tty"));
+}
+
+namespace {
+
+/// In a child process with its own network namespace (so the host's network is never touched):
+/// lo up with multicast, a UdpInput joined to 239.255.0.1 on 127.0.0.1, a sender on the same
+/// interface. Exit 0 when the sentence arrived, 1 when not, 77 when a namespace is not possible.
+[[noreturn]] void multicast_child() {
+  if (unshare(CLONE_NEWNET) != 0) _exit(77);
+  if (std::system("/usr/sbin/ip link set lo up && /usr/sbin/ip link set lo multicast on && "
+                  "/usr/sbin/ip route add 239.0.0.0/8 dev lo") != 0)
+    _exit(77);
+  try {
+    asio::io_context io;
+    int got = 0;
+    NavHandlers h;
+    h.heading = [&](const HeadingSample& x) { got += x.heading_deg > 218.0 ? 1 : 0; };
+    NavDecoder dec({}, h);
+    UdpInputOptions uo;
+    uo.bind_address = "0.0.0.0";
+    uo.port = 30123;
+    uo.multicast_group = "239.255.0.1";
+    uo.multicast_interface = "127.0.0.1";
+    UdpInput in(io, uo, dec);
+    in.start();
+    asio::ip::udp::socket tx(io, asio::ip::udp::v4());
+    tx.set_option(asio::ip::multicast::outbound_interface(asio::ip::make_address_v4("127.0.0.1")));
+    const asio::ip::udp::endpoint group(asio::ip::make_address("239.255.0.1"), 30123);
+    for (int i = 0; i < 3; ++i) tx.send_to(asio::buffer(kHdt), group);
+    run_until(io, [&] { return got >= 3; }, std::chrono::seconds(3));
+    _exit(got >= 3 ? 0 : 1);
+  } catch (...) {
+    _exit(1);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("A multicast UDP input receives its group (inside a private network namespace)",
+          "[driver]") {
+  if (access("/usr/sbin/ip", X_OK) != 0) {
+    WARN("skipped: /usr/sbin/ip is not installed");
+    return;
+  }
+  const pid_t pid = fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) multicast_child();
+  int status = 0;
+  REQUIRE(waitpid(pid, &status, 0) == pid);
+  REQUIRE(WIFEXITED(status));
+  if (WEXITSTATUS(status) == 77) {
+    WARN("skipped: no permission to create a network namespace");
+    return;
+  }
+  CHECK(WEXITSTATUS(status) == 0);
 }
