@@ -42,6 +42,9 @@ void DasrmTracer::init() {
   chord_m_ = options_.near_chord_m > 0.0 ? options_.near_chord_m
                                          : std::min(0.5 * d_limit_m_, kMaxNearChord_m);
   if (!(chord_m_ > 0.0)) chord_m_ = kMaxNearChord_m;  // a mesh of points only (no edges)
+  // A lower bound of the true nearest distance from the approximate one (with a margin for the
+  // float factor nanoflann uses).
+  kd_shrink_ = options_.kd_eps > 0.0 ? (1.0 - 1e-6) / std::sqrt(1.0 + options_.kd_eps) : 1.0;
 }
 
 std::unique_ptr<TraceScratch> DasrmTracer::make_scratch() const {
@@ -100,10 +103,13 @@ Hit DasrmTracer::trace(const RayLaunch& launch, const SvpLayers& svp,
       return hit;
     }
 
-    // Far phase: the ball of radius D_near - r_cover around wa holds no surface.
-    const KdTree3::Nearest nearest = kd_.nearest(wa);
-    if (nearest.distance_m > d_limit_m_) {
-      s_m += nearest.distance_m - cover_m_;
+    // Far phase: the ball of radius D_near - r_cover around wa holds no surface. D_near comes
+    // from an approximate search that is proved never to overstate it by more than its factor
+    // (far from the seabed an exact search visits thousands of vertices at similar distances).
+    const KdTree3::Nearest nearest = kd_.nearest(wa, options_.kd_eps);
+    const double d_near_m = nearest.distance_m * kd_shrink_;
+    if (d_near_m > d_limit_m_) {
+      s_m += d_near_m - cover_m_;
       continue;
     }
 

@@ -47,6 +47,9 @@ struct DasrmOptions {
   /// Start marching where the ray reaches the depth of the mesh's shallowest vertex instead of
   /// at its origin (for small objects deep below the sonar; off for the paper's baseline).
   bool start_at_top = false;
+  /// Approximation of the far-phase nearest-vertex search (nanoflann eps, >= 0). The step uses
+  /// the proven lower bound D / sqrt(1 + eps), so results stay exact; only the work changes.
+  double kd_eps = 1.0;
   /// Safety bound on marching iterations per ray; a ray that needs more reports out_of_grid.
   int max_iterations = 100000;
 };
@@ -91,6 +94,7 @@ class DasrmTracer final : public Tracer {
   double d_limit_m_ = 0.0;
   double cover_m_ = 0.0;
   double chord_m_ = 0.0;
+  double kd_shrink_ = 1.0;
 };
 
 }  // namespace mbemu::core

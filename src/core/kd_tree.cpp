@@ -61,7 +61,7 @@ KdTree3& KdTree3::operator=(KdTree3&&) noexcept = default;
 
 std::size_t KdTree3::size() const noexcept { return impl_->cloud.points.size(); }
 
-KdTree3::Nearest KdTree3::nearest(const Eigen::Vector3d& p) const noexcept {
+KdTree3::Nearest KdTree3::nearest(const Eigen::Vector3d& p, double eps) const noexcept {
   Nearest out;
   out.distance_m = std::numeric_limits<double>::infinity();
   if (impl_->cloud.points.empty()) return out;
@@ -71,7 +71,7 @@ KdTree3::Nearest KdTree3::nearest(const Eigen::Vector3d& p) const noexcept {
   result.init(&index, &dist2);
   const double q[3] = {p.x(), p.y(), p.z()};
   // The index is built whenever the cloud is non-empty, so findNeighbors cannot throw here.
-  impl_->index.findNeighbors(result, q, nanoflann::SearchParams());
+  impl_->index.findNeighbors(result, q, nanoflann::SearchParams(32, static_cast<float>(eps)));
   out.index = index;
   out.distance_m = std::sqrt(dist2);
   return out;

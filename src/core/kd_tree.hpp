@@ -27,8 +27,10 @@ class KdTree3 {
     std::uint32_t index = 0;    ///< index into the points given at construction
     double distance_m = 0.0;    ///< Euclidean distance (m); +infinity for an empty tree
   };
-  /// The nearest point to p (exact, ties broken arbitrarily).
-  [[nodiscard]] Nearest nearest(const Eigen::Vector3d& p) const noexcept;
+  /// The nearest point to p (exact for eps = 0, ties broken arbitrarily). With eps > 0 the
+  /// search may stop early (nanoflann's approximate search, on squared distances): the true
+  /// nearest distance is then >= distance_m / sqrt(1 + eps).
+  [[nodiscard]] Nearest nearest(const Eigen::Vector3d& p, double eps = 0.0) const noexcept;
   /// Clears out and appends the indices of all points within radius_m of p (distance <= radius_m),
   /// in no particular order.
   void within(const Eigen::Vector3d& p, double radius_m, std::vector<std::uint32_t>& out) const;
