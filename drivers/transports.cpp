@@ -347,8 +347,17 @@ struct FileReplayInput::Impl : std::enable_shared_from_this<FileReplayInput::Imp
     ++sent;
   }
   void step() {
-    // Send everything that is due, then wait for the next deadline.
+    // Send everything that is due, then wait for the next deadline. At most kBurst frames per
+    // handler, so that a fast (or looping) replay never starves the io_context.
+    constexpr int kBurst = 256;
+    int burst = 0;
     while (running) {
+      if (++burst > kBurst) {
+        asio::post(timer.get_executor(), [self = shared_from_this()]() {
+          if (self->running) self->step();
+        });
+        return;
+      }
       if (!pending) pending = replay.next();
       if (!pending) {
         running = false;

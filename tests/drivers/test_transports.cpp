@@ -286,3 +286,23 @@ TEST_CASE("A multicast UDP input receives its group (inside a private network na
   }
   CHECK(WEXITSTATUS(status) == 0);
 }
+
+TEST_CASE("A looping replay as fast as possible leaves the io_context free for other work",
+          "[driver]") {
+  MBEMU_REQUIRE_DATA(path, "navlogs/rst39.log");
+  const NavLog log = read_nav_log(path);
+  asio::io_context io;
+  NavDecoder dec;
+  ReplayOptions ro;
+  ro.rate = 0.0;
+  ro.loop = true;
+  FileReplayInput replay(io, log, ro, dec);
+  replay.start();
+  // Another handler must get to run while the endless replay goes on.
+  bool other_ran = false;
+  asio::post(io, [&] { other_ran = true; });
+  CHECK(run_until(io, [&] { return other_ran && replay.frames_sent() > 3 * log.entries.size(); },
+                  std::chrono::seconds(5)));
+  replay.stop();
+  CHECK(dec.counters().rejected() == 0);
+}
