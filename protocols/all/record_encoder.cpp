@@ -47,7 +47,10 @@ void RecordEncoder::encode(const Record& record, const Emit& emit) {
           start(r.t_utc_ns, emit);
           have_position_ = true;
           DatagramBuilder b(buf_, framing_);
-          encode_position(b, r, last_heading_deg_, ids(), position_counter_++);
+          // Heading: the last one seen; before any, the course over ground stands in for it.
+          const double heading_deg =
+              std::isfinite(last_heading_deg_) ? last_heading_deg_ : static_cast<double>(r.cog_deg);
+          encode_position(b, r, heading_deg, ids(), position_counter_++);
           out(emit);
         } else if constexpr (std::is_same_v<T, AttitudeBlock>) {
           if (r.empty()) return;
