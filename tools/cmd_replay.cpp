@@ -43,6 +43,13 @@ int run_replay(const Args& args) {
   lo.binary = args.flag("binary");
   lo.lexer.em3000 = lo.binary;
   lo.lexer.kmb = true;
+  if (auto day = args.get("day")) {
+    // Noon of the day: bare times of day resolve onto that date (within 12 h).
+    std::string_view rest;
+    const auto t = drivers::parse_logger_stamp(*day + "T12:00:00Z ", rest);
+    if (!t || day->size() != 10) throw UsageError("--day: '" + *day + "' is not YYYY-MM-DD");
+    lo.time_reference_utc_ns = *t;
+  }
   const drivers::NavLog log = drivers::read_nav_log(args.positional()[0], lo);
 
   drivers::ReplayOptions ro;
@@ -111,6 +118,7 @@ const Registrar kReplay{Command{
         {"start", "TIME", "move the log in time to start at TIME (YYYY-MM-DDThh:mm:ssZ) or now"},
         {"loop", "", "start again at the end, each lap later in time (until interrupted)"},
         {"binary", "", "the log is a binary stream (EM3000/KMB), not lines"},
+        {"day", "YYYY-MM-DD", "date of a log whose sentences carry no date (no ZDA/RMC)"},
         {"decoded-only", "", "send only frames of types mbemu decodes"},
         {"include-broken", "", "also send frames that fail their checksum"},
         {"quiet", "", "no summary"},
