@@ -349,3 +349,36 @@ TEST_CASE("A looped replay moves each lap later so that times keep increasing", 
   // Replay offsets of lap 2 start 6 s after lap 1's.
   CHECK(last_offset == 6 * kNsPerSecond + 4 * kNsPerSecond);
 }
+
+TEST_CASE("A log with times of day only needs a supplied day; with it the times are right",
+          "[driver]") {
+  // Two GGA from rst39.log, nothing with a date.
+  const std::string content =
+      "$GPGGA,204132.10,4205.733715,N,08802.040978,W,2,08,1.0,221.921,M,,,3,0138*15\r\n"
+      "$GPGGA,204132.20,4205.733946,N,08802.040837,W,2,08,1.0,221.912,M,,,3,0138*14\r\n";
+  const NavLog without = parse_nav_log(content, "inline");
+  CHECK(without.counters.count(MessageType::gga, ParseStatus::no_time) == 2);
+  CHECK(without.positions.empty());
+  NavLogOptions o;
+  o.time_reference_utc_ns = 1392768000LL * kNsPerSecond + 12 * 3600 * kNsPerSecond;  // 2014-02-19 noon
+  const NavLog with = parse_nav_log(content, "inline", o);
+  REQUIRE(with.positions.size() == 2);
+  CHECK(with.positions[1].t_utc_ns ==
+        1392768000LL * kNsPerSecond + (20 * 3600 + 41 * 60 + 32) * kNsPerSecond + 200'000'000);
+}
+
+TEST_CASE("A binary log of EM3000 frames reads as one stream", "[driver]") {
+  std::string content;
+  const std::string frame("\x90\x90\xAD\x01\x58\xFD\xF0\xFF\x42\x55", 10);
+  for (int i = 0; i < 50; ++i) content += frame + (i % 7 == 0 ? std::string("\x13\x37", 2) : "");
+  NavLogOptions o;
+  o.binary = true;
+  o.lexer.nmea = false;
+  o.lexer.em3000 = true;
+  o.time_reference_utc_ns = 1;
+  const NavLog log = parse_nav_log(content, "inline", o);
+  CHECK(ok(log, MessageType::em3000) == 50);
+  REQUIRE(log.attitudes.size() == 50);
+  CHECK(log.attitudes[49].roll_deg == Approx(4.29));
+  CHECK(log.lexer.garbage_bytes == 2 * 8);  // 0x13 0x37 after frames 0, 7, ..., 49
+}
