@@ -21,8 +21,8 @@
 #include "drivers/nav_generator.hpp"
 #include "drivers/nav_log.hpp"
 #include "protocols/codec.hpp"
-#include "src/core/hasrm.hpp"
 #include "src/core/synthetic_terrain.hpp"
+#include "src/core/tracer_factory.hpp"
 #include "src/geo/svp_file.hpp"
 #include "src/geo/terrain.hpp"
 #include "src/model/config_error.hpp"
@@ -311,7 +311,13 @@ int run(const Args& args) {
     svp_cast.points = {{0.0, 1500.0, 0.0, 0.0}, {12000.0, 1500.0, 0.0, 0.0}};
     std::cerr << "mbemu simulate: no --svp: isovelocity water, 1500 m/s\n";
   }
-  auto tracer = std::make_shared<const core::HasrmTracer>(terrain->shared_height_field());
+  const std::string method = args.get_or("tracer", "hasrm");
+  std::shared_ptr<const core::Tracer> tracer;
+  try {
+    tracer = core::make_tracer(method, terrain->shared_height_field());
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--tracer: ") + e.what());
+  }
   sim::Sonar sonar(cfg.sonar, tracer, terrain, svp);
 
   // Outputs: the CSV and every codec present.
@@ -402,8 +408,8 @@ int run(const Args& args) {
               sim_s, wall_s, wall_s > 0 ? sim_s / wall_s : 0.0);
   std::printf("soundings: %zu of %zu beams valid (%.1f %%)\n", n_valid, n_beams,
               n_beams ? 100.0 * static_cast<double>(n_valid) / static_cast<double>(n_beams) : 0.0);
-  std::printf("terrain: %s\nsonar: %s (%s), %d beams x %d rays, seed %llu\noutput: %s\n",
-              terrain->description().c_str(), cfg.sonar.preset.model_name.c_str(),
+  std::printf("terrain: %s\ntracer: %s\nsonar: %s (%s), %d beams x %d rays, seed %llu\noutput: %s\n",
+              terrain->description().c_str(), tracer->name(), cfg.sonar.preset.model_name.c_str(),
               cfg.preset_file.c_str(), cfg.sonar.preset.beams_per_swath,
               cfg.sonar.preset.rays_per_beam, static_cast<unsigned long long>(cfg.sonar.seed),
               out_dir.string().c_str());
@@ -423,6 +429,7 @@ const Registrar registrar{Command{
         {"seed", "N", "override the config's seed", false},
         {"pings", "N", "stop after N pings (default: the whole line)", false},
         {"formats", "LIST", "datagram files: kmall,all,s7k (default all three; none)", false},
+        {"tracer", "METHOD", "ray-seabed intersection: hasrm (default), dasrm or bvh", false},
     },
     run}};
 

@@ -398,3 +398,59 @@ TEST_CASE("Backscatter follows the Lambert-type angular response", "[sim]") {
     CHECK(x.si_first_sample + x.si_num_samples <= ping.si_samples_cdb.size());
   }
 }
+
+TEST_CASE("A mounting roll error mis-points the beams the opposite way of a roll bias", "[sim]") {
+  const Scene scene(100.0);
+  sim::NavBuffer nav;
+  test::fill_track(nav, *scene.terrain, kT0, 10.0, 0.0, [](double) { return 0.0; });
+  auto cfg = config_of(test::test_preset(21, 60.0, 1));
+  const double delta_deg = 0.3;
+  cfg.errors.mount_roll_deg.bias = delta_deg;  // the array is truly rolled delta more than assumed
+  sim::Sonar sonar(cfg, scene.tracer, scene.terrain, core::SvpLayers::constant(1500.0));
+  model::Ping ping;
+  REQUIRE(sonar.ping(kT0 + model::kNsPerSecond, nav, ping) == sim::PingStatus::ok);
+  const double d = deg2rad(delta_deg);
+  for (const model::Sounding& s : ping.soundings) {
+    const double beta = deg2rad(dbl(s.beam_angle_re_vertical_deg));
+    // The commanded cone angle is met by the truly rolled array at beta - delta.
+    CHECK(dbl(s.z_m) == Approx(100.0 * std::cos(beta) / std::cos(beta - d)).margin(1e-4));
+  }
+}
+
+TEST_CASE("A surface sound speed error mis-steers the beams by Snell's ratio", "[sim]") {
+  const Scene scene(100.0);
+  sim::NavBuffer nav;
+  test::fill_track(nav, *scene.terrain, kT0, 10.0, 0.0, [](double) { return 0.0; });
+  auto cfg = config_of(test::test_preset(21, 60.0, 1));
+  cfg.errors.surface_sound_speed_m_s.bias = 10.0;  // the probe reads 1510 in 1500 m/s water
+  sim::Sonar sonar(cfg, scene.tracer, scene.terrain, core::SvpLayers::constant(1500.0));
+  model::Ping ping;
+  REQUIRE(sonar.ping(kT0 + model::kNsPerSecond, nav, ping) == sim::PingStatus::ok);
+  CHECK(ping.sound_speed_at_tx_m_s == Approx(1510.0));
+  for (const model::Sounding& s : ping.soundings) {
+    const double beta = deg2rad(dbl(s.beam_angle_re_vertical_deg));
+    // Phase steering computed for 1510 m/s gives sin(true) = sin(beta) * 1500 / 1510.
+    const double truly = std::asin(std::sin(beta) * 1500.0 / 1510.0);
+    CHECK(dbl(s.z_m) == Approx(100.0 * std::cos(beta) / std::cos(truly)).margin(1e-4));
+  }
+}
+
+TEST_CASE("A GNSS position error moves the soundings' positions, not their geometry", "[sim]") {
+  const Scene scene(100.0);
+  sim::NavBuffer nav;
+  test::fill_track(nav, *scene.terrain, kT0, 10.0, 0.0, [](double) { return 0.0; });
+  auto cfg = config_of(test::test_preset(21, 60.0, 1));
+  cfg.errors.north_m.bias = 3.0;
+  sim::Sonar sonar(cfg, scene.tracer, scene.terrain, core::SvpLayers::constant(1500.0));
+  sim::Sonar exact(config_of(test::test_preset(21, 60.0, 1)), scene.tracer, scene.terrain,
+                   core::SvpLayers::constant(1500.0));
+  model::Ping ping, ref;
+  sonar.ping(kT0 + model::kNsPerSecond, nav, ping);
+  exact.ping(kT0 + model::kNsPerSecond, nav, ref);
+  const double m_per_deg_lat = 111'132.954 - 559.822 * std::cos(2.0 * deg2rad(test::kLat0Deg));
+  CHECK((ping.lat_deg - ref.lat_deg) * m_per_deg_lat == Approx(3.0).epsilon(0.01));
+  for (std::size_t i = 0; i < ping.soundings.size(); ++i) {
+    CHECK(ping.soundings[i].z_m == ref.soundings[i].z_m);
+    CHECK(ping.soundings[i].y_m == ref.soundings[i].y_m);
+  }
+}
