@@ -199,3 +199,22 @@ TEST_CASE("DASRM's D_limit is the longest triangle edge and its near chord half 
   CHECK(std::string(dasrm.name()) == "dasrm");
   CHECK_THROWS_AS(DasrmTracer(std::shared_ptr<const HeightField>()), std::invalid_argument);
 }
+
+TEST_CASE("DASRM's approximate far-phase search changes no result", "[core]") {
+  const SvpLayers svp = munk_svp(51, 5000.0);
+  DasrmOptions exact;
+  exact.kd_eps = 0.0;
+  for (const TerrainCase& terrain : baseline_terrains()) {
+    const DasrmTracer fast(terrain.field);
+    const DasrmTracer slow(terrain.field, exact);
+    auto a = fast.make_scratch();
+    auto b = slow.make_scratch();
+    for (const RayLaunch& ray : baseline_fan(*terrain.field)) {
+      const Hit x = fast.trace(ray, svp, *a);
+      const Hit y = slow.trace(ray, svp, *b);
+      INFO(terrain.name);
+      REQUIRE(static_cast<int>(x.status) == static_cast<int>(y.status));
+      if (x.ok()) CHECK((x.p_ned - y.p_ned).norm() < 1e-6);
+    }
+  }
+}

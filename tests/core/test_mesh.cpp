@@ -157,6 +157,18 @@ TEST_CASE("KD-tree nearest point and radius query match brute force", "[core]") 
       if ((pts[i] - p).norm() <= r) want.insert(i);
     CHECK(got == want);
   }
+  // Approximate search: never closer than the truth, never farther than sqrt(1 + eps) times it.
+  for (int q = 0; q < 300; ++q) {
+    const Vector3d p(U(rng), U(rng), 2000.0 * (q % 3));
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& x : pts) best = std::min(best, (x - p).norm());
+    for (const double eps : {0.5, 1.0, 3.0}) {
+      const KdTree3::Nearest n = tree.nearest(p, eps);
+      CHECK(n.distance_m >= best - 1e-9);
+      CHECK(n.distance_m / std::sqrt(1.0 + eps) <= best * (1.0 + 1e-6));
+      CHECK((pts[n.index] - p).norm() == Approx(n.distance_m).margin(1e-9));
+    }
+  }
   const KdTree3 empty(std::span<const Vector3d>{});
   CHECK(std::isinf(empty.nearest(Vector3d::Zero()).distance_m));
 }
