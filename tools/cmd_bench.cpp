@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <iostream>
 #include <memory>
 #include <numbers>
@@ -47,11 +48,13 @@ struct Row {
   int rays_per_beam = 0;
   unsigned threads = 1;
   int pings = 0;
-  double ms_per_ping = 0.0;
+  double ms_per_ping = 0.0;      // wall time
+  double cpu_ms_per_ping = 0.0;  // process CPU time (all threads): robust on a loaded machine
   double rays_per_s = 0.0;
   double hit_fraction = 0.0;
   double build_ms = 0.0;
-  double ratio_to_hasrm = 0.0;  // this row's time / HASRM's (same table, depth, rays, threads, svp)
+  double ratio_to_hasrm = 0.0;      // this row's wall time / HASRM's (same table, depth, rays, threads)
+  double cpu_ratio_to_hasrm = 0.0;  // the same with CPU times
 };
 
 /// A random-relief terrain wide enough for a 120 deg swath (plus refraction and the track).
@@ -125,12 +128,14 @@ Row measure(const core::Tracer& tracer, const core::SvpLayers& svp, const Scene&
   std::vector<core::Hit> hits(warm_up.size());
   core::trace_batch(tracer, svp, warm_up, hits, threads);  // warm-up: scratch, caches
   std::size_t hit_count = 0;
+  const std::clock_t c0 = std::clock();
   const auto t0 = std::chrono::steady_clock::now();
   for (const auto& fan : fans) {
     core::trace_batch(tracer, svp, fan, hits, threads);
     for (const core::Hit& h : hits) hit_count += h.ok() ? 1 : 0;
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double cpu_seconds = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   Row row;
   row.method = tracer.name();
   row.depth_m = scene.depth_m;
@@ -138,6 +143,7 @@ Row measure(const core::Tracer& tracer, const core::SvpLayers& svp, const Scene&
   row.threads = threads;
   row.pings = pings;
   row.ms_per_ping = 1e3 * seconds / pings;
+  row.cpu_ms_per_ping = 1e3 * cpu_seconds / pings;
   const double rays = static_cast<double>(hits.size()) * pings;
   row.rays_per_s = rays / seconds;
   row.hit_fraction = static_cast<double>(hit_count) / rays;
@@ -160,7 +166,9 @@ std::string json_of(const std::vector<Row>& rows) {
     os.precision(4);
     os << ", \"svp\": \"" << r.svp << "\", \"layers\": " << r.layers << ", \"pings\": " << r.pings
        << ", \"beams\": " << kBeams << ", \"hit_fraction\": " << r.hit_fraction
-       << ", \"build_ms\": " << r.build_ms << ", \"ratio_to_hasrm\": " << r.ratio_to_hasrm << "}"
+       << ", \"build_ms\": " << r.build_ms << ", \"cpu_ms_per_ping\": " << r.cpu_ms_per_ping
+       << ", \"ratio_to_hasrm\": " << r.ratio_to_hasrm
+       << ", \"cpu_ratio_to_hasrm\": " << r.cpu_ratio_to_hasrm << "}"
        << (k + 1 < rows.size() ? ",\n" : "\n");
   }
   os << "]\n";
@@ -269,6 +277,8 @@ int run_bench(const Args& args) {
              h.rays_per_beam == r.rays_per_beam && h.threads == r.threads && h.svp == "munk_50";
     });
     r.ratio_to_hasrm = it != rows.end() && it->ms_per_ping > 0.0 ? r.ms_per_ping / it->ms_per_ping : 0.0;
+    r.cpu_ratio_to_hasrm =
+        it != rows.end() && it->cpu_ms_per_ping > 0.0 ? r.cpu_ms_per_ping / it->cpu_ms_per_ping : 0.0;
   }
 
   if (json) {
@@ -283,13 +293,16 @@ int run_bench(const Args& args) {
   for (unsigned threads : thread_counts) print_table(std::cout, rows, 1, depths, threads, table2_depth);
   std::vector<double> cols(table2_rays.begin(), table2_rays.end());
   for (unsigned threads : thread_counts) print_table(std::cout, rows, 2, cols, threads, table2_depth);
-  std::cout << "all rows:\n  table method svp      depth_m rays/beam threads ms/ping    rays/s    "
-               "hits  build_ms  x hasrm\n";
+  std::cout << "all rows (wall ms per ping; CPU ms per ping of all threads; ratios to HASRM):\n"
+               "  table method svp      depth_m rays/beam threads  ms/ping  cpu ms    rays/s   hits"
+               "  build_ms  x hasrm  cpu x\n";
   for (const Row& r : rows) {
-    char buf[200];
-    std::snprintf(buf, sizeof buf, "  %5d %-6s %-8s %7.0f %9d %7u %8.3f %9.3g %6.3f %9.1f %8.2f\n",
+    char buf[220];
+    std::snprintf(buf, sizeof buf,
+                  "  %5d %-6s %-8s %7.0f %9d %7u %8.3f %7.3f %9.3g %6.3f %9.1f %8.2f %6.2f\n",
                   r.table, r.method.c_str(), r.svp.c_str(), r.depth_m, r.rays_per_beam, r.threads,
-                  r.ms_per_ping, r.rays_per_s, r.hit_fraction, r.build_ms, r.ratio_to_hasrm);
+                  r.ms_per_ping, r.cpu_ms_per_ping, r.rays_per_s, r.hit_fraction, r.build_ms,
+                  r.ratio_to_hasrm, r.cpu_ratio_to_hasrm);
     std::cout << buf;
   }
   return 0;
