@@ -356,22 +356,32 @@ PingStatus Sonar::ping(model::UtcNs t_tx, const NavBuffer& nav, model::Ping& out
       m.hits[i] = tracer_->trace(m.launches[i], true_svp_, *m.scratch);
   }
 
-  // Seabed normal (up) from the height field's slope.
-  const double hstep = field.cell_m();
+  // Seabed normal (up) from the slope of the bilinear surface in the hit's cell (exact for the
+  // surface the tracers intersect; a cell touching no-data counts as flat).
+  const double cell = field.cell_m();
   const auto incidence_of = [&](const core::Hit& h, const Eigen::Vector3d& launch_dir) {
-    double dx = (field.depth_at(h.p_ned.x() + hstep, h.p_ned.y()) -
-                 field.depth_at(h.p_ned.x() - hstep, h.p_ned.y())) / (2.0 * hstep);
-    double dy = (field.depth_at(h.p_ned.x(), h.p_ned.y() + hstep) -
-                 field.depth_at(h.p_ned.x(), h.p_ned.y() - hstep)) / (2.0 * hstep);
-    if (!std::isfinite(dx)) dx = 0.0;
-    if (!std::isfinite(dy)) dy = 0.0;
-    const double horiz = std::hypot(launch_dir.x(), launch_dir.y());
+    double dx = 0.0, dy = 0.0;
+    if (field.rows() >= 2 && field.cols() >= 2) {
+      const double u = (h.p_ned.x() - field.x0_m()) / cell;
+      const double v = (h.p_ned.y() - field.y0_m()) / cell;
+      const double ui = std::clamp(std::floor(u), 0.0, static_cast<double>(field.rows() - 2));
+      const double vj = std::clamp(std::floor(v), 0.0, static_cast<double>(field.cols() - 2));
+      const auto i = static_cast<std::size_t>(ui);
+      const auto j = static_cast<std::size_t>(vj);
+      const double fx = std::clamp(u - ui, 0.0, 1.0), fy = std::clamp(v - vj, 0.0, 1.0);
+      const double d00 = field.node(i, j), d10 = field.node(i + 1, j);
+      const double d01 = field.node(i, j + 1), d11 = field.node(i + 1, j + 1);
+      dx = ((1.0 - fy) * (d10 - d00) + fy * (d11 - d01)) / cell;
+      dy = ((1.0 - fx) * (d01 - d00) + fx * (d11 - d10)) / cell;
+      if (!std::isfinite(dx) || !std::isfinite(dy)) dx = dy = 0.0;
+    }
+    const double horiz = std::sqrt(launch_dir.x() * launch_dir.x() + launch_dir.y() * launch_dir.y());
     const double ca = horiz > 1e-12 ? launch_dir.x() / horiz : 1.0;
     const double sa = horiz > 1e-12 ? launch_dir.y() / horiz : 0.0;
     const double st = std::sin(h.theta_rad), ct = std::cos(h.theta_rad);
-    const Eigen::Vector3d arrival(st * ca, st * sa, ct);  // travelling direction at the seabed
-    const Eigen::Vector3d n_up = Eigen::Vector3d(dx, dy, -1.0).normalized();
-    return std::acos(std::clamp(-arrival.dot(n_up), -1.0, 1.0));
+    // cos(incidence) = -arrival . n_up with n_up = (dx, dy, -1) / |.|.
+    const double cos_inc = (ct - st * (ca * dx + sa * dy)) / std::sqrt(1.0 + dx * dx + dy * dy);
+    return std::acos(std::clamp(cos_inc, -1.0, 1.0));
   };
 
   const double bs_normal_lin = std::pow(10.0, 0.1 * p.bs_normal_db);

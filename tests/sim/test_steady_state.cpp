@@ -102,3 +102,28 @@ TEST_CASE("Over HASRM a centre ray measures a flat seabed to under 1 mm", "[sim]
     CHECK(std::fabs(static_cast<double>(ping.soundings[b].y_m) - sonar.last_truth()[b].p_surface.y()) < 1e-3);
   }
 }
+
+TEST_CASE("The incidence angle on a sloping seabed is the beam angle plus the slope", "[sim]") {
+  core::GridSpec g;
+  g.rows_north = g.cols_east = 401;
+  g.cell_m = 5.0;
+  g.x0_m = g.y0_m = -1000.0;
+  const double slope = 0.1;  // deepening towards the east (starboard of a vessel heading north)
+  auto field = std::make_shared<const core::HeightField>(core::slope_terrain(g, 150.0, 0.0, slope));
+  auto terrain = test::place(field);
+  auto tracer = std::make_shared<core::HasrmTracer>(field);
+  sim::NavBuffer nav;
+  test::fill_track(nav, *terrain, kT0, 10.0, 0.0, [](double) { return 0.0; });
+  sim::SonarConfig c;
+  c.preset = test::test_preset(21, 60.0, 1);
+  c.installation = test::plain_installation();
+  sim::Sonar sonar(c, tracer, terrain, core::SvpLayers::constant(1500.0));
+  model::Ping ping;
+  REQUIRE(sonar.ping(kT0 + model::kNsPerSecond, nav, ping) == sim::PingStatus::ok);
+  const double alpha_deg = sim::rad2deg(std::atan(slope));
+  for (const model::Sounding& s : ping.soundings) {
+    REQUIRE(s.valid());
+    const double beta_deg = static_cast<double>(s.beam_angle_re_vertical_deg);
+    CHECK(static_cast<double>(s.incidence_angle_deg) == Approx(std::fabs(beta_deg + alpha_deg)).margin(1e-3));
+  }
+}
