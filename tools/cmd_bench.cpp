@@ -179,16 +179,16 @@ void print_table(std::ostream& os, const std::vector<Row>& rows, int table,
                  const std::vector<double>& columns, unsigned threads, double table2_depth_m) {
   const bool t1 = table == 1;
   os << (t1 ? "Table 1" : "Table 2") << ", " << threads << (threads == 1 ? " thread" : " threads")
-     << ": ms per ping (time / HASRM's), ";
+     << ": wall ms per ping | CPU ms per ping, all threads (CPU time / HASRM's), ";
   if (t1)
     os << kBeams << " beams x 4 rays, by mean depth";
   else
     os << table2_depth_m << " m, by rays per beam";
-  os << "\n  method           ";
+  os << "\n  method          ";
   for (double c : columns) {
     char buf[32];
-    std::snprintf(buf, sizeof buf, t1 ? "%10.0f m" : "%10.0f r", c);
-    os << buf << "          ";
+    std::snprintf(buf, sizeof buf, t1 ? "%27.0f m" : "%19.0f rays/beam", c);
+    os << buf << "  ";
   }
   os << '\n';
   for (const char* label : {"bvh", "dasrm", "hasrm", "hasrm ctd_1m"}) {
@@ -203,11 +203,12 @@ void print_table(std::ostream& os, const std::vector<Row>& rows, int table,
         return r.table == table && r.method == method && r.svp == svp && r.threads == threads &&
                (t1 ? r.depth_m == c : r.rays_per_beam == static_cast<int>(c));
       });
-      char buf[48];
+      char buf[64];
       if (it == rows.end())
-        std::snprintf(buf, sizeof buf, "%12s        ", "-");
+        std::snprintf(buf, sizeof buf, "%29s", "-");
       else
-        std::snprintf(buf, sizeof buf, "%10.3f (%7.1fx)", it->ms_per_ping, it->ratio_to_hasrm);
+        std::snprintf(buf, sizeof buf, "%9.3f |%9.3f (%5.1fx)", it->ms_per_ping, it->cpu_ms_per_ping,
+                      it->cpu_ratio_to_hasrm);
       os << buf << "  ";
     }
     os << '\n';
@@ -218,13 +219,13 @@ void print_table(std::ostream& os, const std::vector<Row>& rows, int table,
 int run_bench(const Args& args) {
   const bool quick = args.flag("quick");
   const bool json = args.flag("json");
-  const long pings_opt = args.integer_or("pings", quick ? 2 : 20);
+  const long pings_opt = args.integer_or("pings", quick ? 2 : 10);
   const long seed_opt = args.integer_or("seed", 1);
   if (pings_opt < 1) throw UsageError("--pings must be at least 1");
   if (seed_opt < 0) throw UsageError("--seed must be >= 0");
   const int pings = static_cast<int>(pings_opt);
-  // The BVH baseline is two orders of magnitude slower: a tenth of the pings (at least one).
-  const int bvh_pings = std::max(1, pings / 10);
+  // The BVH baseline is the slowest (with DASRM): a fifth of the pings, at least 2 (or all).
+  const int bvh_pings = std::min(pings, std::max(2, pings / 5));
   const auto seed = static_cast<std::uint64_t>(seed_opt);
   const unsigned hw = std::max(1U, std::thread::hardware_concurrency());
   std::vector<unsigned> thread_counts = {hw};
@@ -315,7 +316,7 @@ const Registrar kBench(Command{
     {
         {"json", "", "print one JSON array of result rows instead of tables"},
         {"quick", "", "a small run (100 m terrain, 4 and 16 rays per beam, 2 pings): a smoke test"},
-        {"pings", "N", "timed pings per row (default 20; 2 with --quick); BVH: N/10, at least 1"},
+        {"pings", "N", "timed pings per row (default 10; 2 with --quick); BVH: N/5, at least 2"},
         {"seed", "S", "terrain seed (default 1)"},
     },
     run_bench,
