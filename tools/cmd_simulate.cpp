@@ -318,6 +318,8 @@ int run(const Args& args) {
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("--tracer: ") + e.what());
   }
+  // Logged positions are the GNSS antenna's; a plan flies the reference point.
+  cfg.sonar.positions_at_antenna = dynamic_cast<const LogSource*>(nav_source.get()) != nullptr;
   sim::Sonar sonar(cfg.sonar, tracer, terrain, svp);
 
   // Outputs: the CSV and every codec present.

@@ -246,6 +246,9 @@ PingStatus Sonar::ping(model::UtcNs t_tx, const NavBuffer& nav, model::Ping& out
   truth.c_bn = body_to_ned(deg2rad(att_true.roll_deg), deg2rad(att_true.pitch_deg),
                            truth.heading_grid_rad);
   truth.p_ref_ned = {xy_true.x(), xy_true.y(), -inst.waterline_z_m - att_true.heave_up_m};
+  const Eigen::Vector3d lever_antenna_b = lever_arm_b(inst.position_antenna);
+  if (config_.positions_at_antenna)
+    truth.p_ref_ned.head<2>() -= (truth.c_bn * lever_antenna_b).head<2>();
 
   // The sonar's belief at transmit.
   double m_roll_deg = 0, m_pitch_deg = 0, m_heading_deg = 0, m_heave_m = 0;
@@ -257,7 +260,9 @@ PingStatus Sonar::ping(model::UtcNs t_tx, const NavBuffer& nav, model::Ping& out
   belief.heading_grid_rad = deg2rad(m_heading_deg - conv_meas_deg);
   belief.c_bn = body_to_ned(deg2rad(m_roll_deg), deg2rad(m_pitch_deg), belief.heading_grid_rad);
   belief.p_ref_ned = {xy_meas.x(), xy_meas.y(), -inst.waterline_z_m - m_heave_m};
-  const Eigen::Vector2d ping_geo = terrain.to_geo(xy_meas.x(), xy_meas.y());
+  if (config_.positions_at_antenna)
+    belief.p_ref_ned.head<2>() -= (belief.c_bn * lever_antenna_b).head<2>();
+  const Eigen::Vector2d ping_geo = terrain.to_geo(belief.p_ref_ned.x(), belief.p_ref_ned.y());
   out.lat_deg = ping_geo.x();
   out.lon_deg = ping_geo.y();
   out.ellipsoid_height_m = static_cast<float>(pos_meas.ellipsoid_height_m + e_height_m);

@@ -74,6 +74,11 @@ struct SonarConfig {
   WaterProperties water;
   std::uint64_t seed = 1;
   unsigned trace_threads = 1;  ///< 1: trace on the calling thread (no allocation); >1: core::trace_batch
+  /// True: NavBuffer positions are the GNSS antenna's (as a receiver reports them); the
+  /// reference point is found with the installation's position_antenna lever arm rotated by
+  /// the attitude (true attitude for the truth, measured for the sonar). False: they are the
+  /// reference point's.
+  bool positions_at_antenna = false;
 };
 
 /// The truth behind one beam of the last ping: where the detection really was.

@@ -454,3 +454,40 @@ TEST_CASE("A GNSS position error moves the soundings' positions, not their geome
     CHECK(ping.soundings[i].y_m == ref.soundings[i].y_m);
   }
 }
+
+TEST_CASE("Antenna positions are reduced to the reference point with the rotated lever arm",
+          "[sim]") {
+  const Scene scene(100.0);
+  const double roll_deg = 10.0;
+  // The antenna 2 m to starboard and 5 m above the reference point; rolled starboard down by
+  // 10 deg it sits 2 cos 10 + 5 sin 10 m east of the reference point (heading north).
+  const double east_m = 2.0 * std::cos(deg2rad(roll_deg)) + 5.0 * std::sin(deg2rad(roll_deg));
+  sim::NavBuffer at_ref, at_antenna;
+  test::fill_track(at_ref, *scene.terrain, kT0, 10.0, 0.0, [&](double) { return roll_deg; });
+  for (int k = 0; k <= 200; ++k) {
+    const model::UtcNs t = kT0 + k * 50'000'000LL;
+    const Eigen::Vector2d ll = scene.terrain->to_geo(0.0, east_m);
+    model::PositionSample p;
+    p.t_utc_ns = t;
+    p.lat_deg = ll.x();
+    p.lon_deg = ll.y();
+    at_antenna.push(p);
+    model::AttitudeSample a;
+    a.t_utc_ns = t;
+    a.roll_deg = roll_deg;
+    at_antenna.push(a);
+  }
+  auto cfg = config_of(test::test_preset(21, 60.0, 1));
+  cfg.installation.position_antenna.y_m = 2.0;
+  cfg.installation.position_antenna.z_m = -5.0;
+  sim::Sonar plain(cfg, scene.tracer, scene.terrain, core::SvpLayers::constant(1500.0));
+  cfg.positions_at_antenna = true;
+  sim::Sonar reduced(cfg, scene.tracer, scene.terrain, core::SvpLayers::constant(1500.0));
+  model::Ping a, b;
+  plain.ping(kT0 + model::kNsPerSecond, at_ref, a);
+  reduced.ping(kT0 + model::kNsPerSecond, at_antenna, b);
+  CHECK(b.lat_deg == Approx(a.lat_deg).margin(1e-9));
+  CHECK(b.lon_deg == Approx(a.lon_deg).margin(1e-9));
+  for (std::size_t i = 0; i < a.soundings.size(); ++i)
+    CHECK(b.soundings[i].z_m == Approx(a.soundings[i].z_m).margin(1e-4));
+}
