@@ -99,7 +99,8 @@ void Daemon::start_pinging() {
 double Daemon::nav_age_s(model::UtcNs t_utc_ns) const {
   const model::UtcNs pos = nav_->position_newest_utc_ns();
   const model::UtcNs att = nav_->attitude_newest_utc_ns();
-  if (nav_->position_count() == 0 || nav_->attitude_count() == 0) return -1.0;
+  // Two samples of each are needed to interpolate (NavBuffer does not use a single sample).
+  if (nav_->position_count() < 2 || nav_->attitude_count() < 2) return -1.0;
   return model::seconds_between(std::min(pos, att), t_utc_ns);
 }
 

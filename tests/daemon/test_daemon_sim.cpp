@@ -107,7 +107,7 @@ TEST_CASE("Pings follow the absolute schedule and carry the navigation fed in", 
 
 TEST_CASE("Stale navigation stops pinging until it comes back", "[daemon]") {
   Rig rig(base_config());
-  rig.run_to(kT0);
+  rig.run_to(kT0 + 100 * kMs);  // two samples of each before the first deadline
   rig.daemon->start();
   rig.run_to(kT0 + 2'000 * kMs);
   const std::size_t before = rig.out->pings.size();
@@ -126,41 +126,41 @@ TEST_CASE("Stale navigation with on_stale flag pings with flagged quality", "[da
   DaemonConfig cfg = base_config();
   cfg.navigation.on_stale = OnStale::flag;
   Rig rig(cfg);
-  rig.run_to(kT0);
+  rig.run_to(kT0 + 100 * kMs);  // two samples of each before the first deadline
   rig.daemon->start();
   rig.run_to(kT0 + 1'000 * kMs);
   rig.run_to(kT0 + 3'000 * kMs, false);
   std::size_t flagged = 0;
   for (const auto& p : rig.out->pings) flagged += p.position_status != 0 ? 1 : 0;
-  CHECK(rig.out->pings.size() == 60);
-  CHECK(flagged == 30);  // 1.5 .. 3.0 s
+  CHECK(rig.out->pings.size() == 58);  // 0.101 .. 2.951 s
+  CHECK(flagged == 30);  // 1.501 .. 2.951 s
   CHECK(rig.daemon->counters().flagged_stale == 30);
 }
 
 TEST_CASE("Controls stop and restart pinging and inject faults", "[daemon]") {
   Rig rig(base_config());
-  rig.run_to(kT0);
+  rig.run_to(kT0 + 100 * kMs);  // two samples of each before the first deadline
   rig.daemon->start();
   rig.run_to(kT0 + 1'000 * kMs);
-  CHECK(rig.out->pings.size() == 20);
+  CHECK(rig.out->pings.size() == 18);  // 0.101 .. 0.951 s
   auto c = rig.daemon->controls();
   c.pinging = false;
   rig.daemon->apply_controls(c);
   rig.run_to(kT0 + 2'000 * kMs);
-  CHECK(rig.out->pings.size() == 20);
+  CHECK(rig.out->pings.size() == 18);
   c.pinging = true;
   c.faults.roll_bias_deg = 0.5;
   c.faults.datagram_loss_percent = 50.0;
   rig.daemon->apply_controls(c);
   rig.run_to(kT0 + 22'000 * kMs);
-  const std::size_t sent = rig.out->pings.size() - 20;
+  const std::size_t sent = rig.out->pings.size() - 18;
   const std::uint64_t lost = rig.out->losses;
   CHECK(sent + lost == 400);  // 20 s at 20 Hz after the restart
   CHECK(lost > 150);
   CHECK(lost < 250);
   CHECK(rig.out->pings.back().roll_deg == Approx(1.5));
   // Restarted grid: from the restart time rounded up to the next millisecond.
-  CHECK((rig.out->pings[20].t_utc_ns - kT0) % kMs == 0);
+  CHECK((rig.out->pings[18].t_utc_ns - (kT0 + 2'001 * kMs)) % (50 * kMs) == 0);
   // Navigation dropout: samples are refused, navigation goes stale, pinging stops.
   c.faults.datagram_loss_percent = 0.0;
   c.faults.nav_dropout = true;
@@ -173,7 +173,7 @@ TEST_CASE("Controls stop and restart pinging and inject faults", "[daemon]") {
 
 TEST_CASE("A new sound velocity profile reaches the outputs and the next pings", "[daemon]") {
   Rig rig(base_config());
-  rig.run_to(kT0);
+  rig.run_to(kT0 + 100 * kMs);  // two samples of each before the first deadline
   rig.daemon->start();
   rig.run_to(kT0 + 1'000 * kMs);
   CHECK(rig.out->pings.back().sound_speed_at_tx_m_s == Approx(1490.0));
@@ -188,7 +188,7 @@ TEST_CASE("A new sound velocity profile reaches the outputs and the next pings",
 
 TEST_CASE("Shutdown waits for pings in flight and closes every output", "[daemon]") {
   Rig rig(base_config());
-  rig.run_to(kT0);
+  rig.run_to(kT0 + 100 * kMs);  // two samples of each before the first deadline
   rig.daemon->start();
   rig.run_to(kT0 + 500 * kMs);
   bool done = false;
