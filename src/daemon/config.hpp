@@ -144,7 +144,7 @@ struct RecordingConfig {
 
 struct OutputsConfig {
   UdpOutputConfig kmall_udp{true, {"127.0.0.1", 6020}, 1, ""};
-  UdpOutputConfig all_udp{false, {"127.0.0.1", 6021}, 1, ""};
+  UdpOutputConfig all_udp{false, {"127.0.0.1", 16103}, 1, ""};  // the SIS 4 distribution port
   S7kServerConfig s7k_server;
   RecordingConfig recording;
   bool operator==(const OutputsConfig&) const = default;
