@@ -10,13 +10,20 @@
 
 #include "src/core/hasrm.hpp"
 #include "src/core/synthetic_terrain.hpp"
+#include "src/geo/terrain.hpp"
 #include "src/sim/sonar.hpp"
 #include "tests/sim/sim_fixtures.hpp"
+#include "tests/test_data.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};
 }  // namespace
 
+// The replaced global operator new/delete pair is malloc/free; GCC cannot see that they match
+// once inlined into callers.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
 void* operator new(std::size_t n) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
@@ -126,4 +133,57 @@ TEST_CASE("The incidence angle on a sloping seabed is the beam angle plus the sl
     const double beta_deg = static_cast<double>(s.beam_angle_re_vertical_deg);
     CHECK(static_cast<double>(s.incidence_angle_deg) == Approx(std::fabs(beta_deg + alpha_deg)).margin(1e-3));
   }
+}
+
+TEST_CASE("Over a real survey grid the sonar's soundings lie on the terrain, holes stay holes",
+          "[sim]") {
+  MBEMU_REQUIRE_DATA(bag, "terrain/JD211_public_Release_1-4_UTM.bag");
+  auto terrain = std::make_shared<const geo::Terrain>(geo::load_terrain(bag.string()));
+  const core::HeightField& f = terrain->height_field();
+  auto tracer = std::make_shared<core::HasrmTracer>(terrain->shared_height_field());
+  // Vessel over the grid's centre, heading north, level; no errors, centre rays.
+  const double xc = f.x0_m() + 0.5 * f.cell_m() * static_cast<double>(f.rows() - 1);
+  const double yc = f.y0_m() + 0.5 * f.cell_m() * static_cast<double>(f.cols() - 1);
+  const std::vector<double> z{0.0, 20.0, 60.0};
+  const std::vector<double> c{1462.0, 1445.0, 1443.0};
+  sim::SonarConfig cfg;
+  cfg.preset = test::test_preset(201, 70.0, 1);
+  cfg.installation = test::plain_installation();
+  sim::Sonar sonar(cfg, tracer, terrain, core::SvpLayers(z, c));
+  std::size_t valid = 0, holes = 0;
+  for (int line = 0; line < 6; ++line) {
+    const double x = xc + 400.0 * (line - 3);
+    sim::NavBuffer nav;
+    for (int k = 0; k <= 40; ++k) {
+      const model::UtcNs t = kT0 + k * 50'000'000LL;
+      const Eigen::Vector2d ll = terrain->to_geo(x, yc);
+      model::PositionSample p;
+      p.t_utc_ns = t;
+      p.lat_deg = ll.x();
+      p.lon_deg = ll.y();
+      nav.push(p);
+      model::AttitudeSample a;
+      a.t_utc_ns = t;
+      a.heading_deg = terrain->convergence_deg(x, yc);  // grid north
+      nav.push(a);
+    }
+    model::Ping ping;
+    sonar.ping(kT0 + model::kNsPerSecond, nav, ping);
+    for (std::size_t b = 0; b < ping.soundings.size(); ++b) {
+      const model::Sounding& s = ping.soundings[b];
+      if (s.valid()) {
+        ++valid;
+        // The measured point, back in the grid frame (heading = grid north: x forward = north).
+        const double d = f.depth_at(x + static_cast<double>(s.x_m), yc + static_cast<double>(s.y_m));
+        CHECK(static_cast<double>(s.z_m) == Approx(d).margin(1e-3));
+      } else {
+        CHECK((s.invalid_reason == model::InvalidReason::hole ||
+               s.invalid_reason == model::InvalidReason::out_of_grid));
+        holes += s.invalid_reason == model::InvalidReason::hole ? 1 : 0;
+      }
+    }
+  }
+  // The grid is about half no-data: both kinds of beams occur.
+  CHECK(valid > 100);
+  CHECK(holes > 10);
 }
