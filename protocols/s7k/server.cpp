@@ -54,6 +54,18 @@ struct SonarServer::Core {
   Counters counters;
   std::uint16_t next_transmission_id = 1;
   bool running = false;
+  std::vector<std::uint32_t> devices;  ///< device ids of the records published so far
+
+  /// True when a 7500 addressed to `device` is for this sonar.
+  [[nodiscard]] bool serves(std::uint32_t device) const noexcept {
+    return device == options.device_id || device == kSonarSourceDevice || device == 0 ||
+           std::find(devices.begin(), devices.end(), device) != devices.end();
+  }
+  void note_device(std::uint32_t device) {
+    if (devices.size() < 16 && std::find(devices.begin(), devices.end(), device) == devices.end()) {
+      devices.push_back(device);
+    }
+  }
 
   std::uint16_t transmission_id() noexcept {
     const std::uint16_t id = next_transmission_id++;
@@ -111,7 +123,10 @@ class Session : public std::enable_shared_from_this<Session> {
     }
     consecutive_drops_ = 0;
     Addressing a;
-    a.source_device = core_->options.device_id;
+    // The packets come from the device the record is about (DRF device id).
+    std::uint32_t record_device = core_->options.device_id;
+    if (record.size() >= kDrfSize) std::memcpy(&record_device, record.data() + 36, sizeof record_device);
+    a.source_device = record_device;
     a.source_enumerator = core_->options.enumerator;
     a.destination_device = client_device_;
     a.destination_enumerator = client_enumerator_;
@@ -173,9 +188,9 @@ class Session : public std::enable_shared_from_this<Session> {
       ++core_->counters.bad_records;
       return;
     }
-    // The DRF must address this sonar (or the generic 7k sonar source id, or leave it open).
-    const std::uint32_t dev = v.frame.device_id;
-    if (dev != core_->options.device_id && dev != kSonarSourceDevice && dev != 0) {
+    // The DRF must address this sonar: its configured id, the id of any record it publishes,
+    // the generic 7k sonar source id, or 0.
+    if (!core_->serves(v.frame.device_id)) {
       reply(rc, false, kErrInvalidDeviceId);
       return;
     }
@@ -324,6 +339,11 @@ std::uint16_t SonarServer::port() const noexcept {
 std::size_t SonarServer::publish(std::uint32_t record_type, std::span<const std::uint8_t> record) {
   Core& c = *core_;
   std::size_t n = 0;
+  if (record.size() >= kDrfSize) {
+    std::uint32_t device = 0;
+    std::memcpy(&device, record.data() + 36, sizeof device);
+    c.note_device(device);
+  }
   // Iterate over a snapshot by index: a send may disconnect (and remove) a slow client.
   for (std::size_t i = 0; i < c.sessions.size();) {
     const std::shared_ptr<Session> s = c.sessions[i];

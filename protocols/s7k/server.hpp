@@ -7,6 +7,9 @@
 //   1051 subscription          -> 7501; the client's subscription list becomes the given types;
 //   1052 end all subscriptions -> 7501; the list is cleared;
 //   anything else              -> 7502 REMOTE_COMMAND_NOT_FOUND.
+// A 7500 must address this sonar in its DRF: the configured device id, the device id of any
+// record published so far, 7000 ("7k sonar source") or 0; otherwise 7502 INVALID_DEVICE_ID.
+// Network frames carry the published record's device id as their source device.
 // publish() sends a record to every client subscribed to its type, fragmented into network
 // packets of at most 60 000 bytes, each transmission with a new identifier.
 //

@@ -234,10 +234,24 @@ TEST_CASE("Nonsense and truncated input is counted and dropped; the connection s
   c.send(command(kRcSubscribe, 22, {kRawDetection}));
   REQUIRE(run_until(io, {&c}, [&] { return c.records.size() == 2; }));
   CHECK(c.type(1) == kRemoteAck);
+  // Once the sonar publishes records of device 50 (a T50), commands addressed to 50 are accepted
+  // too, and the packets of those records name 50 as their source.
+  std::vector<std::uint8_t> t50;
+  encode_heading(t50, test7k::make_attitude(test7k::kT0, 1).front(), {50, 0, false});
+  CHECK(server.publish(kHeading, t50) == 0);
+  c.send(command(kRcSubscribe, 23, {kRawDetection, kHeading}), 50);
+  REQUIRE(run_until(io, {&c}, [&] { return c.records.size() == 3; }));
+  CHECK(c.type(2) == kRemoteAck);
+  CHECK(server.publish(kHeading, t50) == 1);
+  REQUIRE(run_until(io, {&c}, [&] { return c.records.size() == 4; }));
+  CHECK(c.frames[3].source_device == 50);
+  c.records.resize(2);
+  c.frames.resize(2);
   const SonarServer::Counters k = server.counters();
   CHECK(k.bad_frames >= 1);
   CHECK(k.bad_records == 2);
   CHECK(k.commands_naked == 1);
+  CHECK(k.commands_acked == 2);
   CHECK(server.client_count() == 1);
 
   SECTION("a client that disconnects mid-frame leaves the server serving others") {
