@@ -472,3 +472,18 @@ TEST_CASE("A recording with every datagram type mbemu emits decodes completely",
   std::ofstream(dir / "mbemu_all_types.kmall", std::ios::binary)
       .write(reinterpret_cast<const char*>(file.data()), static_cast<std::streamsize>(file.size()));
 }
+
+TEST_CASE("Re-encoding into a cleared buffer reuses its storage", "[protocol]") {
+  // The daemon encodes every ping into the same vector: after the first ping nothing allocates.
+  const model::Ping ping = test::make_ping(1024, 24);
+  std::vector<std::uint8_t> buf;
+  km::encode_mrz(ping, buf);
+  const std::uint8_t* storage = buf.data();
+  const std::vector<std::uint8_t> first = buf;
+  for (int i = 0; i < 3; ++i) {
+    buf.clear();
+    km::encode_mrz(ping, buf);
+    CHECK(buf.data() == storage);
+  }
+  CHECK(buf == first);
+}
