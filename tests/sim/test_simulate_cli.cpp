@@ -75,3 +75,26 @@ TEST_CASE("mbemu simulate writes soundings.csv and a decodable .kmall of the sam
   fs::remove_all(out);
   fs::remove(out.string() + ".log");
 }
+
+TEST_CASE("mbemu simulate is deterministic for a seed, byte for byte", "[sim][tools]") {
+  const fs::path exe = fs::path(MBEMU_BUILD_DIR) / "mbemu";
+  REQUIRE(fs::exists(exe));
+  const fs::path config = fs::path(MBEMU_REPO_DATA_DIR) / ".." / "config" / "sim-example.yaml";
+  const auto run = [&](const std::string& tag, int seed) {
+    const fs::path out = fs::temp_directory_path() / ("mbemu_test_simulate_det_" + tag);
+    fs::remove_all(out);
+    const std::string cmd = exe.string() + " simulate --config " + config.string() +
+                            " --nav 'plan:45.0,-60.0;45.003,-60.0;speed_m_s=3;roll_deg=3'" +
+                            " --terrain synthetic:rough:40:4:9 --out " + out.string() +
+                            " --pings 4 --formats none --seed " + std::to_string(seed) + " > /dev/null 2>&1";
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    std::ifstream in(out / "soundings.csv", std::ios::binary);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    fs::remove_all(out);
+    return text;
+  };
+  const std::string a = run("a", 3), b = run("b", 3), c = run("c", 4);
+  REQUIRE(a.size() > 1000);
+  CHECK(a == b);
+  CHECK(a != c);
+}
