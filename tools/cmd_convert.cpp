@@ -19,6 +19,10 @@
 #include "tools/cli.hpp"
 
 namespace mbemu::tools {
+
+// Defined in cmd_decode.cpp: the codec of a recording (sniff, then the best decode), or nullptr.
+const protocols::Codec* detect_codec(std::span<const std::uint8_t> bytes);
+
 namespace {
 
 using protocols::Decoded;
@@ -31,14 +35,6 @@ const protocols::Codec* codec_for_extension(const std::string& path) {
     if (path.size() > ext.size() && path.compare(path.size() - ext.size(), ext.size(), ext) == 0)
       return c;
   }
-  return nullptr;
-}
-
-const protocols::Codec* sniff_codec(std::span<const std::uint8_t> bytes) {
-  const auto head = bytes.first(std::min<std::size_t>(bytes.size(), 1U << 16U));
-  for (const protocols::Codec* c :
-       {&protocols::kmall_codec(), &protocols::all_codec(), &protocols::s7k_codec()})
-    if (c->sniff(head)) return c;
   return nullptr;
 }
 
@@ -133,7 +129,7 @@ int run_convert(const Args& args) {
     return 1;
   }
   const std::vector<std::uint8_t> bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  const protocols::Codec* in_codec = sniff_codec(bytes);
+  const protocols::Codec* in_codec = detect_codec(bytes);
   if (in_codec == nullptr) {
     std::cerr << "mbemu convert: " << in_path << " is not a KMALL, .all or s7k recording\n";
     return 1;

@@ -147,5 +147,19 @@ TEST_CASE("decode --json prints one object per datagram with the documented keys
   CHECK(lines[2].find("\"offset\":51369") != std::string::npos);
   CHECK(lines[2].find("\"status\":\"ok\"") != std::string::npos);
   CHECK(run("decode \"" + (dir / "missing.kmall").string() + "\"", dir / "log.txt") != 0);
+
+  // A recording whose first bytes are corrupt is still recognised and listed.
+  std::vector<std::uint8_t> bad_start(twice.begin() + 7, twice.end());
+  const fs::path input2 = dir / "bad_start.kmall";
+  std::ofstream(input2, std::ios::binary).write(reinterpret_cast<const char*>(bad_start.data()),
+                                                static_cast<std::streamsize>(bad_start.size()));
+  REQUIRE(run("decode --json \"" + input2.string() + "\"", out) == 0);
+  std::ifstream f2(out);
+  std::vector<std::string> lines2;
+  for (std::string line; std::getline(f2, line);) lines2.push_back(line);
+  REQUIRE(lines2.size() == 2);
+  CHECK(lines2[0].find("\"offset\":0,") != std::string::npos);
+  CHECK(lines2[0].find("\"status\":\"ok\"") == std::string::npos);
+  CHECK(lines2[1].find("\"soundings\":400") != std::string::npos);
   fs::remove_all(dir);
 }
