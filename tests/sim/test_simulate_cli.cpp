@@ -89,7 +89,9 @@ TEST_CASE("mbemu simulate is deterministic for a seed, byte for byte", "[sim][to
                             " --pings 4 --formats none --seed " + std::to_string(seed) + " > /dev/null 2>&1";
     REQUIRE(std::system(cmd.c_str()) == 0);
     std::ifstream in(out / "soundings.csv", std::ios::binary);
-    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ostringstream text_stream;
+    text_stream << in.rdbuf();
+    const std::string text = text_stream.str();
     fs::remove_all(out);
     return text;
   };
