@@ -2,6 +2,7 @@
 // The simulation configuration file (config/sim-example.yaml documents every key): which sonar
 // preset, its installation, the water, the error models and the seed. Units in every key name.
 // Loading throws model::ConfigError with file, line and key; unknown keys are errors.
+// Plain value types; the functions are reentrant (no shared state).
 
 #include <string>
 
