@@ -303,3 +303,30 @@ TEST_CASE("A client that never reads is dropped without blocking publish", "[pro
   REQUIRE(run_until(io, {&reader}, [&] { return reader.records.size() > before; }));
   CHECK(reader.records.back() == r7027);
 }
+
+TEST_CASE("Connections beyond max_clients are closed and counted", "[protocol]") {
+  asio::io_context io;
+  ServerOptions o = options();
+  o.max_clients = 2;
+  SonarServer server(io, o, nullptr);
+  server.start();
+  Client a(server.port());
+  Client b(server.port());
+  REQUIRE(run_until(io, {&a, &b}, [&] { return server.client_count() == 2; }));
+  Client c(server.port());
+  REQUIRE(run_until(io, {&a, &b}, [&] { return server.counters().clients_rejected == 1; }));
+  CHECK(server.client_count() == 2);
+  // The rejected connection reads end-of-file (or a reset).
+  std::array<std::uint8_t, 16> buf{};
+  boost::system::error_code ec;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+  do {
+    (void)c.sock.read_some(asio::buffer(buf), ec);
+    io.run_for(std::chrono::milliseconds(2));
+  } while (ec == asio::error::would_block && std::chrono::steady_clock::now() < deadline);
+  CHECK((ec == asio::error::eof || ec == asio::error::connection_reset));
+  // The others are still served.
+  a.send(command(kRcUnsubscribeAll, 1));
+  REQUIRE(run_until(io, {&a, &b}, [&] { return a.records.size() == 1; }));
+  CHECK(a.type(0) == kRemoteAck);
+}
