@@ -113,7 +113,6 @@ void encode_mrz(const model::Ping& ping, std::vector<std::uint8_t>& out) {
   w.put<std::uint8_t>(0);  // algorithmType
 
   // pingInfo (rev H/I, 152 bytes).
-  const std::size_t ping_info_at = w.size();
   w.put<std::uint16_t>(kPingInfoBytes);
   w.put<std::uint16_t>(0);
   w.put<float>(ping.ping_rate_hz);
@@ -166,7 +165,6 @@ void encode_mrz(const model::Ping& ping, std::vector<std::uint8_t>& out) {
   w.put<std::uint8_t>(0);   // lambertsLawApplied
   w.put<std::uint8_t>(0);   // iceWindow
   w.put<std::uint16_t>(0);  // activeModes
-  (void)ping_info_at;
 
   // txSectorInfo.
   for (const model::TxSector& t : ping.tx_sectors) {
