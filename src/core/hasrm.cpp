@@ -79,7 +79,8 @@ class Walk {
   }
   /// Depth where the ray's horizontal distance is h_t, inside the bracket [zl, zu] with
   /// H(zl) = hl <= h_t <= hu = H(zu): safeguarded Newton (dH/dz = tan theta).
-  double depth_at_h(double h_t, double zl, double hl, double zu, double hu) noexcept;
+  double depth_at_h(double h_t, double zl, double hl, double zu, double hu,
+                    double& tan_theta) noexcept;
   /// Phases 2 and 3 in level-0 cell (i, j) over h in [h_a, h_b].
   CellOutcome solve_cell(std::size_t i, std::size_t j, double h_a, double h_b) noexcept;
   Hit make_hit(double z) noexcept;
@@ -93,15 +94,15 @@ class Walk {
   double z_turn_ = kInf, h_turn_ = kInf;
   // Known point of the ray above the terrain: all of the ray up to h_lo_ is clear, and the
   // ray is at depth z_lo_ there.
-  double z_lo_ = 0.0, h_lo_ = 0.0;
+  double z_lo_ = 0.0, h_lo_ = 0.0, tan_lo_ = 0.0;
   double z_hit_ = 0.0;
 };
 
-double Walk::depth_at_h(double h_t, double zl, double hl, double zu, double hu) noexcept {
+double Walk::depth_at_h(double h_t, double zl, double hl, double zu, double hu,
+                        double& tan_theta) noexcept {
   double z = hu > hl ? zl + (h_t - hl) * (zu - zl) / (hu - hl) : 0.5 * (zl + zu);
   for (int it = 0; it < 100; ++it) {
     if (!(z > zl && z < zu)) z = 0.5 * (zl + zu);
-    double tan_theta = 0.0;
     const double h = h_of(z, &tan_theta);
     if (h < h_t) {
       zl = z;
@@ -117,7 +118,9 @@ double Walk::depth_at_h(double h_t, double zl, double hl, double zu, double hu) 
     const double zn = tan_theta > 0.0 && it < 40 ? z + (h_t - h) / tan_theta : 0.5 * (zl + zu);
     z = zn;
   }
-  return 0.5 * (zl + zu);
+  z = 0.5 * (zl + zu);
+  (void)h_of(z, &tan_theta);
+  return z;
 }
 
 Walk::CellOutcome Walk::solve_cell(std::size_t i, std::size_t j, double h_a,
@@ -143,6 +146,7 @@ Walk::CellOutcome Walk::solve_cell(std::size_t i, std::size_t j, double h_a,
   if (h_lo_ >= h_a) {
     iv.za = z_lo_;
     iv.ha = h_a;
+    iv.ta = tan_lo_;
   } else {
     double zu = deepest;
     double hu = h_of(zu);
@@ -154,10 +158,9 @@ Walk::CellOutcome Walk::solve_cell(std::size_t i, std::size_t j, double h_a,
       zu = z_turn_;
       hu = h_turn_;
     }
-    iv.za = depth_at_h(h_a, z_lo_, h_lo_, zu, hu);
+    iv.za = depth_at_h(h_a, z_lo_, h_lo_, zu, hu, iv.ta);
     iv.ha = h_a;
   }
-  (void)h_of(iv.za, &iv.ta);
   iv.pa = p_at(iv.za, iv.ha);
   if (iv.pa >= 0.0) {
     z_hit_ = iv.za;  // on the entry edge (the neighbour cleared the ray just above it)
@@ -175,13 +178,14 @@ Walk::CellOutcome Walk::solve_cell(std::size_t i, std::size_t j, double h_a,
     iv.zb = z_turn_;
     iv.hb = h_turn_;
   } else {
-    iv.zb = depth_at_h(h_b, iv.za, iv.ha, deepest, h_deep);
+    iv.zb = depth_at_h(h_b, iv.za, iv.ha, deepest, h_deep, iv.tb);
     iv.hb = h_b;
   }
-  if (!certain) (void)h_of(iv.zb, &iv.tb);
+  if (!certain && iv.zb == z_turn_) iv.tb = kInf;
   iv.pb = certain ? std::max(0.0, p_at(iv.zb, iv.hb)) : p_at(iv.zb, iv.hb);
   const double z_exit = iv.zb;
   const double h_exit = iv.hb;
+  const double tan_exit = iv.tb;
 
   // Phase 2: bisection on depth, first (shallowest) half first. A half is discarded when its
   // deepest ray point lies above the surface's exact minimum over its horizontal range.
@@ -241,6 +245,7 @@ Walk::CellOutcome Walk::solve_cell(std::size_t i, std::size_t j, double h_a,
   // No crossing in this cell: the ray leaves it above the surface.
   z_lo_ = z_exit;
   h_lo_ = h_exit;
+  tan_lo_ = tan_exit;
   return CellOutcome::clear;
 }
 
@@ -271,6 +276,7 @@ Hit Walk::run() noexcept {
   h_turn_ = std::isfinite(z_turn_) ? h_of(z_turn_) : kInf;
   z_lo_ = p0.z();
   h_lo_ = 0.0;
+  (void)ray_.h_at_depth(z_lo_, &tan_lo_);
 
   // Cell of a level holding coordinate `x` (level-0 units), ties broken along the direction.
   const auto index_of = [](double x, double dx, std::size_t level, std::size_t n,
@@ -310,12 +316,14 @@ Hit Walk::run() noexcept {
       return hit;
     }
     if (bound > z_lo_) {
-      const double h_bound = h_of(bound);
+      double tan_bound = 0.0;
+      const double h_bound = h_of(bound, &tan_bound);
       if (h_bound >= h_exit) {
         clear = true;
       } else if (h_bound > h_cur) {
         z_lo_ = bound;
         h_lo_ = h_bound;
+        tan_lo_ = tan_bound;
         h_cur = h_bound;
       }
     }

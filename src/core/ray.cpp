@@ -197,10 +197,7 @@ void Ray::cover_depth(double depth_m) const noexcept {
   }
 }
 
-std::size_t Ray::segment_of_depth(double depth_m) const noexcept {
-  // Queries come in runs at nearby depths: try the last answer first.
-  const std::size_t h = hint_;
-  if (h + 1 < nodes_.size() && nodes_[h].z_m <= depth_m && depth_m < nodes_[h + 1].z_m) return h;
+std::size_t Ray::segment_search(double depth_m) const noexcept {
   const auto it = std::upper_bound(nodes_.begin(), nodes_.end(), depth_m,
                                    [](double z, const Node& n) { return z < n.z_m; });
   const auto k = static_cast<std::size_t>(it - nodes_.begin());
@@ -208,24 +205,6 @@ std::size_t Ray::segment_of_depth(double depth_m) const noexcept {
   return hint_;
 }
 
-double Ray::h_at_depth(double depth_m, double* tan_theta) const noexcept {
-  const Node& s0 = nodes_.front();
-  if (!(depth_m > s0.z_m)) {
-    if (tan_theta) *tan_theta = p_ * s0.c_m_s / s0.cos;
-    return 0.0;
-  }
-  if (depth_m > turning_depth_m_) {
-    if (tan_theta) *tan_theta = kInf;
-    return kInf;
-  }
-  cover_depth(depth_m);
-  const Node& n = nodes_[segment_of_depth(depth_m)];
-  const double dz = depth_m - n.z_m;
-  const double c = n.c_m_s + n.g_per_s * dz;
-  const double cos = layer::cos_theta_from(p_, n.g_per_s, dz, n.c_m_s, c, n.cos);
-  if (tan_theta) *tan_theta = cos > 0.0 ? p_ * c / cos : kInf;
-  return n.h_m + layer::dh_m(p_, dz, n.c_m_s, c, n.cos, cos);
-}
 
 void Ray::point_in_segment(const Node& n, double depth_m, double cos2,
                            RayPoint& out) const noexcept {

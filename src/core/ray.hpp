@@ -8,10 +8,12 @@
 // thread (init reuses its storage: no allocation once its capacity covers the profile).
 
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "src/core/layer_math.hpp"
 #include "src/core/svp_layers.hpp"
 
 namespace mbemu::core {
@@ -89,7 +91,15 @@ class Ray {
   /// Builds the table down to depth_m (or to its end).
   void cover_depth(double depth_m) const noexcept;
   /// Index of the node starting the segment that holds depth_m (table covers depth_m).
-  [[nodiscard]] std::size_t segment_of_depth(double depth_m) const noexcept;
+  [[nodiscard]] std::size_t segment_of_depth(double depth_m) const noexcept {
+    // Queries come in runs at nearby depths: try the last answer first.
+    const std::size_t h = hint_;
+    if (nodes_[h].z_m <= depth_m && (h + 1 == nodes_.size() || depth_m < nodes_[h + 1].z_m)) {
+      return h;
+    }
+    return segment_search(depth_m);
+  }
+  [[nodiscard]] std::size_t segment_search(double depth_m) const noexcept;
   /// Fills out from a node and a depth step inside its segment.
   void point_in_segment(const Node& n, double depth_m, double cos2, RayPoint& out) const noexcept;
 
@@ -106,6 +116,26 @@ class Ray {
   mutable bool complete_ = true;        ///< no node left to add
   mutable std::size_t hint_ = 0;        ///< segment of the last depth query
 };
+
+inline double Ray::h_at_depth(double depth_m, double* tan_theta) const noexcept {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const Node& s0 = nodes_.front();
+  if (!(depth_m > s0.z_m)) {
+    if (tan_theta) *tan_theta = p_ * s0.c_m_s / s0.cos;
+    return 0.0;
+  }
+  if (depth_m > turning_depth_m_) {
+    if (tan_theta) *tan_theta = kInf;
+    return kInf;
+  }
+  if (!complete_ && nodes_.back().z_m < depth_m) cover_depth(depth_m);
+  const Node& n = nodes_[segment_of_depth(depth_m)];
+  const double dz = depth_m - n.z_m;
+  const double c = n.c_m_s + n.g_per_s * dz;
+  const double cos = layer::cos_theta_from(p_, n.g_per_s, dz, n.c_m_s, c, n.cos);
+  if (tan_theta) *tan_theta = cos > 0.0 ? p_ * c / cos : kInf;
+  return n.h_m + layer::dh_m(p_, dz, n.c_m_s, c, n.cos, cos);
+}
 
 /// What a sonar computes: the point reached after a one-way travel time t_oneway_s along a ray
 /// launched at theta0_rad from the vertical at depth z0_m. h_m is the horizontal distance.
