@@ -340,11 +340,27 @@ PingStatus Sonar::ping(model::UtcNs t_tx, const NavBuffer& nav, model::Ping& out
     const double across_arr = std::asin(std::clamp(sin_across_cmd * steer_scale, -1.0, 1.0));
     const double widen = 1.0 / std::max(std::cos(across_arr), 0.1);
     bool ok = true;
+    // sin(angle + offset) by the addition formula; offsets within 0.1 rad (beams of a few
+    // degrees) take their sine and cosine from short series (error < 1e-15), wider ones libm.
+    const double s_al = std::sin(along_arr), c_al = std::cos(along_arr);
+    const double s_ac = std::sin(across_arr), c_ac = std::cos(across_arr);
+    const auto small_sin = [](double x) {
+      if (std::fabs(x) > 0.1) return std::sin(x);
+      const double x2 = x * x;
+      return x * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0)));
+    };
+    const auto small_cos = [](double x) {
+      if (std::fabs(x) > 0.1) return std::cos(x);
+      const double x2 = x * x;
+      return 1.0 - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0 * (1.0 - x2 / 56.0)));
+    };
     for (std::size_t k = 0; k < rays; ++k) {
       const RayOffset& o = rays_[k];
+      const double da = o.along_rad, dc = o.across_rad * widen;
       Eigen::Vector3d u;
-      const bool dir_ok = plane_cone_direction(a_true, b_true, std::sin(along_arr + o.along_rad),
-                                               std::sin(across_arr + o.across_rad * widen), u);
+      const bool dir_ok = plane_cone_direction(a_true, b_true,
+                                               s_al * small_cos(da) + c_al * small_sin(da),
+                                               s_ac * small_cos(dc) + c_ac * small_sin(dc), u);
       core::RayLaunch& l = m.launches[b * rays + k];
       l.p0_ned = origin_true;
       l.dir_ned = dir_ok ? u : Eigen::Vector3d::UnitZ();
@@ -364,7 +380,7 @@ PingStatus Sonar::ping(model::UtcNs t_tx, const NavBuffer& nav, model::Ping& out
   // Seabed normal (up) from the slope of the bilinear surface in the hit's cell (exact for the
   // surface the tracers intersect; a cell touching no-data counts as flat).
   const double cell = field.cell_m();
-  const auto incidence_of = [&](const core::Hit& h, const Eigen::Vector3d& launch_dir) {
+  const auto cos_incidence_of = [&](const core::Hit& h, const Eigen::Vector3d& launch_dir) {
     double dx = 0.0, dy = 0.0;
     if (field.rows() >= 2 && field.cols() >= 2) {
       const double u = (h.p_ned.x() - field.x0_m()) / cell;
@@ -385,8 +401,7 @@ PingStatus Sonar::ping(model::UtcNs t_tx, const NavBuffer& nav, model::Ping& out
     const double sa = horiz > 1e-12 ? launch_dir.y() / horiz : 0.0;
     const double st = std::sin(h.theta_rad), ct = std::cos(h.theta_rad);
     // cos(incidence) = -arrival . n_up with n_up = (dx, dy, -1) / |.|.
-    const double cos_inc = (ct - st * (ca * dx + sa * dy)) / std::sqrt(1.0 + dx * dx + dy * dy);
-    return std::acos(std::clamp(cos_inc, -1.0, 1.0));
+    return std::clamp((ct - st * (ca * dx + sa * dy)) / std::sqrt(1.0 + dx * dx + dy * dy), -1.0, 1.0);
   };
 
   const double bs_normal_lin = std::pow(10.0, 0.1 * p.bs_normal_db);
@@ -427,9 +442,9 @@ PingStatus Sonar::ping(model::UtcNs t_tx, const NavBuffer& nav, model::Ping& out
     for (std::size_t k = 0; k < rays; ++k) {
       m.ray_energy[b * rays + k] = 0.0;
       if (!hits[k].ok()) continue;
-      const double inc = incidence_of(hits[k], m.launches[b * rays + k].dir_ned);
+      const double ci = cos_incidence_of(hits[k], m.launches[b * rays + k].dir_ned);
+      const double inc = std::acos(ci);
       m.ray_incidence_rad[b * rays + k] = inc;
-      const double ci = std::cos(inc);
       const double bs_lin = bs_normal_lin * std::exp(-inc * inc * inv_two_w2) + bs_oblique_lin * ci * ci;
       const double r = std::max(hits[k].path_m, 1.0);
       const double r2 = r * r;
