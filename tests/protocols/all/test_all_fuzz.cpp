@@ -87,3 +87,65 @@ TEST_CASE("Randomly corrupted .all recordings decode without crash, hang or lost
   }
   check_decodes_everything({});
 }
+
+TEST_CASE("Corrupted datagram bodies with repaired checksums decode without crash", "[protocol]") {
+  // The checksum rejects almost every random mutation before the body decoders run; here each
+  // mutated datagram gets a correct ETX and checksum again so that every body decoder sees
+  // impossible counts, lengths and values.
+  std::vector<std::vector<std::uint8_t>> datagrams;  // STX .. checksum
+  auto collect = [&](const std::vector<std::uint8_t>& file) {
+    protocols::all_codec().decode(file, [&](const protocols::Decoded& d) {
+      if (d.info.status != protocols::DecodeStatus::ok && d.info.status != protocols::DecodeStatus::unsupported) return;
+      const auto* first = file.data() + d.info.offset + 4;
+      datagrams.emplace_back(first, first + d.info.size - 4);
+    });
+  };
+  if (const auto sample = test::find_data("vendor/em120_nbp1403_filtered.all")) {
+    collect(test::all::read_bytes(*sample));
+  }
+  {
+    std::vector<std::uint8_t> file;
+    auto sink = protocols::all_codec().make_writer(
+        [&](std::span<const std::uint8_t> b) { file.insert(file.end(), b.begin(), b.end()); },
+        model::Installation{});
+    model::SoundVelocityProfile svp;
+    svp.t_utc_ns = 1'600'000'000'000'000'000LL;
+    svp.points = {{0.0, 1500.0, 0.0, 0.0}, {100.0, 1490.0, 0.0, 0.0}};
+    sink->write(svp);
+    sink->write(test::all::make_ping(40, 1'600'000'000'000'000'000LL));
+    sink->finish();
+    collect(file);
+  }
+  REQUIRE(datagrams.size() > 40);
+  std::mt19937 rng(7u);
+  std::size_t decoded_ok = 0;
+  for (int round = 0; round < 20; ++round) {
+    for (const auto& original : datagrams) {
+      auto d = original;
+      const int edits = 1 + static_cast<int>(rng() % 4);
+      for (int e = 0; e < edits; ++e) {
+        // Body bytes only (after the 16-byte header), or a shorter body.
+        if (d.size() <= 20) break;
+        const std::size_t at = 16 + rng() % (d.size() - 19);
+        if (rng() % 5 == 0) {
+          d.erase(d.begin() + static_cast<std::ptrdiff_t>(at), d.end() - 3);
+        } else {
+          d[at] = static_cast<std::uint8_t>(rng());
+        }
+      }
+      if (d.size() >= 20) {
+        d[d.size() - 3] = 0x03;
+        unsigned sum = 0;
+        for (std::size_t i = 1; i < d.size() - 3; ++i) sum += d[i];
+        const auto cs = static_cast<std::uint16_t>(sum & 0xFFFFu);
+        std::memcpy(d.data() + d.size() - 2, &cs, 2);
+      }
+      protocols::all::DecodeContext ctx;
+      protocols::Decoded out;
+      protocols::all::decode_datagram(d, 0, ctx, out);
+      decoded_ok += out.info.status == protocols::DecodeStatus::ok ? 1 : 0;
+      CHECK(out.info.size == d.size());
+    }
+  }
+  CHECK(decoded_ok > 0);
+}
