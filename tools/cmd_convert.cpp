@@ -6,14 +6,13 @@
 // ping's surface sound speed (the only profile a ping implies).
 // Exit 0 on success, 1 when IN cannot be read or is in no known format, or OUT cannot be written.
 
-#include <cmath>
-#include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <iterator>
 #include <string>
 #include <vector>
 
+#include "drivers/nav_format.hpp"
 #include "protocols/codec.hpp"
 #include "src/model/time.hpp"
 #include "tools/cli.hpp"
@@ -38,32 +37,10 @@ const protocols::Codec* codec_for_extension(const std::string& path) {
   return nullptr;
 }
 
-// NMEA 0183 checksum: XOR of the characters between '$' and '*'.
-std::string with_checksum(const std::string& body) {
-  unsigned sum = 0;
-  for (const char c : body) sum ^= static_cast<unsigned char>(c);
-  char buf[8];
-  std::snprintf(buf, sizeof buf, "*%02X", sum);
-  return "$" + body + buf;
-}
-
-// Degrees to NMEA ddmm.mmmmm / dddmm.mmmmm with hemisphere.
-std::string nmea_angle(double deg, int degree_digits, char pos, char neg) {
-  const char hemi = deg < 0.0 ? neg : pos;
-  deg = std::fabs(deg);
-  const double whole = std::floor(deg);
-  const double minutes = (deg - whole) * 60.0;
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%0*d%08.5f,%c", degree_digits, static_cast<int>(whole), minutes, hemi);
-  return buf;
-}
-
-std::string nmea_time(model::UtcNs t) {
-  const model::CivilTime c = model::to_civil(t);
-  char buf[16];
-  std::snprintf(buf, sizeof buf, "%02d%02d%02d.%02d", c.hour, c.minute, c.second,
-                static_cast<int>(c.nanosecond / 10'000'000));
-  return buf;
+// A sentence as a raw_sentence field holds it: without the CR LF the formatters end it with.
+std::string without_crlf(std::string s) {
+  while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
+  return s;
 }
 
 model::PositionSample position_from(const model::Ping& p) {
@@ -76,11 +53,9 @@ model::PositionSample position_from(const model::Ping& p) {
   f.sog_m_s = p.sog_m_s;
   f.cog_deg = p.cog_deg;
   f.gga_quality = p.position_status == 0 ? 1 : 0;
-  char alt[32];
-  std::snprintf(alt, sizeof alt, "%.2f", static_cast<double>(p.ellipsoid_height_m));
-  f.raw_sentence = with_checksum("GPGGA," + nmea_time(p.t_utc_ns) + "," + nmea_angle(p.lat_deg, 2, 'N', 'S') +
-                                 "," + nmea_angle(p.lon_deg, 3, 'E', 'W') + "," +
-                                 std::to_string(f.gga_quality) + ",12,1.0," + alt + ",M,0.0,M,,");
+  std::string gga;
+  drivers::format::append_gga(gga, "GP", f);
+  f.raw_sentence = without_crlf(std::move(gga));
   return f;
 }
 
@@ -99,10 +74,9 @@ model::ClockSample clock_from(const model::Ping& p) {
   model::ClockSample c;
   c.t_utc_ns = p.t_utc_ns;
   c.t_received_utc_ns = p.t_utc_ns;
-  const model::CivilTime t = model::to_civil(p.t_utc_ns);
-  char date[32];
-  std::snprintf(date, sizeof date, ",%02d,%02d,%04d,00,00", t.day, t.month, t.year);
-  c.raw_sentence = with_checksum("GPZDA," + nmea_time(p.t_utc_ns) + date);
+  std::string zda;
+  drivers::format::append_zda(zda, "GP", p.t_utc_ns);
+  c.raw_sentence = without_crlf(std::move(zda));
   return c;
 }
 
