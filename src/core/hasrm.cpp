@@ -13,6 +13,8 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 /// Depth brackets narrower than this (m) end the bisection: the crossing is located to it.
 constexpr double kDepthResolutionM = 1e-9;
+/// From this pyramid level up, phase 1 descends two levels at a time.
+constexpr std::size_t kDropTwoFrom = 2;
 /// Phase 3 stops when the ray is this close (m) to the bilinear surface.
 constexpr double kOnSurfaceM = 1e-10;
 
@@ -334,12 +336,16 @@ Hit Walk::run() noexcept {
       clear = true;
     }
     if (!clear) {
-      // Descend to the child holding the ray's current point.
-      --level;
-      const std::size_t ci = index_of(u0_ + du_ * h_cur, du_, level, pyr_.rows(level), 2 * i,
-                                      std::min(2 * i + 1, pyr_.rows(level) - 1));
-      const std::size_t cj = index_of(v0_ + dv_ * h_cur, dv_, level, pyr_.cols(level), 2 * j,
-                                      std::min(2 * j + 1, pyr_.cols(level) - 1));
+      // Descend to the descendant holding the ray's current point: two levels at a time while
+      // the cells are large (any level's bound is valid; fewer visits on the way down).
+      const std::size_t drop = level >= kDropTwoFrom ? 2 : 1;
+      level -= drop;
+      const std::size_t ci =
+          index_of(u0_ + du_ * h_cur, du_, level, pyr_.rows(level), i << drop,
+                   std::min(((i + 1) << drop) - 1, pyr_.rows(level) - 1));
+      const std::size_t cj =
+          index_of(v0_ + dv_ * h_cur, dv_, level, pyr_.cols(level), j << drop,
+                   std::min(((j + 1) << drop) - 1, pyr_.cols(level) - 1));
       i = ci;
       j = cj;
       continue;
