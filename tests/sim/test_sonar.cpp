@@ -491,3 +491,61 @@ TEST_CASE("Antenna positions are reduced to the reference point with the rotated
   for (std::size_t i = 0; i < a.soundings.size(); ++i)
     CHECK(b.soundings[i].z_m == Approx(a.soundings[i].z_m).margin(1e-4));
 }
+
+TEST_CASE("A rolled, pitched, turned vessel with lever arms still measures the seabed exactly",
+          "[sim]") {
+  const Scene scene(100.0);
+  sim::NavBuffer nav;
+  // Roll 5 deg, pitch 3 deg, heading 30 deg, constant: the sonar's stabilisation must undo them.
+  for (int k = 0; k <= 200; ++k) {
+    const model::UtcNs t = kT0 + k * 50'000'000LL;
+    const Eigen::Vector2d ll = scene.terrain->to_geo(0.0, 0.0);
+    model::PositionSample p;
+    p.t_utc_ns = t;
+    p.lat_deg = ll.x();
+    p.lon_deg = ll.y();
+    nav.push(p);
+    model::AttitudeSample a;
+    a.t_utc_ns = t;
+    a.roll_deg = 5.0;
+    a.pitch_deg = 3.0;
+    a.heading_deg = 30.0 + scene.terrain->convergence_deg(0.0, 0.0);
+    nav.push(a);
+  }
+  auto cfg = config_of(test::test_preset(31, 60.0, 1));
+  cfg.installation.rx = {2.0, -0.5, 3.0, 0.0, 0.0, 0.0, 0.0};  // 2 m forward, 0.5 m port, 3 m down
+  cfg.installation.tx = cfg.installation.rx;
+  sim::Sonar sonar(cfg, scene.tracer, scene.terrain, core::SvpLayers::constant(1500.0));
+  model::Ping ping;
+  REQUIRE(sonar.ping(kT0 + model::kNsPerSecond, nav, ping) == sim::PingStatus::ok);
+  // Where the rotated lever arm puts the transducer, in the surface frame.
+  const Eigen::Vector3d lever_n = sim::body_to_ned(deg2rad(5.0), deg2rad(3.0), 0.0) *
+                                  Eigen::Vector3d(2.0, -0.5, 3.0);
+  const double depth_below_tx = 100.0 - lever_n.z();
+  for (const model::Sounding& s : ping.soundings) {
+    REQUIRE(s.valid());
+    const double beta = deg2rad(dbl(s.beam_angle_re_vertical_deg));
+    CHECK(dbl(s.z_m) == Approx(100.0).margin(1e-4));
+    CHECK(dbl(s.x_m) == Approx(lever_n.x()).margin(1e-4));
+    CHECK(dbl(s.y_m) == Approx(lever_n.y() + depth_below_tx * std::tan(beta)).margin(1e-4));
+  }
+
+  SECTION("a roll scale error acts as a roll bias of scale times roll") {
+    auto c2 = cfg;
+    c2.errors.roll_scale_factor = 0.01;  // reads 5.05 deg
+    sim::Sonar scaled(c2, scene.tracer, scene.terrain, core::SvpLayers::constant(1500.0));
+    model::Ping p2;
+    REQUIRE(scaled.ping(kT0 + model::kNsPerSecond, nav, p2) == sim::PingStatus::ok);
+    auto c3 = cfg;
+    c3.errors.roll_deg.bias = 0.05;
+    sim::Sonar biased(c3, scene.tracer, scene.terrain, core::SvpLayers::constant(1500.0));
+    model::Ping p3;
+    REQUIRE(biased.ping(kT0 + model::kNsPerSecond, nav, p3) == sim::PingStatus::ok);
+    for (std::size_t i = 0; i < p2.soundings.size(); ++i) {
+      CHECK(p2.soundings[i].z_m == Approx(p3.soundings[i].z_m).margin(1e-4));
+      // ... and is an error (y tan 0.05 deg exceeds 1 mm beyond 1.2 m across).
+      if (std::fabs(dbl(ping.soundings[i].y_m)) > 30.0)
+        CHECK(p2.soundings[i].z_m != Approx(ping.soundings[i].z_m).margin(1e-3));
+    }
+  }
+}
