@@ -11,7 +11,8 @@
 // 'D' and 'f'; when both are present and adjacent, the first of the pair is reported without a
 // record ("merged ...") and the second carries the Ping. Each ping gets the latitude, longitude,
 // roll, pitch and heave interpolated (linearly, in time) from the recording's 'P' and 'A'
-// datagrams, and the waterline of the last 'I'.
+// datagrams (the first/last sample where the ping is outside their span; position_status and
+// attitude_status 1 where the recording has none), and the waterline of the last 'I'.
 // Thread safe (no shared state); never throws except std::bad_alloc.
 
 #include <cstdint>

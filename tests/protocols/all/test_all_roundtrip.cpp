@@ -460,3 +460,35 @@ TEST_CASE("A recording of every datagram type is written for the independent rea
   std::ofstream(dir / "mbemu_em2040.all", std::ios::binary)
       .write(reinterpret_cast<const char*>(file.data()), static_cast<std::streamsize>(file.size()));
 }
+
+TEST_CASE("Raw range and angle before XYZ merges into one ping as well", "[protocol]") {
+  const model::Ping in = test::all::make_ping(64);
+  std::vector<std::uint8_t> file;
+  {
+    all::DatagramBuilder b(file, all::Framing::file);
+    model::Installation inst;
+    inst.waterline_z_m = static_cast<double>(in.z_water_level_re_ref_m);
+    all::encode_installation(b, inst, in.t_utc_ns, false);
+  }
+  {
+    all::DatagramBuilder b(file, all::Framing::file);
+    all::encode_raw_range_angle78(b, in);
+  }
+  {
+    all::DatagramBuilder b(file, all::Framing::file);
+    all::encode_xyz88(b, in, static_cast<double>(in.z_water_level_re_ref_m));
+  }
+  const auto decoded = test::all::decode_all(file);
+  REQUIRE(decoded.size() == 3);
+  CHECK(decoded[1].info.type == "N");
+  CHECK(std::holds_alternative<std::monostate>(decoded[1].record));
+  CHECK(decoded[2].info.type == "X");
+  const auto& out = std::get<model::Ping>(decoded[2].record);
+  REQUIRE(out.soundings.size() == 64);
+  CHECK(out.tx_sectors.size() == 3);
+  CHECK(out.soundings[10].twtt_s == in.soundings[10].twtt_s);
+  CHECK(out.soundings[10].z_m == Approx(in.soundings[10].z_m).margin(1e-4));
+  // No 'P' or 'A' in this recording: the ping says so.
+  CHECK(out.position_status == 1);
+  CHECK(out.attitude_status == 1);
+}
