@@ -8,6 +8,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -365,5 +366,90 @@ TEST_CASE("SIGTERM stops the mbemud executable with complete recordings", "[daem
     CHECK(pings >= 5);
     CHECK(covered == bytes.size());  // no torn datagram at the end
   }
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("NMEA over a serial line (a socat pty pair) drives pings at the input position",
+          "[daemon][slow]") {
+  MBEMU_REQUIRE_DATA(bag, "terrain/JD211_public_Release_1-4_UTM.bag");
+  const char* const socat = "/usr/bin/socat";
+  if (!std::filesystem::exists(socat)) {
+    WARN("skipped: socat is not installed");
+    return;
+  }
+  mbemu::daemon::set_log_level(mbemu::daemon::LogLevel::warning);
+  const auto dir = test::temp_dir("mbemud-pty");
+  const std::string a = (dir / "ttyA").string();
+  const std::string b = (dir / "ttyB").string();
+  const pid_t socat_pid = ::fork();
+  REQUIRE(socat_pid >= 0);
+  if (socat_pid == 0) {
+    const std::string pa = "pty,raw,echo=0,link=" + a;
+    const std::string pb = "pty,raw,echo=0,link=" + b;
+    ::execl(socat, socat, pa.c_str(), pb.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  for (int i = 0; i < 50 && !(std::filesystem::exists(a) && std::filesystem::exists(b)); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  REQUIRE(std::filesystem::exists(a));
+  REQUIRE(std::filesystem::exists(b));
+
+  std::ostringstream cfg;
+  cfg << "sonar: {preset: em2040}\n"
+      << "terrain: {file: " << bag.string() << "}\n"
+      << "ping: {max_rate_hz: 10}\n"
+      << "navigation:\n  inputs:\n"
+      << "    - {name: ins, type: serial, device: " << a << ", baud_rate_bd: 19200}\n"
+      << "outputs:\n  kmall_udp: {enabled: false}\n"
+      << "  recording: {enabled: true, directory: " << (dir / "rec").string() << "}\n";
+  asio::io_context io;
+  mbemu::daemon::RealClock clock;
+  mbemu::daemon::Mbemud mbemud(io, clock,
+                               mbemu::daemon::parse_config(cfg.str(), "pty.yaml", dir.string()));
+  mbemud.start();
+
+  // The INS end of the line: 65 deg 18.5' N 168 deg 22.8' W, every 100 ms.
+  const double lat_deg = 65.0 + 18.5 / 60.0;
+  const double lon_deg = -(168.0 + 22.8 / 60.0);
+  const int fd = ::open(b.c_str(), O_WRONLY | O_NOCTTY);
+  REQUIRE(fd >= 0);
+  asio::steady_timer tick(io);
+  std::function<void()> send = [&] {
+    const std::string s =
+        test::nmea("GPGGA," + test::nmea_time(test::system_utc_ns()) +
+                   ",6518.5000,N,16822.8000,W,1,12,0.8,0.0,M,0.0,M,,") +
+        test::nmea("PSXN,23,0.00,0.00,180.00,0.00");
+    if (::write(fd, s.data(), s.size()) < 0) return;
+    tick.expires_after(std::chrono::milliseconds(100));
+    tick.async_wait([&](const boost::system::error_code& ec) {
+      if (!ec) send();
+    });
+  };
+  send();
+  asio::steady_timer stop(io);
+  stop.expires_after(std::chrono::milliseconds(3000));
+  stop.async_wait([&](const boost::system::error_code&) {
+    tick.cancel();
+    mbemud.shutdown([&] { io.stop(); });
+  });
+  io.run_for(std::chrono::seconds(20));
+  ::close(fd);
+  ::kill(socat_pid, SIGTERM);
+  int st = 0;
+  ::waitpid(socat_pid, &st, 0);
+
+  const auto f = test::only_file(dir / "rec", ".kmall");
+  REQUIRE_FALSE(f.empty());
+  int pings = 0;
+  for (const auto& dec : test::decode_all(mbemu::protocols::kmall_codec(), test::read_file(f))) {
+    REQUIRE(dec.info.status == mbemu::protocols::DecodeStatus::ok);
+    if (const auto* p = std::get_if<mbemu::model::Ping>(&dec.record)) {
+      ++pings;
+      CHECK(p->lat_deg == Approx(lat_deg).margin(1e-6));
+      CHECK(p->lon_deg == Approx(lon_deg).margin(1e-6));
+      CHECK(p->heading_deg == Approx(180.0).margin(0.01));
+    }
+  }
+  CHECK(pings >= 5);
   std::filesystem::remove_all(dir);
 }
