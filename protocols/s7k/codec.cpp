@@ -286,6 +286,9 @@ class RecordingDecoder {
         if (have_settings_ && settings_.ping_counter == h.ping_number) ping = settings_;
         s = decode_raw_detection(v, ping, waterline_z_m_);
         if (s == DecodeStatus::ok) {
+          if (v.frame.device_id == kGenericMbesDevice && config_model_ != 0) {
+            ping.model_number = static_cast<std::uint16_t>(config_model_);
+          }
           if (have_geometry_) {
             for (model::Sounding& snd : ping.soundings) {
               if (snd.beam_index < geometry_.along_rad.size()) {
@@ -310,6 +313,9 @@ class RecordingDecoder {
         s = decode_installation(v, inst, freq);
         if (s == DecodeStatus::ok) {
           inst.serial_number = static_cast<std::uint32_t>(serial_);
+          if (v.frame.device_id == kGenericMbesDevice && config_model_ != 0) {
+            inst.model_number = static_cast<std::uint16_t>(config_model_);
+          }
           waterline_z_m_ = inst.waterline_z_m;
           d.info.detail = inst.model_name + fmt(", waterline z %.3f m", inst.waterline_z_m);
           d.record = std::move(inst);
@@ -318,7 +324,7 @@ class RecordingDecoder {
       }
       case kConfiguration: {
         std::string description;
-        s = decode_configuration(v, serial_, description);
+        s = decode_configuration(v, serial_, description, config_model_);
         d.info.detail = "configuration: " + description + ", serial " + std::to_string(serial_);
         break;
       }
@@ -467,6 +473,7 @@ class RecordingDecoder {
   bool have_geometry_ = false;
   double waterline_z_m_ = 0.0;
   std::uint64_t serial_ = 0;
+  std::uint32_t config_model_ = 0;  // model number from the 7001 XML (mbemu files)
   std::size_t merged_at_ = static_cast<std::size_t>(-1);
   model::UtcNs attitude_first_ = 0;
   model::UtcNs attitude_last_ = 0;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <numbers>
+#include <string_view>
 
 #include "protocols/byte_io.hpp"
 
@@ -95,6 +96,21 @@ const model::TxSector* sector_of(const model::Ping& ping, std::uint8_t index) no
     if (s.sector_index == index) return &s;
   }
   return ping.tx_sectors.empty() ? nullptr : &ping.tx_sectors.front();
+}
+
+std::string xml_escape(const std::string& s) {
+  std::string out;
+  out.reserve(s.size());
+  for (const char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c; break;
+    }
+  }
+  return out;
 }
 
 }  // namespace
@@ -486,8 +502,11 @@ void encode_configuration(std::vector<std::uint8_t>& out, const model::Installat
   w.fixed_text(inst.model_name, kConfigDescription);
   w.put(std::uint32_t{0});  // AlphaData card: none
   w.put(static_cast<std::uint64_t>(inst.serial_number));
-  const std::string xml = "<Configuration><SystemInfo IDH=\"no\" name=\"" + inst.model_name +
-                          "\">" + inst.model_name + " (" + inst.software_version +
+  // The model number rides along as an attribute so that a Kongsberg model (device id 103,
+  // "Generic MBES") comes back as itself when the file is decoded.
+  const std::string xml = "<Configuration><SystemInfo IDH=\"no\" name=\"" + xml_escape(inst.model_name) +
+                          "\" model_number=\"" + std::to_string(inst.model_number) + "\">" +
+                          xml_escape(inst.model_name) + " (" + xml_escape(inst.software_version) +
                           ")</SystemInfo></Configuration>";
   w.put(static_cast<std::uint32_t>(xml.size() + 1));
   w.text(xml);
@@ -496,15 +515,35 @@ void encode_configuration(std::vector<std::uint8_t>& out, const model::Installat
 }
 
 DecodeStatus decode_configuration(const RecordView& v, std::uint64_t& serial, std::string& description) {
+  std::uint32_t model_number = 0;
+  return decode_configuration(v, serial, description, model_number);
+}
+
+DecodeStatus decode_configuration(const RecordView& v, std::uint64_t& serial, std::string& description,
+                                  std::uint32_t& model_number) {
   ByteReader r(v.body);
   serial = r.get<std::uint64_t>();
   const auto n = r.get<std::uint32_t>();
   if (!r.ok()) return DecodeStatus::bad_length;
   description.clear();
+  model_number = 0;
   if (n > 0) {
     r.skip(4);
     description = r.text(kConfigDescription);
+    r.skip(4 + 8);
+    const auto info_bytes = r.get<std::uint32_t>();
     if (!r.ok()) return DecodeStatus::bad_length;
+    // The first device's XML: look for our model_number attribute (absent in other sonars' XML).
+    const std::string info = r.text(std::min<std::size_t>(info_bytes, r.remaining()));
+    constexpr std::string_view kKey = "model_number=\"";
+    if (const auto k = info.find(kKey); k != std::string::npos) {
+      std::uint32_t value = 0;
+      for (std::size_t i = k + kKey.size(); i < info.size() && info[i] >= '0' && info[i] <= '9'; ++i) {
+        value = value * 10U + static_cast<std::uint32_t>(info[i] - '0');
+        if (value > 65535U) break;
+      }
+      model_number = value <= 65535U ? value : 0U;
+    }
   }
   return DecodeStatus::ok;
 }

@@ -17,7 +17,8 @@
 //    0. Intensity is the linear amplitude of the reflectivity (10^(dB/20)). Uncertainty is the
 //    vertical uncertainty relative to the slant range (the DFD's "normalised" error).
 //  - device id: the model number when it is a 7k device identifier (Appendix B, e.g. 7125, 50),
-//    else 103 "Generic MBES"; decoding sets Ping::model_number to the device id.
+//    else 103 "Generic MBES"; the 7001 XML carries the model number too. Decoding sets
+//    Ping::model_number to the device id, or (for 103) to the 7001's model number when known.
 // Encoders append whole records (DRF .. checksum) to a byte vector; decoders never throw and
 // return a status. All functions are thread safe (no shared state).
 
@@ -176,6 +177,9 @@ struct BeamGeometry {
 /// 7001: serial number and the first device's description.
 [[nodiscard]] DecodeStatus decode_configuration(const RecordView& v, std::uint64_t& serial,
                                                 std::string& description);
+/// The same, plus the model number mbemu writes into the device XML (0 when absent).
+[[nodiscard]] DecodeStatus decode_configuration(const RecordView& v, std::uint64_t& serial,
+                                                std::string& description, std::uint32_t& model_number);
 [[nodiscard]] DecodeStatus decode_position(const RecordView& v, model::PositionSample& out) noexcept;
 /// 1015 into a position (heading returned separately, degrees).
 [[nodiscard]] DecodeStatus decode_navigation(const RecordView& v, model::PositionSample& out,

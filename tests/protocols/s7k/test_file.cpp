@@ -25,11 +25,11 @@ T at(const std::vector<std::uint8_t>& b, std::size_t off) {
   return v;
 }
 
-std::vector<std::uint8_t> write_file(const std::vector<Record>& records) {
+std::vector<std::uint8_t> write_file(const std::vector<Record>& records,
+                                     const model::Installation& inst = test7k::make_installation()) {
   std::vector<std::uint8_t> file;
   auto sink = s7k_codec().make_writer(
-      [&](std::span<const std::uint8_t> b) { file.insert(file.end(), b.begin(), b.end()); },
-      test7k::make_installation());
+      [&](std::span<const std::uint8_t> b) { file.insert(file.end(), b.begin(), b.end()); }, inst);
   for (const Record& r : records) sink->write(r);
   sink->finish();
   return file;
@@ -203,7 +203,10 @@ TEST_CASE("The real EM 2040 ping survives kmall -> s7k -> model", "[protocol]") 
   });
   REQUIRE_FALSE(in.empty());
   std::vector<Record> recs(in.begin(), in.end());
-  const std::vector<std::uint8_t> file = write_file(recs);
+  model::Installation em2040;  // the sonar of the sample (the writer takes its device from it)
+  em2040.model_number = in.front().model_number;
+  em2040.model_name = "EM2040";
+  const std::vector<std::uint8_t> file = write_file(recs, em2040);
   std::vector<model::Ping> out;
   for (const Decoded& d : decode_all(file)) {
     CHECK(d.info.status == DecodeStatus::ok);
@@ -214,6 +217,8 @@ TEST_CASE("The real EM 2040 ping survives kmall -> s7k -> model", "[protocol]") 
   const model::Ping& b = out.front();
   // The sample's ping: 400 soundings (protocols.md, checked against the file's rxInfo).
   CHECK(a.soundings.size() == 400);
+  // EM 2040 is no 7k device: written as 103 "Generic MBES", restored from the 7001's XML.
+  CHECK(b.model_number == a.model_number);
   REQUIRE(b.soundings.size() == a.soundings.size());
   CHECK(b.lat_deg == Approx(a.lat_deg).epsilon(1e-14));
   CHECK(b.lon_deg == Approx(a.lon_deg).epsilon(1e-14));
