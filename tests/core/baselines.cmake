@@ -13,3 +13,8 @@ if(TARGET mbemu)
     COMMAND ${CMAKE_COMMAND} -DMBEMU=$<TARGET_FILE:mbemu> -P ${CMAKE_CURRENT_LIST_DIR}/bench_json_check.cmake)
   set_tests_properties(bench_quick_json PROPERTIES TIMEOUT 300 LABELS "core;tools")
 endif()
+
+# The baselines on real survey data (needs the geo loader, hence its own executable).
+mbemu_add_test(test_core_baselines_real
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_dasrm_real.cpp
+  LIBS mbemu::core mbemu::geo mbemu_test_reference_tracer)

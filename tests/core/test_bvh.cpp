@@ -112,20 +112,6 @@ TEST_CASE("The point-to-box distance of the D_limit rule", "[core]") {
   CHECK(box.distance_m({13, 24, 110}) == Approx(5.0));
 }
 
-namespace {
-
-/// Largest |gradient| (1/s) of the profile's layers that overlap depths [z_top, z_bottom].
-double max_gradient_per_s(const SvpLayers& svp, double z_top, double z_bottom) {
-  double g = 0.0;
-  const auto d = svp.depth_m();
-  const auto k = svp.gradient_per_s();
-  for (std::size_t i = 0; i < k.size(); ++i)
-    if (d[i + 1] >= z_top && d[i] <= z_bottom) g = std::max(g, std::abs(k[i]));
-  return g;
-}
-
-}  // namespace
-
 TEST_CASE("The fixed-step BVH caster finds every hit the references find, within its chord "
           "error", "[core]") {
   // The caster reports the hit on a 20 m chord of the arc. The chord sags from the arc by at

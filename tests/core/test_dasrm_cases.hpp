@@ -2,6 +2,7 @@
 // Tests only: the scenes the baseline tests share (terrain families, profiles, ray fans, a scene
 // that produces every miss status). Terrains from the engine's synthetic_terrain generators.
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -77,6 +78,18 @@ inline std::vector<core::RayLaunch> baseline_fan(const core::HeightField& f) {
     rays.push_back(r);
   }
   return rays;
+}
+
+/// Largest |gradient| (1/s) of the profile's layers that overlap depths [z_top, z_bottom]: with
+/// the launch's Snell parameter p it bounds a ray's curvature p |g| there (the chord-sag bound of
+/// the fixed-step caster).
+inline double max_gradient_per_s(const core::SvpLayers& svp, double z_top, double z_bottom) {
+  double g = 0.0;
+  const auto d = svp.depth_m();
+  const auto k = svp.gradient_per_s();
+  for (std::size_t i = 0; i < k.size(); ++i)
+    if (d[i + 1] >= z_top && d[i] <= z_bottom) g = std::max(g, std::abs(k[i]));
+  return g;
 }
 
 /// A small flat grid (400 m square, 60 m deep) with a no-data patch, in water with a strong

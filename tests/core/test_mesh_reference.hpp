@@ -95,13 +95,31 @@ inline core::Hit triangulated_reference(const core::HeightField& f, const core::
     }
     double g = 0.0;
     const core::HitStatus st = status_at(g);
+    double hi = s;
     if (st != core::HitStatus::hit) {
-      hit.status = st;
-      return hit;
+      // The step ends over a hole or off the grid: find where the projection got there; a
+      // crossing just before that boundary (within this step) is still a hit.
+      double ok = prev;
+      double bad = s;
+      while (bad - ok > 1e-9) {
+        const double mid = 0.5 * (ok + bad);
+        if (!ray.at_path_length(mid, pt)) break;
+        double gm = 0.0;
+        if (status_at(gm) == core::HitStatus::hit)
+          ok = mid;
+        else
+          bad = mid;
+      }
+      double g_ok = 0.0;
+      if (!ray.at_path_length(ok, pt) || status_at(g_ok) != core::HitStatus::hit ||
+          pt.depth_m < g_ok) {
+        hit.status = st;
+        return hit;
+      }
+      hi = ok;  // the ray is already below the surface at the boundary: the crossing is before it
     }
-    if (pt.depth_m >= g) {
+    if (st != core::HitStatus::hit || pt.depth_m >= g) {
       double lo = prev;
-      double hi = s;
       while (hi - lo > 1e-9) {
         const double mid = 0.5 * (lo + hi);
         if (!ray.at_path_length(mid, pt)) break;
