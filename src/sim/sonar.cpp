@@ -306,6 +306,14 @@ PingStatus Sonar::ping(model::UtcNs t_tx, const NavBuffer& nav, model::Ping& out
   // First ping: predict receive times from the depth under the vessel.
   double depth_below_m = field.depth_at(origin_true.x(), origin_true.y()) - origin_true.z();
   if (!std::isfinite(depth_below_m) || depth_below_m <= 0.0) depth_below_m = 0.0;
+  // Absorption of this ping's water column: Francois-Garrison at half the depth under the vessel.
+  if (depth_below_m > 0.0) {
+    absorption_db_per_km_ = francois_garrison_db_per_km(
+        p.frequency_hz, config_.water.temperature_c, config_.water.salinity_psu,
+        origin_true.z() + 0.5 * depth_below_m, config_.water.ph);
+    out.absorption_db_per_km = static_cast<float>(absorption_db_per_km_);
+    out.tx_sectors.front().absorption_db_per_km = static_cast<float>(absorption_db_per_km_);
+  }
 
   // Beam launches.
   for (std::size_t b = 0; b < beams; ++b) {

@@ -128,7 +128,9 @@ class Sonar {
   [[nodiscard]] const SonarConfig& config() const noexcept { return config_; }
   [[nodiscard]] std::span<const double> beam_angles_rad() const noexcept { return beam_angles_; }
   [[nodiscard]] std::span<const RayOffset> ray_offsets() const noexcept { return rays_; }
-  /// Mean absorption used for the echo levels (dB/km), from the water properties.
+  /// Absorption used for the echo levels of the last ping (dB/km): Francois-Garrison from the
+  /// water properties at half the depth under the vessel (before the first ping: a quarter of
+  /// the preset's max_depth_m).
   [[nodiscard]] double absorption_db_per_km() const noexcept { return absorption_db_per_km_; }
 
  private:
