@@ -181,3 +181,42 @@ TEST_CASE("make_tracer builds each method by name and rejects unknown ones", "[c
   CHECK_THROWS_WITH(make_tracer("sdf", field), Catch::Contains("hasrm, dasrm, bvh"));
   CHECK_THROWS_AS(make_tracer("hasrm", nullptr), std::invalid_argument);
 }
+
+TEST_CASE("The baselines and the scene tracer give the same hits through trace_batch on several "
+          "threads as one by one", "[core]") {
+  GridSpec g;
+  g.rows_north = 101;
+  g.cols_east = 101;
+  const auto field = std::make_shared<const HeightField>(rough_terrain(g, 150.0, 10.0, 3));
+  const SvpLayers svp = two_point(1520.0, 400.0, 1495.0);
+  std::vector<RayLaunch> rays;
+  for (int k = 0; k < 700; ++k) {
+    const double th = (-60.0 + 120.0 * k / 699.0) * kDeg;
+    RayLaunch r;
+    r.p0_ned = Vector3d(500.0 + 0.1 * k, 500.0, 5.0);
+    r.dir_ned = Vector3d(0.05 * std::sin(k * 1.0), std::sin(th), std::cos(th));
+    rays.push_back(r);
+  }
+  TriangleMesh objects = make_box_wreck(*field, wreck_at(500.0, 560.0));
+  const auto dasrm = make_tracer("dasrm", field);
+  const auto bvh = make_tracer("bvh", field);
+  const SceneTracer scene(field, objects);
+  const std::vector<const Tracer*> tracers = {dasrm.get(), bvh.get(), &scene};
+  for (const Tracer* tracer : tracers) {
+    std::vector<Hit> batch(rays.size());
+    trace_batch(*tracer, svp, rays, batch, 4);
+    auto scratch = tracer->make_scratch();
+    int hits = 0;
+    for (std::size_t k = 0; k < rays.size(); ++k) {
+      const Hit one = tracer->trace(rays[k], svp, *scratch);
+      INFO(tracer->name() << " ray " << k);
+      REQUIRE(static_cast<int>(one.status) == static_cast<int>(batch[k].status));
+      if (one.ok()) {
+        ++hits;
+        CHECK(one.p_ned == batch[k].p_ned);
+        CHECK(one.t_oneway_s == batch[k].t_oneway_s);
+      }
+    }
+    CHECK(hits > 600);
+  }
+}
