@@ -12,7 +12,9 @@
 //     (TriangleMesh::cover_radius_m). The surface is then at least D_near - r_cover away, so
 //     the arc (never shorter than its chord) cannot cross it: no intersection is skipped. The
 //     paper advances the full D_near and accepts the KD-tree's error e_r; subtracting r_cover
-//     is what makes the step provably safe.
+//     is what makes the step provably safe. Far from the seabed the nearest-vertex query uses
+//     nanoflann's approximate search (DasrmOptions::kd_eps) and the step its proven lower bound
+//     D / sqrt(1 + eps): the same safety, about half the KD-tree work.
 //  2. Near phase (D_near <= D_limit). The ray advances by a chord of at most
 //     min(D_limit / 2, 10 m) and tests it with Moller-Trumbore against the triangles around the
 //     vertices within |chord| / 2 + r_cover of the chord's midpoint: the 1-rings (n = 6 on a
