@@ -1,10 +1,11 @@
 mbemu_add_test(test_sim
   SOURCES test_frames.cpp test_nav_buffer.cpp test_error_model.cpp test_acoustics.cpp
           test_preset.cpp test_sonar.cpp test_steady_state.cpp
-          test_soundings_csv.cpp test_simulate_cli.cpp
-  LIBS mbemu::sim mbemu::protocols)
-# The end-to-end test runs the mbemu tool.
-add_dependencies(test_sim mbemu)
+          test_soundings_csv.cpp
+  LIBS mbemu::sim)
+# End to end through the mbemu tool (a separate executable: it needs the whole tool built).
+mbemu_add_test(test_sim_cli SOURCES test_simulate_cli.cpp LIBS mbemu::sim mbemu::protocols)
+add_dependencies(test_sim_cli mbemu)
 
 # Benchmark of the ping simulation (not a test: timings never go into tests).
 add_executable(bench_sim bench_sim.cpp)
