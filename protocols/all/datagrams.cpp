@@ -368,6 +368,51 @@ void encode_raw_range_angle78(DatagramBuilder& b, const model::Ping& p) {
   b.end();
 }
 
+void encode_seabed_image89(DatagramBuilder& b, const model::Ping& p) {
+  b.begin('Y', p.model_number, p.t_utc_ns, ping_counter16(p),
+          static_cast<std::uint16_t>(p.serial_number));
+  ByteWriter& w = b.writer();
+  const std::size_t n = std::min<std::size_t>(p.soundings.size(), 65535);
+  const double fs_hz = static_cast<double>(p.si_sample_rate_hz);
+  double min_twtt_s = kNaN;
+  for (std::size_t i = 0; i < n; ++i) {
+    const model::Sounding& s = p.soundings[i];
+    if (s.valid() && s.twtt_s > 0.0F && !(static_cast<double>(s.twtt_s) >= min_twtt_s)) {
+      min_twtt_s = static_cast<double>(s.twtt_s);
+    }
+  }
+  w.put<float>(p.si_sample_rate_hz);
+  w.put<std::uint16_t>(to_int<std::uint16_t>(min_twtt_s * fs_hz));  // range to normal incidence
+  w.put<std::int16_t>(to_int<std::int16_t>(static_cast<double>(p.bs_normal_db) * 10.0));
+  w.put<std::int16_t>(to_int<std::int16_t>(static_cast<double>(p.bs_oblique_db) * 10.0));
+  w.put<std::uint16_t>(to_int<std::uint16_t>(static_cast<double>(p.tx_beamwidth_deg) * 10.0));
+  w.put<std::uint16_t>(60);  // TVG law crossover angle (0.1 deg), as 'R' states it
+  w.put<std::uint16_t>(static_cast<std::uint16_t>(n));
+  // The samples of all beams must fit one datagram: later beams lose theirs past the bound.
+  constexpr std::size_t kMaxSamples = (kMaxDatagramBytes - 64 - 6 * 65535) / 2;
+  std::size_t total = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const model::Sounding& s = p.soundings[i];
+    const std::size_t ns = std::min<std::size_t>(s.si_num_samples, kMaxSamples - total);
+    total += ns;
+    w.put<std::int8_t>(static_cast<std::int8_t>(s.y_m < 0.0F ? -1 : 1));
+    w.put<std::uint8_t>(detection_info(s));
+    w.put<std::uint16_t>(static_cast<std::uint16_t>(ns));
+    w.put<std::uint16_t>(s.si_centre_sample);
+  }
+  std::size_t left = total;
+  for (std::size_t i = 0; i < n && left > 0; ++i) {
+    const model::Sounding& s = p.soundings[i];
+    const std::size_t ns = std::min<std::size_t>(s.si_num_samples, left);
+    left -= ns;
+    for (std::size_t k = 0; k < ns; ++k) {
+      const std::size_t at = static_cast<std::size_t>(s.si_first_sample) + k;
+      w.put<std::int16_t>(at < p.si_samples_cdb.size() ? p.si_samples_cdb[at] : std::int16_t{0});
+    }
+  }
+  b.end();
+}
+
 // ================================================================== decoders
 
 DecodeStatus decode_installation(const DatagramView& d, model::Installation& out,
@@ -676,6 +721,47 @@ DecodeStatus decode_raw_range_angle78(const DatagramView& d, model::Ping& p) {
   if (!p.tx_sectors.empty()) {
     p.absorption_db_per_km = p.tx_sectors.front().absorption_db_per_km;
   }
+  return r.ok() ? DecodeStatus::ok : DecodeStatus::bad_length;
+}
+
+DecodeStatus decode_seabed_image89(const DatagramView& d, model::Ping& p) {
+  if (!header_ok(d, 'Y')) return DecodeStatus::bad_field;
+  ByteReader r = body_reader(d);
+  const float fs_hz = r.get<float>();
+  (void)r.get<std::uint16_t>();  // range to normal incidence (samples)
+  const std::int16_t bsn = r.get<std::int16_t>();
+  const std::int16_t bso = r.get<std::int16_t>();
+  r.skip(4);  // tx beamwidth, TVG crossover
+  const std::uint16_t n = r.get<std::uint16_t>();
+  if (!r.ok()) return DecodeStatus::bad_length;
+  if (r.remaining() < static_cast<std::size_t>(n) * 6) return DecodeStatus::bad_field;
+  if (!p.soundings.empty() && p.soundings.size() != n) return DecodeStatus::bad_field;
+  // Entries first (sample counts checked against the bytes left) before anything changes.
+  const ByteReader entries = r;
+  std::size_t total = 0;
+  for (std::uint16_t i = 0; i < n; ++i) {
+    r.skip(2);  // sorting direction, detection info
+    total += r.get<std::uint16_t>();
+    r.skip(2);
+  }
+  if (!r.ok()) return DecodeStatus::bad_length;
+  if (r.remaining() < total * 2) return DecodeStatus::bad_field;
+  if (p.soundings.empty()) p.soundings.resize(n);
+  p.si_sample_rate_hz = fs_hz;
+  p.bs_normal_db = static_cast<float>(bsn * 0.1);
+  p.bs_oblique_db = static_cast<float>(bso * 0.1);
+  p.si_samples_cdb.resize(total);
+  ByteReader e = entries;
+  std::uint32_t first = 0;
+  for (std::uint16_t i = 0; i < n; ++i) {
+    model::Sounding& s = p.soundings[i];
+    e.skip(2);
+    s.si_num_samples = e.get<std::uint16_t>();
+    s.si_centre_sample = e.get<std::uint16_t>();
+    s.si_first_sample = first;
+    first += s.si_num_samples;
+  }
+  for (std::size_t k = 0; k < total; ++k) p.si_samples_cdb[k] = r.get<std::int16_t>();
   return r.ok() ? DecodeStatus::ok : DecodeStatus::bad_length;
 }
 

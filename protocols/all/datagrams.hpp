@@ -64,6 +64,14 @@ void encode_surface_sound_speed(DatagramBuilder& b, const model::SurfaceSoundSpe
 void encode_xyz88(DatagramBuilder& b, const model::Ping& ping, double waterline_z_m);
 /// 'N' raw range and angle 78 of a ping.
 void encode_raw_range_angle78(DatagramBuilder& b, const model::Ping& ping);
+/// 'Y' seabed image 89 of a ping: one entry per beam (all beams, as 'X', so that readers can
+/// pair them by index) with its sample count and centre sample, then every beam's samples of
+/// ping.si_samples_cdb (0.1 dB) in beam order. Header: si_sample_rate_hz, range to normal
+/// incidence (samples at that rate: the shortest valid twtt_s times the rate), bs_normal_db,
+/// bs_oblique_db (0.1 dB), tx_beamwidth_deg (0.1 deg), TVG crossover 6 deg (as 'R' states).
+/// Sorting direction is -1 for port beams (y_m < 0: samples run towards the nadir) and +1 else.
+/// Samples outside si_samples_cdb are written as 0.
+void encode_seabed_image89(DatagramBuilder& b, const model::Ping& ping);
 
 /// A GGA sentence ("$GPGGA,...*hh", no CRLF) for a position without its own raw sentence,
 /// written into `out` (NUL terminated); returns its length. kGgaCapacity bytes always suffice.
@@ -104,6 +112,11 @@ struct DatagramView {
                                         model::Ping& out);
 /// 'N': soundings with travel times, angles, tx sectors; no x/y/z.
 [[nodiscard]] DecodeStatus decode_raw_range_angle78(const DatagramView& d, model::Ping& out);
+/// 'Y': completes `ping` with the seabed image: si_sample_rate_hz, bs_normal_db, bs_oblique_db,
+/// each sounding's si_first_sample / si_num_samples / si_centre_sample and si_samples_cdb
+/// (replaced). When ping.soundings is empty, one default sounding per entry is created; otherwise
+/// the entry count must equal the sounding count (bad_field, ping unchanged).
+[[nodiscard]] DecodeStatus decode_seabed_image89(const DatagramView& d, model::Ping& ping);
 /// 'D' depth (EM 120/300/1002/2000/3000/3002): x/y/z and beam angles re vertical.
 [[nodiscard]] DecodeStatus decode_depth(const DatagramView& d, const DecodeContext& ctx,
                                         model::Ping& out);

@@ -165,6 +165,33 @@ std::uint8_t partner_of(std::uint8_t t) noexcept {
   }
 }
 
+/// When frames[at] is the good 'Y' of the ping with header h (same counter, serial, date, time)
+/// and its beams match, adds its seabed image to `ping` and fills `report` with its (record-less)
+/// report; false, ping unchanged, otherwise.
+bool add_seabed_image(const std::vector<Frame>& frames, std::size_t at, const Header& h,
+                      model::Ping& ping, Decoded& report) {
+  if (at >= frames.size()) return false;
+  const Frame& y = frames[at];
+  if (y.status != DecodeStatus::ok || !y.has_header || y.header.type != 'Y' ||
+      y.header.counter != h.counter || y.header.serial != h.serial || y.header.date != h.date ||
+      y.header.time_ms != h.time_ms) {
+    return false;
+  }
+  const DatagramView v{y.dg, y.header};
+  if (decode_seabed_image89(v, ping) != DecodeStatus::ok) return false;
+  report.info = DatagramInfo{};
+  report.info.offset = y.offset;
+  report.info.format = Format::all;
+  report.info.size = y.size;
+  report.info.type = type_name('Y');
+  report.info.t_utc_ns = y.header.t_utc_ns;
+  report.info.status = DecodeStatus::ok;
+  report.info.detail = "seabed image of ping " + std::to_string(h.counter) + ", " +
+                       std::to_string(ping.si_samples_cdb.size()) + " samples, merged into it";
+  report.record = std::monostate{};
+  return true;
+}
+
 void set_ping_detail(Decoded& d) {
   const auto* p = std::get_if<model::Ping>(&d.record);
   if (p == nullptr) return;
@@ -276,6 +303,16 @@ void decode_datagram(std::span<const std::uint8_t> dg, std::size_t offset, Decod
       }
       break;
     }
+    case 'Y': {
+      // Alone it has no record of its own: decode_recording adds it to the ping it belongs to.
+      model::Ping p;
+      st = decode_seabed_image89(v, p);
+      if (st == DecodeStatus::ok) {
+        out.info.detail = "seabed image, " + std::to_string(p.soundings.size()) + " beams, " +
+                          std::to_string(p.si_samples_cdb.size()) + " samples";
+      }
+      break;
+    }
     default:
       st = DecodeStatus::unsupported;
       out.info.detail = type_description(v.header.type);
@@ -312,6 +349,7 @@ void decode_recording(std::span<const std::uint8_t> bytes,
   DecodeContext ctx;
   Decoded d;
   Decoded partner;
+  Decoded seabed;
   for (std::size_t i = 0; i < frames.size(); ++i) {
     const Frame& f = frames[i];
     if (f.status != DecodeStatus::ok) {
@@ -351,6 +389,7 @@ void decode_recording(std::span<const std::uint8_t> bytes,
           if (merge_range_angle(xyz, ra, ctx)) {
             model::Ping merged = std::move(xyz);
             enrich_ping(nav, merged);
+            const bool with_image = add_seabed_image(frames, i + 2, f.header, merged, seabed);
             d.record = std::monostate{};
             d.info.detail = "merged into the ping of the following " + partner.info.type;
             on_datagram(d);
@@ -358,11 +397,22 @@ void decode_recording(std::span<const std::uint8_t> bytes,
             set_ping_detail(partner);
             on_datagram(partner);
             ++i;
+            if (with_image) {
+              on_datagram(seabed);
+              ++i;
+            }
             continue;
           }
         }
       }
       enrich_ping(nav, *ping);
+      if (add_seabed_image(frames, i + 1, f.header, *ping, seabed)) {
+        set_ping_detail(d);
+        on_datagram(d);
+        on_datagram(seabed);
+        ++i;
+        continue;
+      }
     }
     on_datagram(d);
   }

@@ -9,7 +9,8 @@
 //
 // Pings: 'X' (xyz) and 'N' (ranges, angles) of one ping are merged into one model::Ping, as are
 // 'D' and 'f'; when both are present and adjacent, the first of the pair is reported without a
-// record ("merged ...") and the second carries the Ping. Each ping gets the latitude, longitude,
+// record ("merged ...") and the second carries the Ping. A 'Y' (seabed image) of the same ping
+// that follows at once adds its samples to that Ping and is reported after it without a record. Each ping gets the latitude, longitude,
 // roll, pitch and heave interpolated (linearly, in time) from the recording's 'P' and 'A'
 // datagrams (the first/last sample where the ping is outside their span; position_status and
 // attitude_status 1 where the recording has none), and the waterline of the last 'I'.

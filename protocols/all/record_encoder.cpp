@@ -150,6 +150,13 @@ void RecordEncoder::encode_ping(const model::Ping& p, const Emit& emit) {
     encode_raw_range_angle78(b, p);
     out(emit);
   }
+  {
+    // Every ping gets one, even without samples: MB-System's format 58 reader completes a ping
+    // only once the 'Y' of the same ping counter has been read.
+    DatagramBuilder b(buf_, framing_);
+    encode_seabed_image89(b, p);
+    out(emit);
+  }
 }
 
 void RecordEncoder::finish(const Emit& emit) {

@@ -5,7 +5,8 @@
 //                   first timed record is a ping, WLZ is that ping's z_water_level_re_ref_m and
 //                   every 'X' is written re that waterline (so z re the reference point decodes
 //                   exactly even where a later ping states another waterline)
-//   Ping         -> 'R' (first ping and whenever the runtime parameters change), 'X', 'N';
+//   Ping         -> 'R' (first ping and whenever the runtime parameters change), 'X', 'N',
+//                   'Y' (seabed image, every ping);
 //                   and, while no records of that kind were given, a 'P' and an 'A' synthesised
 //                   from the ping's own position and attitude, and a 'C' once per second
 //   PositionSample 'P', AttitudeBlock 'A' (split every 65.5 s), SoundVelocityProfile 'U',

@@ -55,10 +55,10 @@ TEST_CASE("A ping goes out on UDP as STX-framed .all datagrams that decode alone
   const model::Ping ping = test::all::make_ping(128);
   tx.send(ping);
   tx.finish();
-  // I, R, C, P, A, X, N, then i.
-  const auto packets = receive(rx, 8);
-  REQUIRE(packets.size() == 8);
-  CHECK(tx.stats().datagrams_sent == 8);
+  // I, R, C, P, A, X, N, Y, then i.
+  const auto packets = receive(rx, 9);
+  REQUIRE(packets.size() == 9);
+  CHECK(tx.stats().datagrams_sent == 9);
   CHECK(tx.stats().datagrams_dropped == 0);
   std::string types;
   std::size_t bytes = 0;
@@ -78,12 +78,19 @@ TEST_CASE("A ping goes out on UDP as STX-framed .all datagrams that decode alone
       const auto& ra = std::get<model::Ping>(d.record);
       REQUIRE(protocols::all::merge_range_angle(xyz, ra, ctx));
     }
+    if (d.info.type == "Y") {
+      protocols::all::DatagramView v{p, {}};
+      REQUIRE(protocols::all::read_header(p, v.header));
+      REQUIRE(protocols::all::decode_seabed_image89(v, xyz) == protocols::DecodeStatus::ok);
+    }
   }
-  CHECK(types == "IRCPAXNi");
+  CHECK(types == "IRCPAXNYi");
   CHECK(tx.stats().bytes_sent == bytes);
   REQUIRE(xyz.soundings.size() == 128);
   CHECK(xyz.soundings[17].twtt_s == ping.soundings[17].twtt_s);
   CHECK(xyz.soundings[17].y_m == ping.soundings[17].y_m);
+  CHECK(xyz.soundings[17].si_num_samples == ping.soundings[17].si_num_samples);
+  CHECK(xyz.si_samples_cdb.size() == ping.si_samples_cdb.size());
 }
 
 TEST_CASE("A datagram the socket cannot take is dropped and counted, not queued", "[protocol]") {

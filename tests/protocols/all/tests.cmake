@@ -7,4 +7,5 @@ mbemu_add_test(test_protocols_all
     ${CMAKE_CURRENT_LIST_DIR}/test_all_udp.cpp
     ${CMAKE_CURRENT_LIST_DIR}/test_all_convert.cpp
     ${CMAKE_CURRENT_LIST_DIR}/test_all_alloc.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/test_all_seabed_image.cpp
   LIBS mbemu::protocols)
