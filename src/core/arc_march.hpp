@@ -58,4 +58,20 @@ struct MarchLimits {
   return m;
 }
 
+/// The engine's convention for a ray that starts at or below the seabed: a hit at its start
+/// (t = 0, path 0). True (and hit filled in) in that case.
+[[nodiscard]] inline bool start_below_seabed(const HeightField& field, const Ray& ray,
+                                             Hit& hit) noexcept {
+  const Eigen::Vector3d& o = ray.origin_ned();
+  const double z = triangulated_depth_m(field, o.x(), o.y());
+  RayPoint start;
+  if (!(o.z() >= z) || !ray.at_path_length(0.0, start)) return false;
+  hit.status = HitStatus::hit;
+  hit.p_ned = o;
+  hit.t_oneway_s = 0.0;
+  hit.path_m = 0.0;
+  hit.theta_rad = start.theta_rad;
+  return true;
+}
+
 }  // namespace mbemu::core

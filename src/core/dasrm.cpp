@@ -71,6 +71,7 @@ Hit DasrmTracer::trace(const RayLaunch& launch, const SvpLayers& svp,
     hit.status = limits.status_at(0.0);
     return hit;
   }
+  if (field_ && start_below_seabed(*field_, ray, hit)) return hit;
   const double z_bottom_m = mesh_.bounds_hi().z();
 
   double s_m = 0.0;

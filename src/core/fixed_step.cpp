@@ -50,6 +50,7 @@ Hit FixedStepBvhTracer::trace(const RayLaunch& launch, const SvpLayers& svp,
     hit.status = limits.status_at(0.0);
     return hit;
   }
+  if (field_ && start_below_seabed(*field_, ray, hit)) return hit;
   const double z_bottom_m = mesh_.bounds_hi().z();
   const Aabb& scene = bvh_.bounds();
   const double d_limit_m = step_m_;

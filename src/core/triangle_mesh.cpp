@@ -134,6 +134,22 @@ void TriangleMesh::append(const TriangleMesh& other) {
   finish();
 }
 
+double triangulated_depth_m(const HeightField& field, double x_m, double y_m) noexcept {
+  if (!field.contains(x_m, y_m)) return std::numeric_limits<double>::quiet_NaN();
+  const double u = (x_m - field.x0_m()) / field.cell_m();
+  const double v = (y_m - field.y0_m()) / field.cell_m();
+  const auto i = std::min(static_cast<std::size_t>(u), field.rows() - 2);
+  const auto j = std::min(static_cast<std::size_t>(v), field.cols() - 2);
+  const double a = u - static_cast<double>(i);  // north fraction in the cell
+  const double b = v - static_cast<double>(j);  // east fraction
+  const double z00 = field.node(i, j);
+  const double z10 = field.node(i + 1, j);
+  const double z01 = field.node(i, j + 1);
+  const double z11 = field.node(i + 1, j + 1);
+  // The two triangles of the cell; NaN corners propagate (a hole).
+  return a >= b ? z00 + a * (z10 - z00) + b * (z11 - z10) : z00 + b * (z01 - z00) + a * (z11 - z01);
+}
+
 double horizontal_exit_m(const TriangleMesh& mesh, double x_m, double y_m, double cos_az,
                          double sin_az) noexcept {
   constexpr double kInf = std::numeric_limits<double>::infinity();

@@ -74,6 +74,10 @@ class TriangleMesh {
   Eigen::Vector3d hi_ = Eigen::Vector3d::Constant(-1.0);
 };
 
+/// Depth (m) of the field's triangulated surface (TriangleMesh::from_height_field) at (x_m, y_m);
+/// NaN outside the grid or in a hole cell.
+[[nodiscard]] double triangulated_depth_m(const HeightField& field, double x_m, double y_m) noexcept;
+
 /// Horizontal distance (m) along the azimuth (cos_az, sin_az) from (x_m, y_m) at which a ray's
 /// horizontal projection leaves the mesh's north-east bounds (widened by 1 mm); -infinity when
 /// the projection never meets them ahead; +infinity for a vertical ray above the bounds.

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "src/core/dasrm.hpp"
+#include "src/core/fixed_step.hpp"
 #include "src/core/synthetic_svp.hpp"
 #include "src/core/synthetic_terrain.hpp"
 #include "tests/core/reference_tracer.hpp"
@@ -217,4 +218,40 @@ TEST_CASE("DASRM's approximate far-phase search changes no result", "[core]") {
       if (x.ok()) CHECK((x.p_ned - y.p_ned).norm() < 1e-6);
     }
   }
+}
+
+TEST_CASE("The baselines report a ray that starts below the seabed as a hit at its start, as the "
+          "references do", "[core]") {
+  GridSpec grid;
+  grid.rows_north = 41;
+  grid.cols_east = 41;
+  const auto field = std::make_shared<const HeightField>(rough_terrain(grid, 60.0, 5.0, 9));
+  const SvpLayers svp = munk_svp(51, 5000.0);
+  const DasrmTracer dasrm(field);
+  const FixedStepBvhTracer bvh(field);
+  auto sd = dasrm.make_scratch();
+  auto sb = bvh.make_scratch();
+  int below = 0;
+  int above = 0;
+  for (int k = 0; k < 40; ++k) {
+    RayLaunch ray;
+    ray.p0_ned = Vector3d(37.0 + 8.3 * k, 300.0 - 5.1 * k, 52.0 + 0.4 * k);
+    ray.dir_ned = Vector3d(0.3, -0.2, 1.0);
+    const Hit want = triangulated_reference(*field, svp, ray);
+    REQUIRE(want.ok());
+    (want.path_m == 0.0 ? below : above) += 1;
+    for (const Hit& got : {dasrm.trace(ray, svp, *sd), bvh.trace(ray, svp, *sb)}) {
+      INFO("ray " << k);
+      REQUIRE(got.ok());
+      if (want.path_m == 0.0) {
+        CHECK(got.path_m == 0.0);
+        CHECK(got.t_oneway_s == 0.0);
+        CHECK(got.p_ned == ray.p0_ned);
+      } else {
+        CHECK((got.p_ned - want.p_ned).norm() < 0.01);
+      }
+    }
+  }
+  CHECK(below > 5);
+  CHECK(above > 5);
 }
