@@ -50,7 +50,8 @@ struct Row {
   int pings = 0;
   double ms_per_ping = 0.0;      // wall time
   double cpu_ms_per_ping = 0.0;  // process CPU time (all threads): robust on a loaded machine
-  double rays_per_s = 0.0;
+  double rays_per_s = 0.0;       // wall
+  double cpu_rays_per_s = 0.0;   // rays per CPU second (per core busy)
   double hit_fraction = 0.0;
   double build_ms = 0.0;
   double ratio_to_hasrm = 0.0;      // this row's wall time / HASRM's (same table, depth, rays, threads)
@@ -146,6 +147,7 @@ Row measure(const core::Tracer& tracer, const core::SvpLayers& svp, const Scene&
   row.cpu_ms_per_ping = 1e3 * cpu_seconds / pings;
   const double rays = static_cast<double>(hits.size()) * pings;
   row.rays_per_s = rays / seconds;
+  row.cpu_rays_per_s = cpu_seconds > 0.0 ? rays / cpu_seconds : 0.0;
   row.hit_fraction = static_cast<double>(hit_count) / rays;
   row.layers = svp.depth_m().size() - 1;
   return row;
@@ -162,7 +164,7 @@ std::string json_of(const std::vector<Row>& rows) {
        << r.depth_m << ", \"rays_per_beam\": " << r.rays_per_beam << ", \"threads\": " << r.threads
        << ", \"ms_per_ping\": " << r.ms_per_ping << ", \"rays_per_s\": ";
     os.precision(0);
-    os << r.rays_per_s;
+    os << r.rays_per_s << ", \"cpu_rays_per_s\": " << r.cpu_rays_per_s;
     os.precision(4);
     os << ", \"svp\": \"" << r.svp << "\", \"layers\": " << r.layers << ", \"pings\": " << r.pings
        << ", \"beams\": " << kBeams << ", \"hit_fraction\": " << r.hit_fraction
