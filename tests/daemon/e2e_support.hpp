@@ -84,7 +84,9 @@ inline std::vector<protocols::Decoded> decode_all(const protocols::Codec& codec,
 inline std::filesystem::path only_file(const std::filesystem::path& dir, const std::string& ext) {
   std::filesystem::path found;
   int n = 0;
-  for (const auto& e : std::filesystem::directory_iterator(dir))
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) return found;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
     if (e.path().extension() == ext) {
       found = e.path();
       ++n;

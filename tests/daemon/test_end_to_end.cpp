@@ -325,15 +325,27 @@ TEST_CASE("SIGTERM stops the mbemud executable with complete recordings", "[daem
     ::_exit(127);
   }
   // Let it ping for a while (bounded), then SIGTERM.
-  for (int i = 0; i < 60; ++i) {
+  struct Reaper {  // never leave the child running when a check throws
+    pid_t pid;
+    bool reaped = false;
+    ~Reaper() {
+      if (!reaped) {
+        ::kill(pid, SIGKILL);
+        ::waitpid(pid, nullptr, 0);
+      }
+    }
+  } reaper{pid};
+  // Until the recording holds several pings (an EM 2040 #MRZ is about 60 kB), at most 15 s.
+  for (int i = 0; i < 150; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    if (i >= 30 && !test::only_file(dir / "rec", ".kmall").empty() &&
-        std::filesystem::file_size(test::only_file(dir / "rec", ".kmall")) > 100'000)
-      break;
+    const auto k = test::only_file(dir / "rec", ".kmall");
+    std::error_code ec;
+    if (!k.empty() && std::filesystem::file_size(k, ec) > 600'000) break;
   }
   REQUIRE(::kill(pid, SIGTERM) == 0);
   int status = 0;
   REQUIRE(::waitpid(pid, &status, 0) == pid);
+  reaper.reaped = true;
   REQUIRE(WIFEXITED(status));
   CHECK(WEXITSTATUS(status) == 0);
 
