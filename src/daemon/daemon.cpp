@@ -115,7 +115,21 @@ void Daemon::on_deadline() {
   ping_timer_->wait_until(scheduler_.deadline_utc_ns(), [this] { on_deadline(); });
 
   const double age_s = nav_age_s(tick.ping_utc_ns);
-  nav_stale_ = age_s < 0.0 || age_s > config_.navigation.stale_after_s;
+  const bool stale = age_s < 0.0 || age_s > config_.navigation.stale_after_s;
+  if (stale != nav_stale_ || counters_.deadlines == 1) {
+    // Logged on transitions only (and at the first deadline), never per ping.
+    if (stale)
+      MBEMU_LOG(LogLevel::warning,
+                "navigation stale (" << (age_s < 0.0 ? std::string("no samples yet")
+                                                     : "age " + std::to_string(age_s) + " s")
+                                     << "): "
+                                     << (config_.navigation.on_stale == OnStale::stop
+                                             ? "pinging paused"
+                                             : "pinging with flagged quality"));
+    else if (counters_.deadlines > 1)
+      MBEMU_LOG(LogLevel::info, "navigation back (age " << age_s << " s)");
+  }
+  nav_stale_ = stale;
   if (nav_stale_ && config_.navigation.on_stale == OnStale::stop) {
     ++counters_.skipped_stale;
     return;
