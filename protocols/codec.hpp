@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <span>
@@ -80,6 +81,10 @@ struct Codec {
   /// A writer appending the file's bytes to `out` (flushed by the caller).
   std::unique_ptr<RecordSink> (*make_writer)(std::function<void(std::span<const std::uint8_t>)> out,
                                              const model::Installation& installation);
+  /// Completes a recording file after it was written and closed, where the format needs to go
+  /// back in the file (s7k: the 7200 header's pointer to the closing 7300 catalogue). nullptr
+  /// where nothing is needed. Returns false for a file that is not of this format.
+  bool (*finalize_file)(const std::filesystem::path& path) = nullptr;
 };
 
 // Each format provides its codec (protocols/<format>/codec.cpp).

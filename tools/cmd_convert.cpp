@@ -192,7 +192,7 @@ int run_convert(const Args& args) {
   }
   sink->finish();
   out.close();
-  if (!out) {
+  if (!out || (out_codec->finalize_file != nullptr && !out_codec->finalize_file(out_path))) {
     std::cerr << "mbemu convert: writing " << out_path << " failed\n";
     return 1;
   }

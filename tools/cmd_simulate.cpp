@@ -276,6 +276,8 @@ class FileOut {
 };
 
 struct DatagramOut {
+  const protocols::Codec* codec = nullptr;
+  std::filesystem::path path;
   std::unique_ptr<FileOut> file;
   std::unique_ptr<protocols::RecordSink> sink;
 };
@@ -335,7 +337,9 @@ int run(const Args& args) {
                                                     : nullptr;
     if (codec == nullptr) throw UsageError("--formats: unknown format '" + name + "' (kmall, all, s7k)");
     DatagramOut d;
-    d.file = std::make_unique<FileOut>(out_dir / ("line" + std::string(codec->extension)));
+    d.codec = codec;
+    d.path = out_dir / ("line" + std::string(codec->extension));
+    d.file = std::make_unique<FileOut>(d.path);
     FileOut* f = d.file.get();
     d.sink = codec->make_writer([f](std::span<const std::uint8_t> b) { f->write(b); },
                                 cfg.sonar.installation);
@@ -401,6 +405,8 @@ int run(const Args& args) {
   for (DatagramOut& d : datagrams) {
     d.sink->finish();
     d.file->close();
+    if (d.codec->finalize_file != nullptr && !d.codec->finalize_file(d.path))
+      throw std::runtime_error("completing " + d.path.string() + " failed");
   }
   csv.close();
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

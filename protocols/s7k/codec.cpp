@@ -503,7 +503,8 @@ std::unique_ptr<RecordSink> s7k_make_writer(std::function<void(std::span<const s
 }  // namespace
 
 const Codec& s7k_codec() {
-  static const Codec codec{Format::s7k, ".s7k", &s7k_sniff, &s7k_decode, &s7k_make_writer};
+  static const Codec codec{Format::s7k, ".s7k", &s7k_sniff, &s7k_decode, &s7k_make_writer,
+                           &s7k::finalize_file};
   return codec;
 }
 

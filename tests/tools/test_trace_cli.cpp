@@ -2,8 +2,10 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <sstream>
 #include <string>
@@ -186,4 +188,27 @@ TEST_CASE("mbemu trace rejects bad arguments and bad files with a clear message 
   CHECK(run_tool("trace --terrain /nonexistent.tif --svp x --rays y", err) == 1);
   CHECK(slurp(err).find("/nonexistent.tif") != std::string::npos);
   CHECK(run_tool("frobnicate", err) == 2);
+}
+
+TEST_CASE("mbemu convert to .s7k completes the file: its 7200 header points at the closing 7300", "[tools]") {
+  MBEMU_REQUIRE_DATA(kmall, "vendor/em2040_MRZ_versionH.kmall");
+  const fs::path dir = work_dir();
+  const fs::path out = dir / "converted.s7k";
+  REQUIRE(run_tool("convert " + kmall.string() + " " + out.string(), dir / "err.txt") == 0);
+  std::ifstream in(out, std::ios::binary);
+  const std::vector<unsigned char> b((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto u32 = [&](std::size_t at) {
+    REQUIRE(at + 4 <= b.size());
+    return static_cast<std::uint32_t>(b[at] | b[at + 1] << 8 | b[at + 2] << 16 | static_cast<std::uint32_t>(b[at + 3]) << 24);
+  };
+  // 7k DFD: data record frame field "record type" at byte 32, "optional data offset" at byte 12;
+  // the 7200's optional data is {u32 catalogue size, u64 catalogue offset}.
+  REQUIRE(u32(32) == 7200U);
+  const std::uint32_t od = u32(12);
+  REQUIRE(od > 0);
+  const std::uint32_t cat_size = u32(od);
+  const std::uint64_t cat_offset = u32(od + 4) | static_cast<std::uint64_t>(u32(od + 8)) << 32;
+  REQUIRE(cat_offset + cat_size == b.size());  // the catalogue is the last record
+  CHECK(u32(static_cast<std::size_t>(cat_offset) + 32) == 7300U);
+  CHECK(u32(static_cast<std::size_t>(cat_offset) + 8) == cat_size);  // its own size field
 }
