@@ -142,7 +142,13 @@ void RecordEncoder::encode_ping(const model::Ping& p, const Emit& emit) {
   }
   {
     DatagramBuilder b(buf_, framing_);
-    encode_xyz88(b, p, installation_.waterline_z_m);
+    // Re the ping's own waterline: every reader takes z + transducer depth as the depth below
+    // the water line (MB-System, pyall), so that must hold even where the 'I' went out with
+    // another WLZ (e.g. convert writes a synthesised 'U' before the first ping). Where the two
+    // agree to the 1 mm of the WLZ text, the WLZ as written keeps z re the reference point exact.
+    const double ping_wlz_m = static_cast<double>(p.z_water_level_re_ref_m);
+    const bool same = std::fabs(ping_wlz_m - installation_.waterline_z_m) <= 0.0005 + 1e-9;
+    encode_xyz88(b, p, same ? installation_.waterline_z_m : ping_wlz_m);
     out(emit);
   }
   {

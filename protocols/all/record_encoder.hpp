@@ -2,9 +2,10 @@
 // Turns format-neutral records into the .all datagrams a SIS 4 processing unit would send, for
 // the file writer (Framing::file) and the UDP output (Framing::udp):
 //   Installation -> kept; 'I' goes out before the first timed record, 'i' at finish(); when the
-//                   first timed record is a ping, WLZ is that ping's z_water_level_re_ref_m and
-//                   every 'X' is written re that waterline (so z re the reference point decodes
-//                   exactly even where a later ping states another waterline)
+//                   first timed record is a ping, WLZ is that ping's z_water_level_re_ref_m;
+//                   every 'X' is written re its own ping's waterline (z + transducer depth is
+//                   the depth below the water line for every reader; z re the reference point
+//                   decodes exactly where the ping's waterline equals the 'I' WLZ)
 //   Ping         -> 'R' (first ping and whenever the runtime parameters change), 'X', 'N',
 //                   'Y' (seabed image, every ping);
 //                   and, while no records of that kind were given, a 'P' and an 'A' synthesised

@@ -492,3 +492,39 @@ TEST_CASE("Raw range and angle before XYZ merges into one ping as well", "[proto
   CHECK(out.position_status == 1);
   CHECK(out.attitude_status == 1);
 }
+
+TEST_CASE("Depth below the water line holds where the ping's waterline differs from the I WLZ", "[protocol]") {
+  // A sound speed profile first starts the recording with the installation's WLZ (0 m); the
+  // ping then states a waterline 1.2 m above the reference point, as the real EM 2040 sample.
+  model::SoundVelocityProfile svp;
+  model::Ping in = test::all::make_ping(32);
+  svp.t_utc_ns = in.t_utc_ns;
+  svp.points.push_back({0.0, 1487.0, 0.0, 0.0});
+  svp.points.push_back({100.0, 1490.0, 0.0, 0.0});
+  in.z_water_level_re_ref_m = -1.2F;
+  const auto file = write_file({svp, in});
+  // 'X' read by hand: z of beam 10 (re the transducer) + the header's transducer depth is the
+  // depth below the water line = z re the reference point - waterline z.
+  std::size_t at = 0;
+  bool found = false;
+  while (at + 8 <= file.size()) {
+    std::uint32_t len = 0;
+    std::memcpy(&len, file.data() + at, 4);
+    if (file[at + 5] == 'X') {
+      found = true;
+      float tx_depth = 0, z10 = 0;
+      std::memcpy(&tx_depth, file.data() + at + 4 + 16 + 4, 4);
+      std::memcpy(&z10, file.data() + at + 4 + 16 + 20 + 10 * 20, 4);
+      CHECK(static_cast<double>(z10) + static_cast<double>(tx_depth) ==
+            Approx(static_cast<double>(in.soundings[10].z_m) + 1.2).margin(1e-4));
+    }
+    at += 4 + len;
+  }
+  CHECK(found);
+  const auto pings = records_of<model::Ping>(test::all::decode_all(file));
+  REQUIRE(pings.size() == 1);
+  const model::Ping& out = pings.front();
+  CHECK(out.z_water_level_re_ref_m == Approx(0.0).margin(1e-6));  // the 'I' WLZ
+  CHECK(static_cast<double>(out.soundings[10].z_m - out.z_water_level_re_ref_m) ==
+        Approx(static_cast<double>(in.soundings[10].z_m - in.z_water_level_re_ref_m)).margin(1e-4));
+}
