@@ -6,5 +6,6 @@ mbemu_add_test(test_daemon
     test_daemon_sim.cpp
     test_end_to_end.cpp
     test_svp_sources.cpp
+    test_recording.cpp
   LIBS mbemu::daemon mbemu_modbus)
 add_dependencies(test_daemon mbemud)  # the SIGTERM test runs the executable
