@@ -167,6 +167,10 @@ PingStatus Sonar::ping(model::UtcNs t_tx, const NavBuffer& nav, model::Ping& out
   out.serial_number = inst.serial_number;
   out.swaths_per_ping = static_cast<std::uint8_t>(p.swaths_per_ping);
   out.swath_along_position = static_cast<std::uint8_t>(swath);
+  // Each swath of a multi-swath ping is its own receive fan under the same ping counter, which is
+  // how KMALL readers count the #MRZ datagrams that make up one ping.
+  out.rx_fans_per_ping = static_cast<std::uint8_t>(p.swaths_per_ping);
+  out.rx_fan_index = static_cast<std::uint8_t>(swath);
   out.sample_rate_hz = static_cast<float>(p.sample_rate_hz);
   out.si_sample_rate_hz = static_cast<float>(p.si_sample_rate_hz);
   out.rx_beamwidth_deg = static_cast<float>(p.beam_width_across_deg);

@@ -549,3 +549,30 @@ TEST_CASE("A rolled, pitched, turned vessel with lever arms still measures the s
     }
   }
 }
+
+TEST_CASE("A dual-swath ping is two receive fans under one ping counter", "[sim]") {
+  const Scene scene(50.0);
+  sim::NavBuffer nav;
+  test::fill_track(nav, *scene.terrain, kT0, 10.0, 0.0, [](double) { return 0.0; });
+  sim::Sonar sonar(config_of(test::test_preset(21, 60.0, 1)), scene.tracer, scene.terrain,
+                   core::SvpLayers::constant(1500.0));
+  auto preset = test::test_preset(21, 60.0, 1);
+  preset.swaths_per_ping = 2;
+  sim::Sonar dual(config_of(preset), scene.tracer, scene.terrain, core::SvpLayers::constant(1500.0));
+  model::Ping a, b, c;
+  const model::UtcNs t = kT0 + model::kNsPerSecond;
+  dual.ping(t, nav, a);
+  dual.ping(t + 50'000'000, nav, b);
+  dual.ping(t + 100'000'000, nav, c);
+  CHECK(a.ping_counter == b.ping_counter);
+  CHECK(c.ping_counter == a.ping_counter + 1);
+  CHECK(a.rx_fans_per_ping == 2);
+  CHECK(b.rx_fans_per_ping == 2);
+  CHECK(a.rx_fan_index == 0);
+  CHECK(b.rx_fan_index == 1);
+  CHECK(c.rx_fan_index == 0);
+  CHECK(b.swath_along_position == 1);
+  sonar.ping(t, nav, a);
+  CHECK(a.rx_fans_per_ping == 1);
+  CHECK(a.rx_fan_index == 0);
+}
