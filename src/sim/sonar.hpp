@@ -149,7 +149,9 @@ class Sonar {
   std::unique_ptr<Impl> impl_;  // error processes, scratch, per-ray buffers
   double absorption_db_per_km_ = 0.0;
   double next_interval_s_ = 1.0;
-  std::uint32_t ping_counter_ = 0;
+  // Counters start at 1: MB-System's KMALL reader (mbsys_kmbes_extract) divides by zero on a first
+  // ping whose counter equals its initial 0.
+  std::uint32_t ping_counter_ = 1;
   std::uint64_t swath_counter_ = 0;
 };
 

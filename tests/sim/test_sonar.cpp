@@ -564,6 +564,7 @@ TEST_CASE("A dual-swath ping is two receive fans under one ping counter", "[sim]
   dual.ping(t, nav, a);
   dual.ping(t + 50'000'000, nav, b);
   dual.ping(t + 100'000'000, nav, c);
+  CHECK(a.ping_counter == 1);  // counters start at 1 (see Sonar::ping_counter_)
   CHECK(a.ping_counter == b.ping_counter);
   CHECK(c.ping_counter == a.ping_counter + 1);
   CHECK(a.rx_fans_per_ping == 2);
