@@ -3,6 +3,8 @@
 foreach(fmt kmall all s7k)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${fmt}/tests.cmake OPTIONAL)
 endforeach()
+# MB-System reading mbemu's recordings (skips where MB-System is not installed).
+include(${CMAKE_CURRENT_SOURCE_DIR}/interop/tests.cmake OPTIONAL)
 
 # `mbemu convert` / `mbemu decode` end to end across the three codecs (runs the built tool).
 mbemu_add_test(test_protocols_convert SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_convert.cpp

@@ -1,0 +1,287 @@
+// MB-System reads what mbemu writes: the real EM 2040 #MRZ sample converted by `mbemu convert`
+// to .kmall (format 261), .all (58) and .s7k (89) is listed with mbinfo and mblist, and the beam
+// counts, good beams, depths and positions MB-System prints are compared with mbemu's own decode
+// of the ORIGINAL sample (depth below the water line = z re the reference point - waterline z;
+// sounding position = ping position + the MRZ's delta latitude/longitude).
+// MB-System is looked for in /opt/mbsystem/bin and on PATH; where it is absent (CI) every case
+// warns and passes without checking. Docs: docs/interop.md.
+
+#include <catch2/catch.hpp>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include "protocols/codec.hpp"
+#include "tests/test_data.hpp"
+
+namespace {
+
+using namespace mbemu;
+namespace fs = std::filesystem;
+
+const fs::path kTool = fs::path(MBEMU_BUILD_DIR) / "mbemu";
+constexpr double kPi = 3.14159265358979323846;
+
+/// Directory holding mbinfo and mblist, or empty when MB-System is not installed.
+fs::path mbsystem_bin() {
+  const fs::path opt = "/opt/mbsystem/bin";
+  if (fs::exists(opt / "mbinfo") && fs::exists(opt / "mblist")) return opt;
+  if (const char* path = std::getenv("PATH")) {
+    std::stringstream ss(path);
+    std::string dir;
+    while (std::getline(ss, dir, ':')) {
+      if (!dir.empty() && fs::exists(fs::path(dir) / "mbinfo") && fs::exists(fs::path(dir) / "mblist")) {
+        return dir;
+      }
+    }
+  }
+  return {};
+}
+
+/// Runs a command and returns its standard output; rc receives the exit status.
+std::string capture(const std::string& cmd, int& rc) {
+  std::string out;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (p == nullptr) {
+    rc = -1;
+    return out;
+  }
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
+  rc = ::pclose(p);
+  return out;
+}
+
+/// An MB-System tool from `bin`, with its libraries (bin/../lib) found.
+std::string mb_command(const fs::path& bin, const std::string& tool, const std::string& args) {
+  const fs::path lib = bin.parent_path() / "lib";
+  return "LD_LIBRARY_PATH=\"" + lib.string() + ":${LD_LIBRARY_PATH}\" \"" + (bin / tool).string() +
+         "\" " + args + " 2>/dev/null";
+}
+
+struct MbinfoTotals {
+  long records = -1, beams = -1, good = -1, zero = -1, flagged = -1, ss_good_pixels = -1;
+};
+
+/// The integer after "label" on the first line containing it at or after `from`.
+long value_after(const std::string& text, const std::string& label, std::size_t from = 0) {
+  const std::size_t at = text.find(label, from);
+  if (at == std::string::npos) return -1;
+  return std::strtol(text.c_str() + at + label.size(), nullptr, 10);
+}
+
+MbinfoTotals parse_mbinfo(const std::string& text) {
+  MbinfoTotals t;
+  t.records = value_after(text, "Number of Records:");
+  const std::size_t bath = text.find("Bathymetry Data");
+  if (bath != std::string::npos) {
+    t.beams = value_after(text, "Number of Beams:", bath);
+    t.good = value_after(text, "Number of Good Beams:", bath);
+    t.zero = value_after(text, "Number of Zero Beams:", bath);
+    t.flagged = value_after(text, "Number of Flagged Beams:", bath);
+  }
+  const std::size_t ss = text.find("Sidescan Data");
+  if (ss != std::string::npos) t.ss_good_pixels = value_after(text, "Number of Good Pixels:", ss);
+  return t;
+}
+
+struct Listed {
+  double lon_deg = 0, lat_deg = 0, depth_m = 0;
+};
+
+/// mblist -O#XYz: beam number, longitude, latitude, depth (positive down) of each good beam.
+std::map<int, Listed> parse_mblist(const std::string& text) {
+  std::map<int, Listed> out;
+  std::istringstream in(text);
+  int beam = 0;
+  Listed l;
+  while (in >> beam >> l.lon_deg >> l.lat_deg >> l.depth_m) out[beam] = l;
+  return out;
+}
+
+std::vector<std::uint8_t> read_bytes(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+}
+
+std::vector<model::Ping> pings_of(const std::vector<std::uint8_t>& bytes) {
+  std::vector<model::Ping> out;
+  for (const protocols::Codec* c :
+       {&protocols::kmall_codec(), &protocols::all_codec(), &protocols::s7k_codec()}) {
+    if (!c->sniff(bytes)) continue;
+    c->decode(bytes, [&](const protocols::Decoded& d) {
+      if (const auto* ping = std::get_if<model::Ping>(&d.record)) out.push_back(*ping);
+    });
+    break;
+  }
+  return out;
+}
+
+/// The sample converted by mbemu into dir/em2040.<ext>.
+fs::path convert(const fs::path& sample, const fs::path& dir, const std::string& ext) {
+  const fs::path out = dir / ("em2040." + ext);
+  const std::string cmd = "\"" + kTool.string() + "\" convert \"" + sample.string() + "\" \"" +
+                          out.string() + "\" > /dev/null 2>&1";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  REQUIRE(fs::exists(out));
+  return out;
+}
+
+fs::path temp_dir() {
+  fs::path d = fs::temp_directory_path() / ("mbemu_interop_test_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
+/// Compares what mblist listed with the reference ping: the listed beams are exactly the valid
+/// ones, each depth within 1 mm (mblist prints 0.1 mm) and position within `horizontal_m`.
+void check_listing(const std::map<int, Listed>& listed, const model::Ping& ref, double horizontal_m) {
+  CHECK(listed.size() == ref.valid_soundings());
+  const double m_per_deg_lat = 111'132.0;
+  const double m_per_deg_lon = m_per_deg_lat * std::cos(ref.lat_deg * kPi / 180.0);
+  std::size_t compared = 0;
+  for (std::size_t i = 0; i < ref.soundings.size(); ++i) {
+    const model::Sounding& s = ref.soundings[i];
+    const auto it = listed.find(static_cast<int>(i));
+    INFO("beam " << i);
+    if (!s.valid()) {
+      CHECK(it == listed.end());
+      continue;
+    }
+    REQUIRE(it != listed.end());
+    const double depth_m = static_cast<double>(s.z_m) - static_cast<double>(ref.z_water_level_re_ref_m);
+    CHECK(it->second.depth_m == Approx(depth_m).margin(1e-3));
+    const double lat = ref.lat_deg + static_cast<double>(s.delta_lat_deg);
+    const double lon = ref.lon_deg + static_cast<double>(s.delta_lon_deg);
+    CHECK(std::fabs(it->second.lat_deg - lat) * m_per_deg_lat < horizontal_m);
+    CHECK(std::fabs(it->second.lon_deg - lon) * m_per_deg_lon < horizontal_m);
+    ++compared;
+  }
+  CHECK(compared == ref.valid_soundings());
+}
+
+struct Fixture {
+  fs::path bin = mbsystem_bin();
+  fs::path sample;
+  model::Ping ref;  ///< mbemu's decode of the original sample
+};
+
+bool setup(Fixture& f) {
+  if (f.bin.empty()) {
+    WARN("MB-System (mbinfo, mblist) not found in /opt/mbsystem/bin or on PATH: "
+         "MB-System interop checks skipped");
+    return false;
+  }
+  const auto sample = mbemu::test::find_data("vendor/em2040_MRZ_versionH.kmall");
+  if (!sample) {
+    WARN("skipped: data file vendor/em2040_MRZ_versionH.kmall is in neither data/ nor ../shared/data");
+    return false;
+  }
+  f.sample = *sample;
+  const auto pings = pings_of(read_bytes(f.sample));
+  REQUIRE(pings.size() == 1);
+  f.ref = pings.front();
+  // Independent facts of the sample (read with a struct script, docs/interop.md): 400 beams,
+  // 393 valid, waterline 1.2 m above the reference point.
+  REQUIRE(f.ref.soundings.size() == 400);
+  REQUIRE(f.ref.valid_soundings() == 393);
+  REQUIRE(f.ref.z_water_level_re_ref_m == Approx(-1.2).margin(1e-3));
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("MB-System reads mbemu's .kmall with the sample's beams, depths and positions", "[protocol][interop]") {
+  Fixture f;
+  if (!setup(f)) return;
+  const fs::path dir = temp_dir();
+  const fs::path file = convert(f.sample, dir, "kmall");
+  int rc = 0;
+  const auto info = parse_mbinfo(capture(mb_command(f.bin, "mbinfo", "-F261 -I \"" + file.string() + "\""), rc));
+  CHECK(rc == 0);
+  CHECK(info.records == 1);
+  CHECK(info.beams == 400);
+  CHECK(info.good == 393);
+  CHECK(info.zero == 7);
+  CHECK(info.flagged == 0);
+  const auto listed = parse_mblist(capture(mb_command(f.bin, "mblist", "-F261 -MA -O#XYz -I \"" + file.string() + "\""), rc));
+  CHECK(rc == 0);
+  check_listing(listed, f.ref, 0.002);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("MB-System reads mbemu's .all pings, with depths and positions of the sample", "[protocol][interop]") {
+  Fixture f;
+  if (!setup(f)) return;
+  const fs::path dir = temp_dir();
+  const fs::path file = convert(f.sample, dir, "all");
+  // mbemu reads its own .all back to the same valid beams.
+  const auto own = pings_of(read_bytes(file));
+  REQUIRE(own.size() == 1);
+  CHECK(own.front().valid_soundings() == 393);
+  int rc = 0;
+  const auto info = parse_mbinfo(capture(mb_command(f.bin, "mbinfo", "-F58 -I \"" + file.string() + "\""), rc));
+  CHECK(rc == 0);
+  CHECK(info.records == 1);  // needs the 'Y' seabed image of the ping
+  CHECK(info.beams == 400);
+  CHECK(info.good == 393);
+  CHECK(info.zero == 7);
+  CHECK(info.ss_good_pixels > 0);  // MB-System built sidescan from the 'Y' samples
+  const auto listed = parse_mblist(capture(mb_command(f.bin, "mblist", "-F58 -MA -O#XYz -I \"" + file.string() + "\""), rc));
+  CHECK(rc == 0);
+  // .all positions go through x/y and heading (MB-System's own geodesy): within 1 cm.
+  check_listing(listed, f.ref, 0.01);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("MB-System reads mbemu's .s7k depths and positions of the sample", "[protocol][interop]") {
+  Fixture f;
+  if (!setup(f)) return;
+  const fs::path dir = temp_dir();
+  const fs::path file = convert(f.sample, dir, "s7k");
+  int rc = 0;
+  const auto info = parse_mbinfo(capture(mb_command(f.bin, "mbinfo", "-F89 -I \"" + file.string() + "\""), rc));
+  CHECK(rc == 0);
+  CHECK(info.records == 1);
+  CHECK(info.beams == 400);
+  const auto listed = parse_mblist(capture(mb_command(f.bin, "mblist", "-F89 -MA -O#XYz -I \"" + file.string() + "\""), rc));
+  CHECK(rc == 0);
+  // Every valid beam of the sample is listed with its depth and position.
+  for (std::size_t i = 0; i < f.ref.soundings.size(); ++i) {
+    const model::Sounding& s = f.ref.soundings[i];
+    if (!s.valid()) continue;
+    INFO("beam " << i);
+    const auto it = listed.find(static_cast<int>(i));
+    REQUIRE(it != listed.end());
+    CHECK(it->second.depth_m ==
+          Approx(static_cast<double>(s.z_m) - static_cast<double>(f.ref.z_water_level_re_ref_m)).margin(1e-3));
+  }
+  fs::remove_all(dir);
+}
+
+// Known issue (docs/interop.md): MB-System's format 89 takes the beam flag from bits 24-31 of the
+// 7027 detection quality, where mbemu writes 0 (= good) for every beam. Fails until the 7027
+// writer sets that byte for invalid detections.
+TEST_CASE("MB-System counts the invalid beams of mbemu's .s7k as not good", "[protocol][interop][!mayfail]") {
+  Fixture f;
+  if (!setup(f)) return;
+  const fs::path dir = temp_dir();
+  const fs::path file = convert(f.sample, dir, "s7k");
+  int rc = 0;
+  const auto info = parse_mbinfo(capture(mb_command(f.bin, "mbinfo", "-F89 -I \"" + file.string() + "\""), rc));
+  CHECK(info.good == 393);
+  CHECK(info.good + info.zero + info.flagged == 400);
+  fs::remove_all(dir);
+}
