@@ -351,6 +351,14 @@ class RecordingOutput final : public Output {
       writer_.reset();
       if (std::fclose(file_) != 0) ++write_errors_;
       file_ = nullptr;
+      // Formats that point back into the file (s7k: 7200 -> 7300 catalogue) finish it here.
+      if (codec_.finalize_file != nullptr) {
+        try {
+          if (!codec_.finalize_file(current_)) ++write_errors_;
+        } catch (...) {
+          ++write_errors_;
+        }
+      }
       MBEMU_LOG(LogLevel::info, name_ << ": closed " << current_ << " (" << file_bytes_
                                       << " bytes)");
     }
