@@ -23,8 +23,7 @@ namespace mbemu::daemon {
                                                    const std::string& config_file,
                                                    std::size_t index);
 
-/// The local UDP port of a UDP input (for tests that bind port 0 is not allowed by the schema,
-/// so this is informational); 0 for other inputs.
+/// The local UDP port a UDP input is bound to; 0 for other inputs.
 [[nodiscard]] std::uint16_t udp_input_port(const NavInput& input) noexcept;
 
 }  // namespace mbemu::daemon
