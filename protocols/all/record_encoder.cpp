@@ -17,6 +17,13 @@ SystemIds RecordEncoder::ids() const noexcept {
 
 void RecordEncoder::out(const Emit& emit) {
   ++datagrams_;
+  if (holding_) {
+    pending_.insert(pending_.end(), buf_.begin(), buf_.end());
+    pending_ends_.push_back(pending_.size());
+    buf_.clear();
+    if (pending_.size() > kMaxPendingBytes) release(emit);
+    return;
+  }
   emit(std::span<const std::uint8_t>(buf_.data(), buf_.size()));
   buf_.clear();
 }
@@ -25,11 +32,39 @@ void RecordEncoder::start(model::UtcNs t_utc_ns, const Emit& emit) {
   if (t_utc_ns > last_t_utc_ns_) last_t_utc_ns_ = t_utc_ns;
   if (started_) return;
   started_ = true;
+  first_t_utc_ns_ = t_utc_ns;
+  if (framing_ == Framing::file) {
+    holding_ = true;  // the 'I' waits for the first ping's waterline (see the header)
+    return;
+  }
+  write_installation(emit);
+}
+
+void RecordEncoder::write_installation(const Emit& emit) {
   // WLZ goes out as text with 3 decimals: the 'X' depths use exactly that value.
   installation_.waterline_z_m = std::round(installation_.waterline_z_m * 1e3) / 1e3;
   DatagramBuilder b(buf_, framing_);
-  encode_installation(b, installation_, t_utc_ns, false);
+  encode_installation(b, installation_, first_t_utc_ns_, false);
   out(emit);
+}
+
+void RecordEncoder::release(const Emit& emit) {
+  if (!holding_) return;
+  holding_ = false;
+  std::vector<std::uint8_t> held = std::move(buf_);  // the datagram being built, if any
+  buf_.clear();
+  buf_.reserve(64 * 1024);
+  write_installation(emit);
+  std::size_t begin = 0;
+  for (const std::size_t end : pending_ends_) {
+    emit(std::span<const std::uint8_t>(pending_.data() + begin, end - begin));
+    begin = end;
+  }
+  pending_.clear();
+  pending_.shrink_to_fit();
+  pending_ends_.clear();
+  pending_ends_.shrink_to_fit();
+  buf_ = std::move(held);
 }
 
 void RecordEncoder::encode(const Record& record, const Emit& emit) {
@@ -89,8 +124,9 @@ void RecordEncoder::encode(const Record& record, const Emit& emit) {
 
 void RecordEncoder::encode_ping(const model::Ping& p, const Emit& emit) {
   // The ping states the waterline it was computed with: the 'I' carries it as WLZ.
-  if (!started_) installation_.waterline_z_m = static_cast<double>(p.z_water_level_re_ref_m);
+  if (!started_ || holding_) installation_.waterline_z_m = static_cast<double>(p.z_water_level_re_ref_m);
   start(p.t_utc_ns, emit);
+  release(emit);
   last_heading_deg_ = static_cast<double>(p.heading_deg);
   const SystemIds sys{p.model_number, static_cast<std::uint16_t>(p.serial_number)};
   const model::TxSector* s0 = p.tx_sectors.empty() ? nullptr : &p.tx_sectors.front();
@@ -169,6 +205,7 @@ void RecordEncoder::finish(const Emit& emit) {
   if (finished_) return;
   finished_ = true;
   if (!started_) return;
+  release(emit);
   DatagramBuilder b(buf_, framing_);
   encode_installation(b, installation_, last_t_utc_ns_, true);
   out(emit);

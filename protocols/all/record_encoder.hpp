@@ -1,8 +1,10 @@
 #pragma once
 // Turns format-neutral records into the .all datagrams a SIS 4 processing unit would send, for
 // the file writer (Framing::file) and the UDP output (Framing::udp):
-//   Installation -> kept; 'I' goes out before the first timed record, 'i' at finish(); when the
-//                   first timed record is a ping, WLZ is that ping's z_water_level_re_ref_m;
+//   Installation -> kept; 'I' goes out before the first timed record, 'i' at finish(). WLZ is
+//                   the first ping's z_water_level_re_ref_m: the file writer holds the records
+//                   before the first ping (up to 4 MiB) and writes them after that 'I'; the UDP
+//                   output cannot wait, its 'I' has the WLZ known when the first record came;
 //                   every 'X' is written re its own ping's waterline (z + transducer depth is
 //                   the depth below the water line for every reader; z re the reference point
 //                   decodes exactly where the ping's waterline equals the 'I' WLZ)
@@ -46,6 +48,9 @@ class RecordEncoder {
     bool operator==(const RuntimeKey&) const = default;
   };
   void start(model::UtcNs t_utc_ns, const Emit& emit);
+  void write_installation(const Emit& emit);
+  /// Writes the 'I' and the datagrams held before the first ping (file output).
+  void release(const Emit& emit);
   void out(const Emit& emit);
   void encode_ping(const model::Ping& p, const Emit& emit);
   [[nodiscard]] SystemIds ids() const noexcept;
@@ -54,6 +59,11 @@ class RecordEncoder {
   model::Installation installation_;
   std::vector<std::uint8_t> buf_;
   bool started_ = false;
+  bool holding_ = false;          ///< file output: datagrams wait in pending_ for the first ping
+  static constexpr std::size_t kMaxPendingBytes = 4u << 20;
+  std::vector<std::uint8_t> pending_;
+  std::vector<std::size_t> pending_ends_;
+  model::UtcNs first_t_utc_ns_ = 0;
   bool finished_ = false;
   bool have_position_ = false;   ///< PositionSample records were given
   bool have_attitude_ = false;

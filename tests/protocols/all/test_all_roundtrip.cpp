@@ -11,6 +11,7 @@
 #include "protocols/all/decoder.hpp"
 #include "protocols/all/frame.hpp"
 #include "protocols/all/install_text.hpp"
+#include "protocols/all/record_encoder.hpp"
 #include "tests/protocols/all/util.hpp"
 
 using namespace mbemu;
@@ -493,38 +494,62 @@ TEST_CASE("Raw range and angle before XYZ merges into one ping as well", "[proto
   CHECK(out.attitude_status == 1);
 }
 
-TEST_CASE("Depth below the water line holds where the ping's waterline differs from the I WLZ", "[protocol]") {
-  // A sound speed profile first starts the recording with the installation's WLZ (0 m); the
-  // ping then states a waterline 1.2 m above the reference point, as the real EM 2040 sample.
+TEST_CASE("Records before the first ping wait so that the I carries the ping's waterline", "[protocol]") {
+  // A sound speed profile first (as `mbemu convert` synthesises one), then a ping stating a
+  // waterline 1.2 m above the reference point, as the real EM 2040 sample.
   model::SoundVelocityProfile svp;
   model::Ping in = test::all::make_ping(32);
   svp.t_utc_ns = in.t_utc_ns;
   svp.points.push_back({0.0, 1487.0, 0.0, 0.0});
   svp.points.push_back({100.0, 1490.0, 0.0, 0.0});
   in.z_water_level_re_ref_m = -1.2F;
-  const auto file = write_file({svp, in});
+  const auto decoded = test::all::decode_all(write_file({svp, in}));
+  REQUIRE(decoded.size() >= 3);
+  CHECK(decoded[0].info.type == "I");
+  CHECK(decoded[1].info.type == "U");
+  const auto insts = records_of<model::Installation>(decoded);
+  REQUIRE(!insts.empty());
+  CHECK(insts.front().waterline_z_m == Approx(-1.2).margin(1e-9));
+  const auto pings = records_of<model::Ping>(decoded);
+  REQUIRE(pings.size() == 1);
+  CHECK(pings.front().soundings[10].z_m == Approx(in.soundings[10].z_m).margin(1e-4));
+  CHECK(records_of<model::SoundVelocityProfile>(decoded).size() == 1);
+}
+
+TEST_CASE("Depth below the water line holds where the ping's waterline differs from the I WLZ", "[protocol]") {
+  // UDP cannot hold records back: a 'G' first sends the 'I' with the installation's WLZ (0 m),
+  // the ping then states a waterline 1.2 m above the reference point.
+  model::Ping in = test::all::make_ping(32);
+  in.z_water_level_re_ref_m = -1.2F;
+  model::SurfaceSoundSpeed ss;
+  ss.t_utc_ns = in.t_utc_ns;
+  ss.speed_m_s = 1487.0;
+  all::RecordEncoder enc(all::Framing::udp, model::Installation{});
+  std::vector<std::vector<std::uint8_t>> dgs;
+  const all::RecordEncoder::Emit emit = [&](std::span<const std::uint8_t> b) { dgs.emplace_back(b.begin(), b.end()); };
+  enc.encode(ss, emit);
+  enc.encode(in, emit);
+  REQUIRE(dgs.size() >= 3);
+  CHECK(dgs[0][1] == 'I');
   // 'X' read by hand: z of beam 10 (re the transducer) + the header's transducer depth is the
-  // depth below the water line = z re the reference point - waterline z.
-  std::size_t at = 0;
+  // depth below the water line = z re the reference point - the ping's waterline z.
   bool found = false;
-  while (at + 8 <= file.size()) {
-    std::uint32_t len = 0;
-    std::memcpy(&len, file.data() + at, 4);
-    if (file[at + 5] == 'X') {
-      found = true;
-      float tx_depth = 0, z10 = 0;
-      std::memcpy(&tx_depth, file.data() + at + 4 + 16 + 4, 4);
-      std::memcpy(&z10, file.data() + at + 4 + 16 + 20 + 10 * 20, 4);
-      CHECK(static_cast<double>(z10) + static_cast<double>(tx_depth) ==
-            Approx(static_cast<double>(in.soundings[10].z_m) + 1.2).margin(1e-4));
-    }
-    at += 4 + len;
+  all::DecodeContext ctx;
+  for (const auto& dg : dgs) {
+    protocols::Decoded d;
+    all::decode_datagram(dg, 0, ctx, d);
+    if (dg[1] != 'X') continue;
+    found = true;
+    float tx_depth = 0, z10 = 0;
+    std::memcpy(&tx_depth, dg.data() + 16 + 4, 4);
+    std::memcpy(&z10, dg.data() + 16 + 20 + 10 * 20, 4);
+    CHECK(static_cast<double>(z10) + static_cast<double>(tx_depth) ==
+          Approx(static_cast<double>(in.soundings[10].z_m) + 1.2).margin(1e-4));
+    // The decoder keeps the depth below the water line (z - waterline z) of the ping.
+    const auto& out = std::get<model::Ping>(d.record);
+    CHECK(out.z_water_level_re_ref_m == Approx(0.0).margin(1e-6));  // the 'I' WLZ
+    CHECK(static_cast<double>(out.soundings[10].z_m - out.z_water_level_re_ref_m) ==
+          Approx(static_cast<double>(in.soundings[10].z_m - in.z_water_level_re_ref_m)).margin(1e-4));
   }
   CHECK(found);
-  const auto pings = records_of<model::Ping>(test::all::decode_all(file));
-  REQUIRE(pings.size() == 1);
-  const model::Ping& out = pings.front();
-  CHECK(out.z_water_level_re_ref_m == Approx(0.0).margin(1e-6));  // the 'I' WLZ
-  CHECK(static_cast<double>(out.soundings[10].z_m - out.z_water_level_re_ref_m) ==
-        Approx(static_cast<double>(in.soundings[10].z_m - in.z_water_level_re_ref_m)).margin(1e-4));
 }
