@@ -465,3 +465,30 @@ TEST_CASE("NMEA over a serial line (a socat pty pair) drives pings at the input 
   CHECK(pings >= 5);
   std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("mbemud refuses a bad configuration with file, line and key, and exit status 1",
+          "[daemon]") {
+  const std::filesystem::path exe = std::filesystem::path(MBEMU_BUILD_DIR) / "mbemud";
+  REQUIRE(std::filesystem::exists(exe));
+  const auto dir = test::temp_dir("mbemud-bad");
+  test::write_file(dir / "bad.yaml",
+                   "terrain: {file: x.tif}\nnavigation:\n"
+                   "  inputs: [{name: a, type: udp, listen_port: 5000}]\n  stale_aftr_s: 2\n");
+  const std::string cmd = exe.string() + " --config " + (dir / "bad.yaml").string() +
+                          " --check-config 2>&1";
+  std::FILE* p = ::popen(cmd.c_str(), "r");
+  REQUIRE(p != nullptr);
+  std::string out;
+  std::array<char, 512> buf{};
+  while (std::fgets(buf.data(), static_cast<int>(buf.size()), p) != nullptr) out += buf.data();
+  const int status = ::pclose(p);
+  INFO(out);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 1);
+  CHECK(out.find((dir / "bad.yaml").string() + ":4: navigation.stale_aftr_s: unknown key") !=
+        std::string::npos);
+  // Bad usage is status 2.
+  const int usage = std::system((exe.string() + " --no-such-option > /dev/null 2>&1").c_str());
+  CHECK(WEXITSTATUS(usage) == 2);
+  std::filesystem::remove_all(dir);
+}
