@@ -492,3 +492,67 @@ TEST_CASE("mbemud refuses a bad configuration with file, line and key, and exit 
   CHECK(WEXITSTATUS(usage) == 2);
   std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("A TCP navigation input reconnects after the server drops it; pinging resumes",
+          "[daemon][slow]") {
+  MBEMU_REQUIRE_DATA(bag, "terrain/JD211_public_Release_1-4_UTM.bag");
+  mbemu::daemon::set_log_level(mbemu::daemon::LogLevel::error);
+  asio::io_context io;
+  tcp::acceptor server(io, {asio::ip::make_address("127.0.0.1"), 0});
+  std::ostringstream cfg;
+  cfg << "sonar: {preset: em2040}\n"
+      << "terrain: {file: " << bag.string() << "}\n"
+      << "ping: {max_rate_hz: 10}\n"
+      << "navigation:\n  stale_after_s: 0.5\n  inputs:\n"
+      << "    - {name: ins, type: tcp, connect_address: 127.0.0.1, connect_port: "
+      << server.local_endpoint().port() << ", reconnect_interval_s: 0.1}\n"
+      << "outputs:\n  kmall_udp: {enabled: false}\n";
+  mbemu::daemon::RealClock clock;
+  mbemu::daemon::Mbemud mbemud(io, clock, mbemu::daemon::parse_config(cfg.str(), "tcp.yaml", "/tmp"));
+  mbemud.start();
+
+  // Two sessions of 2.5 s each; the server closes the first connection in between.
+  int sessions = 0;
+  std::uint64_t pings_after_first = 0;
+  tcp::socket conn(io);
+  asio::steady_timer tick(io);
+  int sent_in_session = 0;
+  std::function<void()> accept_next;
+  std::function<void()> send = [&] {
+    const std::string s = gga(test::system_utc_ns()) + psxn23();
+    boost::system::error_code ec;
+    asio::write(conn, asio::buffer(s), ec);
+    if (++sent_in_session >= 25) {
+      conn.close(ec);
+      if (sessions == 1) {
+        pings_after_first = mbemud.daemon().counters().pings_out;
+        accept_next();
+      } else {
+        mbemud.shutdown([&] { io.stop(); });
+      }
+      return;
+    }
+    tick.expires_after(std::chrono::milliseconds(100));
+    tick.async_wait([&](const boost::system::error_code& e) {
+      if (!e) send();
+    });
+  };
+  accept_next = [&] {
+    server.async_accept([&](const boost::system::error_code& ec, tcp::socket s) {
+      if (ec) return;
+      conn = std::move(s);
+      ++sessions;
+      sent_in_session = 0;
+      send();
+    });
+  };
+  accept_next();
+  io.run_for(std::chrono::seconds(20));
+
+  const auto& d = mbemud.daemon();
+  CHECK(sessions == 2);
+  CHECK(pings_after_first >= 3);
+  CHECK(d.counters().pings_out >= pings_after_first + 3);  // pinging resumed on the new connection
+  REQUIRE(d.inputs().size() == 1);
+  CHECK(d.inputs()[0]->counters().accepted >= 90);  // 2 x 25 x (GGA + PSXN,23), a few lost at most
+}
