@@ -368,7 +368,7 @@ void encode_raw_range_angle78(DatagramBuilder& b, const model::Ping& p) {
   b.end();
 }
 
-void encode_seabed_image89(DatagramBuilder& b, const model::Ping& p) {
+void encode_seabed_image89(DatagramBuilder& b, const model::Ping& p, std::size_t max_bytes) {
   b.begin('Y', p.model_number, p.t_utc_ns, ping_counter16(p),
           static_cast<std::uint16_t>(p.serial_number));
   ByteWriter& w = b.writer();
@@ -388,8 +388,10 @@ void encode_seabed_image89(DatagramBuilder& b, const model::Ping& p) {
   w.put<std::uint16_t>(to_int<std::uint16_t>(static_cast<double>(p.tx_beamwidth_deg) * 10.0));
   w.put<std::uint16_t>(60);  // TVG law crossover angle (0.1 deg), as 'R' states it
   w.put<std::uint16_t>(static_cast<std::uint16_t>(n));
-  // The samples of all beams must fit one datagram: later beams lose theirs past the bound.
-  constexpr std::size_t kMaxSamples = (kMaxDatagramBytes - 64 - 6 * 65535) / 2;
+  // The samples of all beams must fit one datagram: later beams lose theirs past the bound
+  // (header 16, fixed fields 16, entries 6 n, spare, ETX and checksum 4).
+  const std::size_t fixed = 16 + 16 + 6 * n + 4;
+  const std::size_t kMaxSamples = max_bytes > fixed ? (max_bytes - fixed) / 2 : 0;
   std::size_t total = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const model::Sounding& s = p.soundings[i];

@@ -70,8 +70,11 @@ void encode_raw_range_angle78(DatagramBuilder& b, const model::Ping& ping);
 /// incidence (samples at that rate: the shortest valid twtt_s times the rate), bs_normal_db,
 /// bs_oblique_db (0.1 dB), tx_beamwidth_deg (0.1 deg), TVG crossover 6 deg (as 'R' states).
 /// Sorting direction is -1 for port beams (y_m < 0: samples run towards the nadir) and +1 else.
-/// Samples outside si_samples_cdb are written as 0.
-void encode_seabed_image89(DatagramBuilder& b, const model::Ping& ping);
+/// Samples outside si_samples_cdb are written as 0. The datagram stays within max_bytes (from STX
+/// to the checksum): past that, the later beams' sample counts are cut (to 0 at worst).
+constexpr std::size_t kMaxUdpPayloadBytes = 65'507;  ///< largest IPv4 UDP payload
+void encode_seabed_image89(DatagramBuilder& b, const model::Ping& ping,
+                           std::size_t max_bytes = kMaxDatagramBytes);
 
 /// A GGA sentence ("$GPGGA,...*hh", no CRLF) for a position without its own raw sentence,
 /// written into `out` (NUL terminated); returns its length. kGgaCapacity bytes always suffice.

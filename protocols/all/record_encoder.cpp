@@ -196,7 +196,7 @@ void RecordEncoder::encode_ping(const model::Ping& p, const Emit& emit) {
     // Every ping gets one, even without samples: MB-System's format 58 reader completes a ping
     // only once the 'Y' of the same ping counter has been read.
     DatagramBuilder b(buf_, framing_);
-    encode_seabed_image89(b, p);
+    encode_seabed_image89(b, p, framing_ == Framing::udp ? kMaxUdpPayloadBytes : kMaxDatagramBytes);
     out(emit);
   }
 }

@@ -159,3 +159,31 @@ TEST_CASE("A seabed image whose beam count differs from its ping is reported, no
   CHECK(decoded[1].info.status == DecodeStatus::ok);  // decodes alone: 63 beams
   CHECK(decoded[1].info.detail.find("63 beams") != std::string::npos);
 }
+
+TEST_CASE("A seabed image too large for one UDP datagram is cut to fit", "[protocol]") {
+  // 512 beams x 80 samples = 40960 samples = 81920 bytes: more than a UDP payload can hold.
+  model::Ping in = test::all::make_ping(512);
+  in.si_samples_cdb.assign(512 * 80, -250);
+  for (std::size_t i = 0; i < 512; ++i) {
+    in.soundings[i].si_first_sample = static_cast<std::uint32_t>(i * 80);
+    in.soundings[i].si_num_samples = 80;
+    in.soundings[i].si_centre_sample = 40;
+  }
+  std::vector<std::uint8_t> dg;
+  all::DatagramBuilder b(dg, all::Framing::udp);
+  all::encode_seabed_image89(b, in, all::kMaxUdpPayloadBytes);
+  CHECK(dg.size() <= all::kMaxUdpPayloadBytes);
+  CHECK(dg.size() > all::kMaxUdpPayloadBytes - 8);  // filled, not emptied
+  all::DatagramView v{dg, {}};
+  REQUIRE(all::read_header(dg, v.header));
+  REQUIRE(all::check_datagram(dg) == DecodeStatus::ok);
+  model::Ping out;
+  REQUIRE(all::decode_seabed_image89(v, out) == DecodeStatus::ok);
+  REQUIRE(out.soundings.size() == 512);
+  // (65507 - 16 - 16 - 6*512 - 4) / 2 = 31199 samples: 389 whole beams, then 79 of beam 389.
+  CHECK(out.si_samples_cdb.size() == 31199u);
+  CHECK(out.soundings[388].si_num_samples == 80);
+  CHECK(out.soundings[389].si_num_samples == 79);
+  CHECK(out.soundings[390].si_num_samples == 0);
+  CHECK(out.si_samples_cdb.back() == -250);
+}
