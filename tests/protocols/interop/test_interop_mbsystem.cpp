@@ -3,8 +3,8 @@
 // counts, good beams, depths and positions MB-System prints are compared with mbemu's own decode
 // of the ORIGINAL sample (depth below the water line = z re the reference point - waterline z;
 // sounding position = ping position + the MRZ's delta latitude/longitude).
-// MB-System is looked for in /opt/mbsystem/bin and on PATH; where it is absent (CI) every case
-// warns and passes without checking. Docs: docs/interop.md.
+// MB-System is looked for in $MBEMU_MBSYSTEM_BIN, else /opt/mbsystem/bin, else on PATH; where it
+// is absent (CI) every case warns and passes without checking. Docs: docs/interop.md.
 
 #include <catch2/catch.hpp>
 
@@ -33,8 +33,14 @@ namespace fs = std::filesystem;
 const fs::path kTool = fs::path(MBEMU_BUILD_DIR) / "mbemu";
 constexpr double kPi = 3.14159265358979323846;
 
-/// Directory holding mbinfo and mblist, or empty when MB-System is not installed.
+/// Directory holding mbinfo and mblist, or empty when MB-System is not installed. The environment
+/// variable MBEMU_MBSYSTEM_BIN, where set, names it instead (set but empty: treat as absent).
 fs::path mbsystem_bin() {
+  if (const char* env = std::getenv("MBEMU_MBSYSTEM_BIN")) {
+    const fs::path dir = env;
+    if (!dir.empty() && fs::exists(dir / "mbinfo") && fs::exists(dir / "mblist")) return dir;
+    return {};
+  }
   const fs::path opt = "/opt/mbsystem/bin";
   if (fs::exists(opt / "mbinfo") && fs::exists(opt / "mblist")) return opt;
   if (const char* path = std::getenv("PATH")) {
