@@ -556,3 +556,48 @@ TEST_CASE("A TCP navigation input reconnects after the server drops it; pinging 
   REQUIRE(d.inputs().size() == 1);
   CHECK(d.inputs()[0]->counters().accepted >= 90);  // 2 x 25 x (GGA + PSXN,23), a few lost at most
 }
+
+TEST_CASE("A replayed Seapath log, moved onto the survey, drives pings along its track",
+          "[daemon][slow]") {
+  MBEMU_REQUIRE_DATA(bag, "terrain/JD211_public_Release_1-4_UTM.bag");
+  MBEMU_REQUIRE_DATA(log, "navlogs/NBP1406_s330-2014-08-01");
+  mbemu::daemon::set_log_level(mbemu::daemon::LogLevel::error);
+  const auto dir = test::temp_dir("mbemud-replay");
+  std::ostringstream cfg;
+  cfg << "sonar: {preset: em2040}\n"
+      << "terrain: {file: " << bag.string() << "}\n"
+      << "ping: {max_rate_hz: 10}\n"
+      << "navigation:\n  inputs:\n"
+      << "    - {name: s330, type: file, file: " << log.string()
+      << ", speed_factor: 1, translate_to_deg: [65.3065, -168.3876]}\n"
+      << "outputs:\n  kmall_udp: {enabled: false}\n"
+      << "  recording: {enabled: true, directory: " << dir.string() << "}\n";
+  asio::io_context io;
+  mbemu::daemon::RealClock clock;
+  mbemu::daemon::Mbemud mbemud(io, clock, mbemu::daemon::parse_config(cfg.str(), "replay.yaml", "/tmp"));
+  mbemud.start();
+  asio::steady_timer stop(io);
+  stop.expires_after(std::chrono::milliseconds(3500));
+  stop.async_wait([&](const boost::system::error_code&) { mbemud.shutdown([&] { io.stop(); }); });
+  io.run_for(std::chrono::seconds(20));
+
+  const auto f = test::only_file(dir, ".kmall");
+  REQUIRE_FALSE(f.empty());
+  int pings = 0;
+  std::size_t valid = 0;
+  for (const auto& dec : test::decode_all(mbemu::protocols::kmall_codec(), test::read_file(f))) {
+    REQUIRE(dec.info.status == mbemu::protocols::DecodeStatus::ok);
+    if (const auto* p = std::get_if<mbemu::model::Ping>(&dec.record)) {
+      ++pings;
+      // The log starts at 22 00.110899 S 17 56.359432 W steaming 215 deg at 9.1 kn (read from
+      // its first lines): moved to the survey, 3.5 s of it stay within 20 m of the new origin.
+      CHECK(p->lat_deg == Approx(65.3065).margin(20.0 / 111'000.0));
+      CHECK(p->lon_deg == Approx(-168.3876).margin(20.0 / 46'000.0));
+      CHECK(p->heading_deg == Approx(218.3).margin(1.5));  // $INHDT and $PSXN,23: 218.26
+      valid += p->valid_soundings();
+    }
+  }
+  CHECK(pings >= 3);
+  CHECK(valid > 100);
+  std::filesystem::remove_all(dir);
+}
