@@ -77,10 +77,10 @@ Mbemud::Mbemud(boost::asio::io_context& io, Clock& clock, DaemonConfig config) {
   daemon_ = std::make_unique<Daemon>(io, clock, std::move(config), std::move(engine), nav,
                                      env_.sonar.installation, env_.svp);
   const auto& out = cfg.outputs;
-  if (out.kmall_udp.enabled) daemon_->add_output(make_kmall_udp_output(io, out.kmall_udp, file));
+  if (out.kmall_udp.enabled) daemon_->add_output(make_kmall_udp_output(io, out.kmall_udp, clock, file));
   if (out.all_udp.enabled)
     daemon_->add_output(make_all_udp_output(io, out.all_udp, env_.sonar.installation, file));
-  if (out.s7k_server.enabled) daemon_->add_output(make_s7k_server_output(io, out.s7k_server, file));
+  if (out.s7k_server.enabled) daemon_->add_output(make_s7k_server_output(io, out.s7k_server, clock, file));
   if (out.recording.enabled) {
     const std::string& ship = cfg.sonar.ship_name;
     if (out.recording.kmall)

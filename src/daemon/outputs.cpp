@@ -34,15 +34,16 @@ auto with_key(const std::string& file, const std::string& section, F&& make) {
 // ---- KMALL over UDP -------------------------------------------------------------------------
 class KmallUdpOutput final : public Output {
  public:
-  KmallUdpOutput(boost::asio::io_context& io, const protocols::kmall::UdpSenderConfig& c)
-      : sender_(io, c) {
+  KmallUdpOutput(boost::asio::io_context& io, const protocols::kmall::UdpSenderConfig& c,
+                 Clock& clock)
+      : sender_(io, c), clock_(clock) {
     buf_.reserve(1 << 16);
   }
   [[nodiscard]] const std::string& name() const noexcept override { return name_; }
   void installation(const model::Installation& inst) override {
     id_ = protocols::kmall::identity_of(inst);
     buf_.clear();
-    protocols::kmall::encode_iip(inst, now_utc_ns(), buf_);
+    protocols::kmall::encode_iip(inst, clock_.now_utc_ns(), buf_);
     (void)sender_.send(buf_);
   }
   void ping(const model::Ping& p) override {
@@ -81,13 +82,9 @@ class KmallUdpOutput final : public Output {
   void close() noexcept override {}
 
  private:
-  static model::UtcNs now_utc_ns() noexcept {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(
-               std::chrono::system_clock::now().time_since_epoch())
-        .count();
-  }
   std::string name_ = "kmall_udp";
   protocols::kmall::UdpSender sender_;
+  Clock& clock_;
   protocols::kmall::Identity id_;
   std::vector<std::uint8_t> buf_;
   std::uint64_t injected_ = 0;
@@ -146,8 +143,9 @@ class AllUdpOutput final : public Output {
 // ---- 7k server ------------------------------------------------------------------------------
 class S7kServerOutput final : public Output {
  public:
-  S7kServerOutput(boost::asio::io_context& io, protocols::s7k::ServerOptions options)
-      : server_(io, std::move(options), latest_.provider()) {
+  S7kServerOutput(boost::asio::io_context& io, protocols::s7k::ServerOptions options,
+                  Clock& clock)
+      : server_(io, std::move(options), latest_.provider()), clock_(clock) {
     server_.start();
     buf_.reserve(1 << 16);
   }
@@ -156,9 +154,7 @@ class S7kServerOutput final : public Output {
   void installation(const model::Installation& inst) override {
     inst_ = inst;
     src_.device_id = protocols::s7k::device_id_for_model(inst.model_number);
-    const model::UtcNs t = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                               std::chrono::system_clock::now().time_since_epoch())
-                               .count();
+    const model::UtcNs t = clock_.now_utc_ns();
     buf_.clear();
     protocols::s7k::encode_configuration(buf_, inst_, t, src_);
     out();
@@ -225,6 +221,7 @@ class S7kServerOutput final : public Output {
   std::string name_ = "s7k_server";
   protocols::s7k::LatestRecords latest_;  // before server_: the server's provider reads it
   protocols::s7k::SonarServer server_;
+  Clock& clock_;
   protocols::s7k::Source src_;
   model::Installation inst_;
   std::vector<std::uint8_t> buf_;
@@ -402,7 +399,7 @@ std::string recording_file_name(int line_number, model::UtcNs t_utc_ns,
 }
 
 std::unique_ptr<Output> make_kmall_udp_output(boost::asio::io_context& io,
-                                              const UdpOutputConfig& config,
+                                              const UdpOutputConfig& config, Clock& clock,
                                               const std::string& config_file) {
   protocols::kmall::UdpSenderConfig c;
   c.address = config.destination.address;
@@ -410,7 +407,7 @@ std::unique_ptr<Output> make_kmall_udp_output(boost::asio::io_context& io,
   c.multicast_ttl = config.multicast_ttl;
   c.multicast_interface = config.multicast_interface_address;
   return with_key(config_file, "outputs.kmall_udp",
-                  [&] { return std::make_unique<KmallUdpOutput>(io, c); });
+                  [&] { return std::make_unique<KmallUdpOutput>(io, c, clock); });
 }
 
 std::unique_ptr<Output> make_all_udp_output(boost::asio::io_context& io,
@@ -424,14 +421,14 @@ std::unique_ptr<Output> make_all_udp_output(boost::asio::io_context& io,
 }
 
 std::unique_ptr<Output> make_s7k_server_output(boost::asio::io_context& io,
-                                               const S7kServerConfig& config,
+                                               const S7kServerConfig& config, Clock& clock,
                                                const std::string& config_file) {
   protocols::s7k::ServerOptions o;
   o.bind_address = config.bind.address;
   o.port = config.bind.port;
   o.max_clients = static_cast<std::size_t>(config.max_clients);
   return with_key(config_file, "outputs.s7k_server",
-                  [&] { return std::make_unique<S7kServerOutput>(io, o); });
+                  [&] { return std::make_unique<S7kServerOutput>(io, o, clock); });
 }
 
 std::uint16_t s7k_server_port(const Output& output) noexcept {

@@ -22,6 +22,7 @@ namespace mbemu::daemon {
 /// #SVP per profile. Throws model::ConfigError (outputs.kmall_udp.*) for a bad address.
 [[nodiscard]] std::unique_ptr<Output> make_kmall_udp_output(boost::asio::io_context& io,
                                                             const UdpOutputConfig& config,
+                                                            Clock& clock,
                                                             const std::string& config_file);
 /// .all over UDP through the .all record encoder (installation, runtime, X/N/Y ..., P, A, U).
 [[nodiscard]] std::unique_ptr<Output> make_all_udp_output(boost::asio::io_context& io,
@@ -33,6 +34,7 @@ namespace mbemu::daemon {
 /// Throws model::ConfigError (outputs.s7k_server.*) when it cannot listen.
 [[nodiscard]] std::unique_ptr<Output> make_s7k_server_output(boost::asio::io_context& io,
                                                              const S7kServerConfig& config,
+                                                             Clock& clock,
                                                              const std::string& config_file);
 /// The 7k server's bound port (for tests with port 0); 0 when `output` is not a 7k server.
 [[nodiscard]] std::uint16_t s7k_server_port(const Output& output) noexcept;
