@@ -7,5 +7,6 @@ mbemu_add_test(test_daemon
     test_end_to_end.cpp
     test_svp_sources.cpp
     test_recording.cpp
+    test_multicast.cpp
   LIBS mbemu::daemon mbemu_modbus)
 add_dependencies(test_daemon mbemud)  # the SIGTERM test runs the executable
