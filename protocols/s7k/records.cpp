@@ -288,6 +288,14 @@ void encode_raw_detection(std::vector<std::uint8_t>& out, const model::Ping& pin
     if (s.invalid_reason == model::InvalidReason::none) {
       quality = s.detection_type == model::DetectionType::rejected ? 1U : 3U;
     }
+    // Bits 24-31 (reserved in the DFD) carry the beam flag in MB-System's convention, which its
+    // format 89 reader takes from there: 0x01 null (no detection), 0x81 flagged by the sonar.
+    // Readers that follow the DFD ignore them; the decoder reads only bits 0-1.
+    if (s.invalid_reason != model::InvalidReason::none) {
+      quality |= 0x01U << 24U;
+    } else if (s.detection_type == model::DetectionType::rejected) {
+      quality |= 0x81U << 24U;
+    }
     const double range_m = 0.5 * static_cast<double>(s.twtt_s) * c;
     const double half_window = 0.5 * static_cast<double>(s.detection_window_s) * fs;
     w.put(s.beam_index);

@@ -277,10 +277,9 @@ TEST_CASE("MB-System reads mbemu's .s7k depths and positions of the sample", "[p
   fs::remove_all(dir);
 }
 
-// Known issue (docs/interop.md): MB-System's format 89 takes the beam flag from bits 24-31 of the
-// 7027 detection quality, where mbemu writes 0 (= good) for every beam. Fails until the 7027
-// writer sets that byte for invalid detections.
-TEST_CASE("MB-System counts the invalid beams of mbemu's .s7k as not good", "[protocol][interop][!mayfail]") {
+// MB-System's format 89 takes the beam flag from bits 24-31 of the 7027 detection quality (reserved
+// in the DFD), where mbemu writes MB-System's null / sonar-flag values for invalid detections.
+TEST_CASE("MB-System counts the invalid beams of mbemu's .s7k as not good", "[protocol][interop]") {
   Fixture f;
   if (!setup(f)) return;
   const fs::path dir = temp_dir();

@@ -57,8 +57,8 @@ TEST_CASE("A 7027 carries travel time as a fractional sample and angles in radia
   CHECK((at<std::uint32_t>(body, e + 10) & 3U) == 2U);
   CHECK(((at<std::uint32_t>(body, e + 10) >> 2U) & 0x7FU) == 1U);
   CHECK(at<std::uint32_t>(body, e + 14) == 3U);
-  // Beam 3 has no detection: quality 0.
-  CHECK(at<std::uint32_t>(body, 99 + 3 * 34 + 14) == 0U);
+  // Beam 3 has no detection: quality bits 0-1 clear, and MB-System's null flag (0x01) in bits 24-31.
+  CHECK(at<std::uint32_t>(body, 99 + 3 * 34 + 14) == 0x01000000U);
   // Optional data (Appendix A.4): lat/lon in radians, then per-beam depth re the waterline.
   REQUIRE(v.frame.optional_data_id == 7027);
   const auto od = v.optional_data;
