@@ -2,7 +2,7 @@
 # per beam, realistic sensor errors) pinging at a fixed 50 Hz over the JD211 survey, built-in
 # navigation, KMALL over UDP to 127.0.0.1:6020 and the 7k server on 127.0.0.1:7000.
 # Run: build/mbemud --config tests/daemon/timing_em2040_50hz.yaml --duration-s 600 --timing-report
-# Figures: docs/performance-daemon.md.
+# Figures: docs/performance.md (daemon timing).
 sonar: {simulation_file: ../../config/sim-example.yaml}
 terrain: {file: ../../data/terrain/JD211_public_Release_1-4_UTM.bag}
 sound_velocity: {profile_file: ../../config/svp/bering_summer.csv}
