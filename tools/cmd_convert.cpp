@@ -14,6 +14,7 @@
 
 #include "drivers/nav_format.hpp"
 #include "protocols/codec.hpp"
+#include "protocols/synthesis.hpp"
 #include "src/model/time.hpp"
 #include "tools/cli.hpp"
 
@@ -44,15 +45,7 @@ std::string without_crlf(std::string s) {
 }
 
 model::PositionSample position_from(const model::Ping& p) {
-  model::PositionSample f;
-  f.t_utc_ns = p.t_utc_ns;
-  f.t_received_utc_ns = p.t_utc_ns;
-  f.lat_deg = p.lat_deg;
-  f.lon_deg = p.lon_deg;
-  f.ellipsoid_height_m = static_cast<double>(p.ellipsoid_height_m);
-  f.sog_m_s = p.sog_m_s;
-  f.cog_deg = p.cog_deg;
-  f.gga_quality = p.position_status == 0 ? 1 : 0;
+  model::PositionSample f = protocols::position_of(p);
   std::string gga;
   drivers::format::append_gga(gga, "GP", f);
   f.raw_sentence = without_crlf(std::move(gga));
@@ -60,14 +53,7 @@ model::PositionSample position_from(const model::Ping& p) {
 }
 
 protocols::AttitudeBlock attitude_from(const model::Ping& p) {
-  model::AttitudeSample a;
-  a.t_utc_ns = p.t_utc_ns;
-  a.roll_deg = static_cast<double>(p.roll_deg);
-  a.pitch_deg = static_cast<double>(p.pitch_deg);
-  a.heading_deg = static_cast<double>(p.heading_deg);
-  a.heave_up_m = static_cast<double>(p.heave_up_m);
-  a.status = p.attitude_status;
-  return {a};
+  return {protocols::attitude_of(p)};
 }
 
 model::ClockSample clock_from(const model::Ping& p) {

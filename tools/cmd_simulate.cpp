@@ -21,6 +21,7 @@
 #include "drivers/nav_generator.hpp"
 #include "drivers/nav_log.hpp"
 #include "protocols/codec.hpp"
+#include "protocols/synthesis.hpp"
 #include "src/core/synthetic_terrain.hpp"
 #include "src/core/tracer_factory.hpp"
 #include "src/geo/svp_file.hpp"
@@ -372,20 +373,9 @@ int run(const Args& args) {
     sim::append_soundings_csv(ping, sonar.last_truth(), rows);
     csv.write(rows);
     if (!datagrams.empty()) {
-      model::PositionSample pos;
-      pos.t_utc_ns = t;
-      pos.lat_deg = ping.lat_deg;
-      pos.lon_deg = ping.lon_deg;
-      pos.ellipsoid_height_m = static_cast<double>(ping.ellipsoid_height_m);
-      pos.sog_m_s = ping.sog_m_s;
-      pos.cog_deg = ping.cog_deg;
-      protocols::AttitudeBlock att(1);
-      att[0].t_utc_ns = t;
-      att[0].roll_deg = static_cast<double>(ping.roll_deg);
-      att[0].pitch_deg = static_cast<double>(ping.pitch_deg);
-      att[0].heading_deg = static_cast<double>(ping.heading_deg);
-      att[0].heave_up_m = static_cast<double>(ping.heave_up_m);
-      const protocols::Record pos_rec{pos}, att_rec{att}, ping_rec{ping};
+      const protocols::Record pos_rec{protocols::position_of(ping)};
+      const protocols::Record att_rec{protocols::AttitudeBlock{protocols::attitude_of(ping)}};
+      const protocols::Record ping_rec{ping};
       for (DatagramOut& d : datagrams) {
         d.sink->write(pos_rec);
         d.sink->write(att_rec);

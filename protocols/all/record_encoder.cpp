@@ -1,5 +1,7 @@
 #include "protocols/all/record_encoder.hpp"
 
+#include "protocols/synthesis.hpp"
+
 #include <cmath>
 #include <type_traits>
 #include <utility>
@@ -152,26 +154,13 @@ void RecordEncoder::encode_ping(const model::Ping& p, const Emit& emit) {
     out(emit);
   }
   if (!have_position_) {
-    model::PositionSample pos;
-    pos.t_utc_ns = p.t_utc_ns;
-    pos.lat_deg = p.lat_deg;
-    pos.lon_deg = p.lon_deg;
-    pos.ellipsoid_height_m = static_cast<double>(p.ellipsoid_height_m);
-    pos.sog_m_s = p.sog_m_s;
-    pos.cog_deg = p.cog_deg;
-    pos.gga_quality = p.position_status == 0 ? 1 : 0;
+    const model::PositionSample pos = position_of(p);
     DatagramBuilder b(buf_, framing_);
     encode_position(b, pos, static_cast<double>(p.heading_deg), sys, position_counter_++);
     out(emit);
   }
   if (!have_attitude_) {
-    model::AttitudeSample a;
-    a.t_utc_ns = p.t_utc_ns;
-    a.roll_deg = static_cast<double>(p.roll_deg);
-    a.pitch_deg = static_cast<double>(p.pitch_deg);
-    a.heading_deg = static_cast<double>(p.heading_deg);
-    a.heave_up_m = static_cast<double>(p.heave_up_m);
-    a.status = p.attitude_status;
+    const model::AttitudeSample a = attitude_of(p);
     DatagramBuilder b(buf_, framing_);
     (void)encode_attitude(b, std::span<const model::AttitudeSample>(&a, 1), sys, attitude_counter_++);
     out(emit);
