@@ -60,18 +60,11 @@ Hit DasrmTracer::trace(const RayLaunch& launch, const SvpLayers& svp,
   sc.iterations = 0;
   sc.triangle_tests = 0;
   Hit hit;  // out_of_grid, NaN fields
-  if (mesh_.empty()) return hit;
   Ray& ray = sc.ray;
-  if (!ray.init(svp, launch.p0_ned, launch.dir_ned)) return hit;
-
   // How far the projection may go (grid, holes), and the depth below which nothing is hit.
-  const MarchLimits limits = march_limits(mesh_, field_ ? &holes_ : nullptr, ray);
-  if (limits.h_exit_m < 0.0) return hit;
-  if (limits.status_at(0.0) != HitStatus::hit) {
-    hit.status = limits.status_at(0.0);
+  MarchLimits limits;
+  if (!begin_march(mesh_, field_.get(), holes_, svp, launch.p0_ned, launch.dir_ned, ray, limits, hit))
     return hit;
-  }
-  if (field_ && start_below_seabed(*field_, ray, hit)) return hit;
   const double z_bottom_m = mesh_.bounds_hi().z();
 
   double s_m = 0.0;
