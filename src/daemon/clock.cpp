@@ -32,7 +32,26 @@ class SteadyTimer final : public Timer {
   const RealClock& clock_;
 };
 
+/// A base-clock timer armed at the sonar deadline moved back by the offset.
+class OffsetTimer final : public Timer {
+ public:
+  OffsetTimer(std::unique_ptr<Timer> base, const SonarClock& clock)
+      : base_(std::move(base)), clock_(clock) {}
+  void wait_until(model::UtcNs deadline_utc_ns, Handler handler) override {
+    base_->wait_until(deadline_utc_ns - clock_.offset_ns(), std::move(handler));
+  }
+  void cancel() noexcept override { base_->cancel(); }
+
+ private:
+  std::unique_ptr<Timer> base_;
+  const SonarClock& clock_;
+};
+
 }  // namespace
+
+std::unique_ptr<Timer> SonarClock::make_timer(boost::asio::io_context& io) {
+  return std::make_unique<OffsetTimer>(base_.make_timer(io), *this);
+}
 
 RealClock::RealClock() {
   const std::int64_t steady = steady_now_ns();

@@ -83,4 +83,30 @@ class SimulatedClock final : public Clock {
   std::vector<SimTimer*> timers_;
 };
 
+/// The sonar's time: a base clock (RealClock or SimulatedClock) plus an adjustable offset, the
+/// clock the daemon stamps pings, datagrams and recordings with. Its timers take deadlines in
+/// sonar time and arm the base clock's timer at deadline - offset (the offset when armed: a
+/// later step does not move a timer already armed; the daemon re-arms its own after a step).
+/// Thread safety: now_utc_ns() and offset_ns() from any thread; set_offset_ns() on the io thread.
+class SonarClock final : public Clock {
+ public:
+  explicit SonarClock(Clock& base) : base_(base) {}
+  [[nodiscard]] model::UtcNs now_utc_ns() const noexcept override {
+    return base_.now_utc_ns() + offset_ns();
+  }
+  [[nodiscard]] std::unique_ptr<Timer> make_timer(boost::asio::io_context& io) override;
+  /// Sonar time minus base time (ns).
+  [[nodiscard]] std::int64_t offset_ns() const noexcept {
+    return offset_ns_.load(std::memory_order_acquire);
+  }
+  void set_offset_ns(std::int64_t offset_ns) noexcept {
+    offset_ns_.store(offset_ns, std::memory_order_release);
+  }
+  [[nodiscard]] Clock& base() const noexcept { return base_; }
+
+ private:
+  Clock& base_;
+  std::atomic<std::int64_t> offset_ns_{0};
+};
+
 }  // namespace mbemu::daemon

@@ -377,6 +377,24 @@ DaemonConfig read_root(const YAML::Node& root, const std::string& name, const st
     c.status.log_level = m.choice("log_level", {"info", "debug", "warning", "error", "off"});
     m.finish();
   }
+  {
+    MapReader m = top.map("clock");
+    auto& k = c.clock;
+    k.line = m.line();
+    k.source = m.choice("source", {"system", "zda"}) == "zda" ? ClockSource::zda : ClockSource::system;
+    k.zda_input = m.text("zda_input", "");
+    if (!k.zda_input.empty()) {
+      bool found = false;
+      for (const InputConfig& in : c.navigation.inputs) found = found || in.name == k.zda_input;
+      if (!found)
+        m.fail("zda_input", m.child("zda_input"),
+               "'" + k.zda_input + "' is not the name of a navigation input");
+    }
+    k.window = static_cast<int>(m.integer("window", k.window, 1, 256));
+    k.max_step_s = m.number("max_step_s", k.max_step_s, 0.001, 86'400.0);
+    k.slew_rate_ppm = m.number("slew_rate_ppm", k.slew_rate_ppm, 1.0, 100'000.0);
+    m.finish();
+  }
   top.finish();
   return c;
 }

@@ -174,6 +174,23 @@ struct StatusConfig {
   bool operator==(const StatusConfig&) const = default;
 };
 
+enum class ClockSource : std::uint8_t { system, zda };
+
+/// Where the sonar's time comes from. system: the local clock. zda: the local clock plus an
+/// offset estimated from ZDA messages (stated time minus arrival time), the largest of the last
+/// `window` offsets (transmission delay and the ZDA's truncation to 0.01 s only make an offset
+/// smaller). The first estimate is stepped to; later differences above max_step_s are stepped
+/// (the ping grid restarts), smaller ones slewed at up to slew_rate_ppm.
+struct ClockConfig {
+  ClockSource source = ClockSource::system;
+  std::string zda_input;          ///< only ZDA from this input ("" = any input)
+  int window = 8;                 ///< ZDA messages in the estimate, 1..256
+  double max_step_s = 0.5;        ///< larger differences are stepped, 0.001..86400
+  double slew_rate_ppm = 500.0;   ///< smaller ones slewed at this rate, 1..100000
+  int line = 0;                   ///< line of the section (for later messages)
+  bool operator==(const ClockConfig&) const = default;
+};
+
 struct DaemonConfig {
   std::string file;              ///< where it was read from
   SonarConfig sonar;
@@ -185,6 +202,7 @@ struct DaemonConfig {
   ModbusConfig modbus;
   FaultConfig faults;
   StatusConfig status;
+  ClockConfig clock;
   bool operator==(const DaemonConfig&) const = default;
 };
 

@@ -37,11 +37,12 @@ bool any_fault(const FaultConfig& f) noexcept {
 Daemon::Daemon(boost::asio::io_context& io, Clock& clock, DaemonConfig config,
                std::unique_ptr<PingEngine> engine, std::shared_ptr<sim::NavBuffer> nav,
                model::Installation installation, model::SoundVelocityProfile initial_svp)
-    : io_(io), clock_(clock), config_(std::move(config)), engine_(std::move(engine)),
+    : io_(io), sonar_clock_(clock), clock_(sonar_clock_), config_(std::move(config)), engine_(std::move(engine)),
       nav_(std::move(nav)), installation_(std::move(installation)),
       svp_(std::make_shared<const model::SoundVelocityProfile>(std::move(initial_svp))),
       controls_(controls_from(config_, config_.ping.start_pinging)) {
   attitude_batch_.reserve(kAttitudeBatch);
+  zda_offsets_ns_.reserve(static_cast<std::size_t>(config_.clock.window));
   physics_interval_s_ = engine_->initial_interval_s();
   ping_timer_ = clock_.make_timer(io_);
   status_timer_ = clock_.make_timer(io_);
@@ -253,10 +254,67 @@ void Daemon::heading(model::UtcNs t_utc_ns, double heading_deg) {
   if (!nav_->push(a)) ++counters_.nav_out_of_order;
 }
 
-void Daemon::clock(const model::ClockSample& c) {
-  MBEMU_LOG(LogLevel::debug, "clock message: stated " << model::to_iso8601(c.t_utc_ns)
-                                                      << ", arrived "
-                                                      << model::to_iso8601(c.t_received_utc_ns));
+void Daemon::clock(const model::ClockSample& c, const std::string& input_name) {
+  MBEMU_LOG(LogLevel::debug, "clock message from " << input_name << ": stated "
+                                                   << model::to_iso8601(c.t_utc_ns) << ", arrived "
+                                                   << model::to_iso8601(c.t_received_utc_ns));
+  const ClockConfig& k = config_.clock;
+  if (shutting_down_ || k.source != ClockSource::zda ||
+      (!k.zda_input.empty() && k.zda_input != input_name)) {
+    ++counters_.zda_ignored;
+    return;
+  }
+  ++counters_.zda_used;
+  // The arrival was stamped on the sonar clock in this same handler: remove the offset to get
+  // the local time, so the estimate does not feed back on itself.
+  const std::int64_t offset_now_ns = sonar_clock_.offset_ns();
+  const model::UtcNs arrival_local_ns = c.t_received_utc_ns - offset_now_ns;
+  const std::int64_t raw_ns = c.t_utc_ns - arrival_local_ns;
+  const auto window = static_cast<std::size_t>(k.window);
+  if (zda_offsets_ns_.size() < window) {
+    zda_offsets_ns_.push_back(raw_ns);
+  } else {
+    zda_offsets_ns_[zda_next_] = raw_ns;
+    zda_next_ = (zda_next_ + 1) % window;
+  }
+  // Delay in transit and the truncation of the stated time only make an offset smaller: the
+  // largest of the window is the least disturbed.
+  const std::int64_t estimate_ns = *std::max_element(zda_offsets_ns_.begin(), zda_offsets_ns_.end());
+  const std::int64_t diff_ns = estimate_ns - offset_now_ns;
+  if (!clock_set_ || std::abs(model::seconds_between(0, diff_ns)) > k.max_step_s) {
+    clock_set_ = true;
+    last_clock_adjust_local_ns_ = arrival_local_ns;
+    set_clock_offset(estimate_ns, true);
+    return;
+  }
+  const double elapsed_s = std::max(0.0, model::seconds_between(last_clock_adjust_local_ns_,
+                                                                arrival_local_ns));
+  last_clock_adjust_local_ns_ = arrival_local_ns;
+  const std::int64_t max_change_ns = model::seconds_to_ns(elapsed_s * k.slew_rate_ppm * 1e-6);
+  set_clock_offset(offset_now_ns + std::clamp(diff_ns, -max_change_ns, max_change_ns), false);
+}
+
+void Daemon::set_clock_offset(std::int64_t offset_ns, bool step) {
+  const std::int64_t delta_ns = offset_ns - sonar_clock_.offset_ns();
+  sonar_clock_.set_offset_ns(offset_ns);
+  if (!step) return;
+  ++counters_.clock_steps;
+  MBEMU_LOG(LogLevel::info, "clock: sonar time stepped by " << model::seconds_between(0, delta_ns)
+                                                            << " s to local + "
+                                                            << clock_offset_s() << " s (ZDA)");
+  // Timers armed before the step would fire at the old local instants: re-arm them on the new
+  // time. The ping grid restarts from the stepped time.
+  last_status_utc_ns_ += delta_ns;
+  if (started_ && !shutting_down_) {
+    status_deadline_utc_ns_ =
+        clock_.now_utc_ns() + model::seconds_to_ns(config_.status.log_interval_s);
+    status_timer_->wait_until(status_deadline_utc_ns_, [this] { on_status(); });
+    if (scheduler_.running()) {
+      ping_timer_->cancel();
+      scheduler_.stop();
+      start_pinging();
+    }
+  }
 }
 
 void Daemon::apply_controls(const ControlState& c) {
@@ -363,6 +421,10 @@ void Daemon::reload(const DaemonConfig& fresh) {
   if (!(fresh.navigation.inputs == config_.navigation.inputs)) restart += " navigation.inputs";
   if (!(fresh.outputs == config_.outputs)) restart += " outputs";
   if (!(fresh.modbus == config_.modbus)) restart += " modbus";
+  ClockConfig ka = fresh.clock;
+  ClockConfig kb = config_.clock;
+  ka.line = kb.line = 0;
+  if (!(ka == kb)) restart += " clock";
   if (fresh.sound_velocity.watch_file != config_.sound_velocity.watch_file ||
       !(fresh.sound_velocity.udp_listen == config_.sound_velocity.udp_listen))
     restart += " sound_velocity (watch/udp)";
@@ -383,6 +445,13 @@ std::string Daemon::status_line() const {
     os << std::setprecision(2) << s.nav_age_s << " s" << (s.nav_stale ? " STALE" : "")
        << std::setprecision(1);
   os << " | depth " << s.last_depth_m << " m";
+  if (config_.clock.source == ClockSource::system)
+    os << " | clock system";
+  else if (!clock_set_)
+    os << " | clock zda (none yet)";
+  else
+    os << " | clock zda " << std::showpos << std::setprecision(3) << clock_offset_s() << " s"
+       << std::noshowpos << std::setprecision(1);
   if (s.missed_pings || counters_.overruns || counters_.skipped_stale)
     os << " | missed " << s.missed_pings << " overrun " << counters_.overruns << " stale "
        << counters_.skipped_stale;
@@ -408,7 +477,9 @@ void Daemon::on_status() {
   if (log_enabled(LogLevel::info)) {
     std::ostringstream os;
     os << "status: " << status_line() << " | submitted " << counters_.pings_submitted
-       << " nav_invalid " << counters_.nav_invalid << " flagged " << counters_.flagged_stale;
+       << " nav_invalid " << counters_.nav_invalid << " flagged " << counters_.flagged_stale
+       << " | zda " << counters_.zda_used << " used, " << counters_.zda_ignored << " ignored, "
+       << counters_.clock_steps << " steps";
     for (const auto& in : inputs_) {
       const InputCounters ic = in->counters();
       os << " | in " << in->name() << (ic.connected ? "" : " (disconnected)") << ": "

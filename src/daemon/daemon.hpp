@@ -54,9 +54,14 @@ class Daemon final : public NavSink {
     std::uint64_t svp_rejected = 0;
     std::uint64_t injected_losses = 0;
     std::uint64_t reloads = 0;
+    std::uint64_t zda_used = 0;        ///< clock messages used for the sonar clock
+    std::uint64_t zda_ignored = 0;     ///< clock messages not used (source system, other input)
+    std::uint64_t clock_steps = 0;     ///< sonar clock steps (the first setting included)
   };
 
-  /// engine computes pings (on the worker thread); nav is shared with it. Nothing starts before
+  /// `clock` is the local clock; the daemon's sonar clock (sonar_clock()) runs on it with the
+  /// offset that config.clock estimates. engine computes pings (on the worker thread); nav is
+  /// shared with it. Nothing starts before
   /// start(). Throws model::ConfigError when the Modbus port cannot be bound.
   Daemon(boost::asio::io_context& io, Clock& clock, DaemonConfig config,
          std::unique_ptr<PingEngine> engine, std::shared_ptr<sim::NavBuffer> nav,
@@ -107,7 +112,14 @@ class Daemon final : public NavSink {
   void position(const model::PositionSample& fix) override;
   void attitude(const model::AttitudeSample& att) override;
   void heading(model::UtcNs t_utc_ns, double heading_deg) override;
-  void clock(const model::ClockSample& clock) override;
+  void clock(const model::ClockSample& clock, const std::string& input_name) override;
+
+  /// The sonar's time (local clock + offset): what pings, datagrams, recordings and inputs use.
+  [[nodiscard]] SonarClock& sonar_clock() noexcept { return sonar_clock_; }
+  /// Sonar time minus local time (s).
+  [[nodiscard]] double clock_offset_s() const noexcept {
+    return static_cast<double>(sonar_clock_.offset_ns()) * 1e-9;
+  }
 
  private:
   void start_pinging();
@@ -118,9 +130,11 @@ class Daemon final : public NavSink {
   void maybe_finish_shutdown();
   [[nodiscard]] double nav_age_s(model::UtcNs t_utc_ns) const;
   [[nodiscard]] bool withhold_datagram() noexcept;
+  void set_clock_offset(std::int64_t offset_ns, bool step);
 
   boost::asio::io_context& io_;
-  Clock& clock_;
+  SonarClock sonar_clock_;
+  Clock& clock_;  ///< sonar_clock_
   DaemonConfig config_;
   std::unique_ptr<PingEngine> engine_;
   std::shared_ptr<sim::NavBuffer> nav_;
@@ -147,6 +161,10 @@ class Daemon final : public NavSink {
   model::AttitudeSample last_attitude_;
   std::vector<model::AttitudeSample> attitude_batch_;  ///< capacity reserved at construction
   std::uint64_t loss_state_ = 0x9E3779B97F4A7C15ULL;
+  std::vector<std::int64_t> zda_offsets_ns_;  ///< ring of the last clock.window offsets
+  std::size_t zda_next_ = 0;
+  bool clock_set_ = false;
+  model::UtcNs last_clock_adjust_local_ns_ = 0;
   Counters counters_;
   TimingStats timing_;
   bool started_ = false;

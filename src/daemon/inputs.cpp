@@ -35,7 +35,7 @@ class DecoderInput final : public NavInput {
     h.position = [&sink](const model::PositionSample& p) { sink.position(p); };
     h.attitude = [&sink](const model::AttitudeSample& a) { sink.attitude(a); };
     h.heading = [&sink](const drivers::HeadingSample& s) { sink.heading(s.t_utc_ns, s.heading_deg); };
-    h.clock = [&sink](const model::ClockSample& s) { sink.clock(s); };
+    h.clock = [&sink, this](const model::ClockSample& s) { sink.clock(s, name_); };
     decoder_ = std::make_unique<drivers::NavDecoder>(o, std::move(h));
   }
   ~DecoderInput() override { close(); }

@@ -76,24 +76,26 @@ Mbemud::Mbemud(boost::asio::io_context& io, Clock& clock, DaemonConfig config) {
   const DaemonConfig cfg = config;
   daemon_ = std::make_unique<Daemon>(io, clock, std::move(config), std::move(engine), nav,
                                      env_.sonar.installation, env_.svp);
+  // Everything downstream runs on the sonar's time (local clock + the ZDA offset when set).
+  Clock& sonar = daemon_->sonar_clock();
   const auto& out = cfg.outputs;
-  if (out.kmall_udp.enabled) daemon_->add_output(make_kmall_udp_output(io, out.kmall_udp, clock, file));
+  if (out.kmall_udp.enabled) daemon_->add_output(make_kmall_udp_output(io, out.kmall_udp, sonar, file));
   if (out.all_udp.enabled)
     daemon_->add_output(make_all_udp_output(io, out.all_udp, env_.sonar.installation, file));
-  if (out.s7k_server.enabled) daemon_->add_output(make_s7k_server_output(io, out.s7k_server, clock, file));
+  if (out.s7k_server.enabled) daemon_->add_output(make_s7k_server_output(io, out.s7k_server, sonar, file));
   if (out.recording.enabled) {
     const std::string& ship = cfg.sonar.ship_name;
     if (out.recording.kmall)
-      daemon_->add_output(make_recording_output(protocols::kmall_codec(), out.recording, ship, clock, file));
+      daemon_->add_output(make_recording_output(protocols::kmall_codec(), out.recording, ship, sonar, file));
     if (out.recording.all)
-      daemon_->add_output(make_recording_output(protocols::all_codec(), out.recording, ship, clock, file));
+      daemon_->add_output(make_recording_output(protocols::all_codec(), out.recording, ship, sonar, file));
     if (out.recording.s7k)
-      daemon_->add_output(make_recording_output(protocols::s7k_codec(), out.recording, ship, clock, file));
+      daemon_->add_output(make_recording_output(protocols::s7k_codec(), out.recording, ship, sonar, file));
   }
   for (std::size_t i = 0; i < cfg.navigation.inputs.size(); ++i)
-    daemon_->add_input(make_input(io, clock, cfg.navigation.inputs[i], *daemon_, file, i));
+    daemon_->add_input(make_input(io, sonar, cfg.navigation.inputs[i], *daemon_, file, i));
   if (!cfg.sound_velocity.watch_file.empty())
-    svp_watch_ = std::make_unique<SvpFileWatch>(io, clock, cfg.sound_velocity.watch_file,
+    svp_watch_ = std::make_unique<SvpFileWatch>(io, sonar, cfg.sound_velocity.watch_file,
                                                 cfg.sound_velocity.watch_interval_s, *daemon_);
   if (cfg.sound_velocity.udp_listen)
     svp_udp_ = std::make_unique<SvpUdpListener>(io, *cfg.sound_velocity.udp_listen, *daemon_, file);

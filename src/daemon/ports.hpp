@@ -27,7 +27,9 @@ class NavSink {
   virtual void attitude(const model::AttitudeSample& att) = 0;
   /// A heading alone (HDT): merged into the attitude stream by the daemon.
   virtual void heading(model::UtcNs t_utc_ns, double heading_deg) = 0;
-  virtual void clock(const model::ClockSample& clock) = 0;
+  /// A clock message (ZDA) from the input named `input_name`; t_received_utc_ns is stamped on
+  /// the clock the input was given (the daemon's sonar clock).
+  virtual void clock(const model::ClockSample& clock, const std::string& input_name) = 0;
 };
 
 /// One named count ("bad_checksum": 3).

@@ -8,5 +8,6 @@ mbemu_add_test(test_daemon
     test_svp_sources.cpp
     test_recording.cpp
     test_multicast.cpp
+    test_clock.cpp
   LIBS mbemu::daemon mbemu_modbus)
 add_dependencies(test_daemon mbemud)  # the SIGTERM test runs the executable
