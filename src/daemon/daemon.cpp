@@ -71,11 +71,18 @@ bool Daemon::idle() const noexcept { return worker_->in_flight() == 0; }
 void Daemon::start() {
   if (started_) return;
   started_ = true;
+  const model::UtcNs now = clock_.now_utc_ns();
+  // A profile file without a time of its own (CSV) is dated when the sonar takes it into use, as
+  // SIS dates a profile it receives; datagrams then never carry the 1970 epoch.
+  if (svp_->t_utc_ns == 0) {
+    model::SoundVelocityProfile dated = *svp_;
+    dated.t_utc_ns = now;
+    svp_ = std::make_shared<const model::SoundVelocityProfile>(std::move(dated));
+  }
   for (auto& o : outputs_) {
     o->installation(installation_);
     o->svp(*svp_);
   }
-  const model::UtcNs now = clock_.now_utc_ns();
   last_status_utc_ns_ = now;
   status_deadline_utc_ns_ = now + model::seconds_to_ns(config_.status.log_interval_s);
   status_timer_->wait_until(status_deadline_utc_ns_, [this] { on_status(); });
@@ -379,6 +386,7 @@ void Daemon::set_svp(model::SoundVelocityProfile profile, const std::string& sou
   const std::size_t n = profile.points.size();
   const double bottom_m = n > 0 ? profile.points.back().depth_m : 0.0;
   const double surface_m_s = n > 0 ? profile.points.front().speed_m_s : 0.0;
+  if (profile.t_utc_ns == 0) profile.t_utc_ns = clock_.now_utc_ns();  // dated when taken into use
   svp_ = std::make_shared<const model::SoundVelocityProfile>(std::move(profile));
   ++svp_version_;
   ++counters_.svp_loads;

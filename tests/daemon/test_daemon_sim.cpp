@@ -184,6 +184,9 @@ TEST_CASE("A new sound velocity profile reaches the outputs and the next pings",
   CHECK(rig.out->pings.back().sound_speed_at_tx_m_s == Approx(1510.0));
   REQUIRE(rig.out->svps.size() == 2);
   CHECK(rig.out->svps.back().points.size() == 2);
+  // Profiles without a time of their own are dated when the sonar takes them into use.
+  CHECK(rig.out->svps.front().t_utc_ns == kT0 + 100 * kMs);
+  CHECK(rig.out->svps.back().t_utc_ns == kT0 + 1'000 * kMs);
 }
 
 TEST_CASE("Shutdown waits for pings in flight and closes every output", "[daemon]") {
