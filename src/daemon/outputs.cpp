@@ -1,7 +1,9 @@
 #include "src/daemon/outputs.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <variant>
 #include <vector>
 
@@ -172,13 +174,36 @@ class S7kServerOutput final : public Output {
     buf_.clear();
     protocols::s7k::encode_raw_detection(buf_, p, src_);
     out();
+    // 7610: the sound speed at the transducer the ping was steered with.
+    model::SurfaceSoundSpeed ss;
+    ss.t_utc_ns = p.t_utc_ns;
+    ss.speed_m_s = static_cast<double>(p.sound_speed_at_tx_m_s);
+    buf_.clear();
+    protocols::s7k::encode_surface_sound_speed(buf_, ss, src_);
+    out();
   }
   void position(const model::PositionSample& f) override {
     buf_.clear();
     protocols::s7k::encode_position(buf_, f, src_);
     out();
+    buf_.clear();
+    protocols::s7k::encode_navigation(buf_, f, last_heading_deg_, src_);  // 1015
+    out();
   }
   void attitude(std::span<const model::AttitudeSample> s) override {
+    if (!s.empty()) {
+      // 1012 and 1013 carry the newest sample, for clients that subscribe to those instead of 1016.
+      const model::AttitudeSample& newest = s.back();
+      buf_.clear();
+      protocols::s7k::encode_roll_pitch_heave(buf_, newest, src_);
+      out();
+      if (std::isfinite(newest.heading_deg)) {  // TSS1 and PSXN-less feeds carry no heading
+        last_heading_deg_ = newest.heading_deg;
+        buf_.clear();
+        protocols::s7k::encode_heading(buf_, newest, src_);
+        out();
+      }
+    }
     while (!s.empty()) {
       std::size_t n = protocols::s7k::max_attitude_samples(s);
       if (n == 0) n = 1;
@@ -224,6 +249,7 @@ class S7kServerOutput final : public Output {
   Clock& clock_;
   protocols::s7k::Source src_;
   model::Installation inst_;
+  double last_heading_deg_ = std::numeric_limits<double>::quiet_NaN();  ///< NaN until known
   std::vector<std::uint8_t> buf_;
   std::uint64_t injected_ = 0;
 };

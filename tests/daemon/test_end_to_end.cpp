@@ -115,7 +115,7 @@ TEST_CASE("NMEA over UDP drives pings; 7k subscribers, recordings and bad input 
   };
   send_nav();
 
-  // A 7k client subscribing to 7027, 7000 and 1003 after 0.5 s.
+  // A 7k client subscribing to 7027, 7000, 1003, 1012, 1013, 1015 and 7610 after 0.5 s.
   Received7k got7k;
   s7k::Reassembler reassembler([&](const s7k::NetworkFrame&, std::span<const std::uint8_t> rec) {
     s7k::RecordView v;
@@ -138,7 +138,7 @@ TEST_CASE("NMEA over UDP drives pings; 7k subscribers, recordings and bad input 
     s7k::RemoteControl rc;
     rc.command_id = 1051;
     rc.ticket = 77;
-    rc.record_types = {7027, 7000, 1003};
+    rc.record_types = {7027, 7000, 1003, 1012, 1013, 1015, 7610};
     std::vector<std::uint8_t> rec;
     std::vector<std::uint8_t> packets;
     s7k::encode_remote_control(rec, rc, s7k::Source{});
@@ -277,6 +277,10 @@ TEST_CASE("NMEA over UDP drives pings; 7k subscribers, recordings and bad input 
   CHECK(has(7027));
   CHECK(has(7000));
   CHECK(has(1003));
+  CHECK(has(1012));  // roll, pitch, heave of the $PSXN,23 feed
+  CHECK(has(1013));  // its heading
+  CHECK(has(1015));  // navigation with that heading
+  CHECK(has(7610));  // sound speed at the transducer, per ping
   CHECK_FALSE(has(1016));  // not subscribed
 
   // Bad input was counted and dropped, per port.
