@@ -28,7 +28,7 @@ namespace mbemu::core {
 }
 
 /// How far (horizontal distance from the ray's start, m) a ray's projection may go before it
-/// leaves the scene (out_of_grid) or enters a no-data cell (hole).
+/// leaves the scene (out_of_grid) or meets a no-data cell at or below the hole top (hole).
 struct MarchLimits {
   double h_exit_m = -1.0;                                      ///< < 0: never over the scene
   double h_hole_m = std::numeric_limits<double>::infinity();   ///< first hole cell
@@ -43,7 +43,8 @@ struct MarchLimits {
 };
 
 /// Limits of an initialised ray over a mesh; with a hole map (a terrain from a height field),
-/// the grid's extent and its hole cells, as the engine's conventions say.
+/// the grid's extent and the first hole cell the ray is in at or below the hole top, as the
+/// engine's conventions say.
 [[nodiscard]] inline MarchLimits march_limits(const TriangleMesh& mesh, const HoleMap* holes,
                                               const Ray& ray) noexcept {
   const Eigen::Vector3d& o = ray.origin_ned();
@@ -53,8 +54,16 @@ struct MarchLimits {
     return m;
   }
   m.h_exit_m = holes->grid_exit_m(o.x(), o.y(), ray.cos_azimuth(), ray.sin_azimuth());
-  if (m.h_exit_m >= 0.0)
-    m.h_hole_m = holes->first_hole_m(o.x(), o.y(), ray.cos_azimuth(), ray.sin_azimuth(), m.h_exit_m);
+  if (m.h_exit_m < 0.0 || !holes->any()) return m;
+  // A hole cell counts only where the ray is at or below the hole top. The ray's depth grows
+  // with h up to its turning depth (beyond it the trace ends as turned), so that is h >= h_top.
+  const double h_top = ray.h_at_depth(holes->hole_top_m());
+  if (!(h_top <= m.h_exit_m)) return m;  // never that deep over the grid (or it turns first)
+  const double c = ray.cos_azimuth();
+  const double s = ray.sin_azimuth();
+  const double h_rest = holes->first_hole_m(o.x() + h_top * c, o.y() + h_top * s, c, s,
+                                            m.h_exit_m - h_top);
+  m.h_hole_m = h_top + h_rest;
   return m;
 }
 

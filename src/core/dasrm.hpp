@@ -71,7 +71,7 @@ class DasrmTracer final : public Tracer {
   /// Any mesh; rays that pass it report out_of_grid.
   explicit DasrmTracer(TriangleMesh mesh, DasrmOptions options = {});
   /// The seabed: the field's triangulation (TriangleMesh::from_height_field), with the engine's
-  /// conventions: a ray whose projection enters a no-data cell before a hit reports hole, one
+  /// conventions: a ray in a no-data cell at or below the hole top before a hit reports hole, one
   /// that leaves the grid before a hit reports out_of_grid.
   explicit DasrmTracer(std::shared_ptr<const HeightField> field, DasrmOptions options = {});
 

@@ -311,12 +311,10 @@ Hit Walk::run() noexcept {
 
     // Check the ray against the cell's bound: above it up to the exit -> skip the cell; else move
     // the ray down to the bound (target depth) and look closer.
+    // A hole cell's bound is the hole top: a ray that stays above it to the exit passes over
+    // the unknown seabed; one that reaches it inside the cell ends as a hole.
     const double bound = pyr_.bound(level, i, j);
     bool clear = false;
-    if (level == 0 && bound == -kInf) {
-      hit.status = HitStatus::hole;
-      return hit;
-    }
     if (bound > z_lo_) {
       double tan_bound = 0.0;
       const double h_bound = h_of(bound, &tan_bound);
@@ -330,6 +328,10 @@ Hit Walk::run() noexcept {
       }
     }
     if (!clear && level == 0) {
+      if (pyr_.is_hole(i, j)) {
+        hit.status = HitStatus::hole;
+        return hit;
+      }
       if (solve_cell(i, j, h_cur, std::min(h_exit, h_turn_)) == CellOutcome::hit) {
         return make_hit(z_hit_);
       }

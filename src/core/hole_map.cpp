@@ -9,12 +9,27 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 }  // namespace
 
+double hole_top_depth_m(const HeightField& field) noexcept {
+  double top = kInf;
+  bool any = false;
+  for (std::size_t i = 0; i < field.rows(); ++i) {
+    for (std::size_t j = 0; j < field.cols(); ++j) {
+      const double z = field.node(i, j);
+      if (std::isnan(z)) continue;
+      top = std::min(top, z);
+      any = true;
+    }
+  }
+  return any ? top : -kInf;
+}
+
 HoleMap::HoleMap(const HeightField& field)
     : rows_(field.rows()),
       cols_(field.cols()),
       x0_m_(field.x0_m()),
       y0_m_(field.y0_m()),
-      cell_m_(field.cell_m()) {
+      cell_m_(field.cell_m()),
+      hole_top_m_(hole_top_depth_m(field)) {
   if (rows_ < 2 || cols_ < 2) return;
   cell_hole_.assign((rows_ - 1) * (cols_ - 1), 0);
   for (std::size_t i = 0; i + 1 < rows_; ++i) {

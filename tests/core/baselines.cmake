@@ -5,6 +5,7 @@ mbemu_add_test(test_core_baselines
     ${CMAKE_CURRENT_LIST_DIR}/test_bvh.cpp
     ${CMAKE_CURRENT_LIST_DIR}/test_dasrm.cpp
     ${CMAKE_CURRENT_LIST_DIR}/test_scene.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/test_hole_rule.cpp
   LIBS mbemu::core mbemu_test_reference_tracer)
 
 # `mbemu bench --quick --json`: the JSON's shape, not its timings.

@@ -41,6 +41,18 @@ namespace {
 
 constexpr double kHalfPi = 1.57079632679489661923;
 
+/// The shallowest valid node of the grid, by a plain scan; -infinity when none is valid.
+double shallowest_valid_node(const core::HeightField& field) {
+  double top = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < field.rows(); ++i) {
+    for (std::size_t j = 0; j < field.cols(); ++j) {
+      const double z = field.node(i, j);
+      if (z == z && z < top) top = z;
+    }
+  }
+  return std::isinf(top) ? -std::numeric_limits<double>::infinity() : top;
+}
+
 /// Sound speed by linear interpolation of the profile points, constant outside.
 double speed_of(const core::SvpLayers& svp, double z) {
   const auto d = svp.depth_m();
@@ -88,13 +100,14 @@ Hit reference_trace(const core::HeightField& field, const core::SvpLayers& svp,
   const double z0 = launch.p0_ned.z();
   const double p = horizontal / speed_of(svp, z0);
 
+  const double hole_top = shallowest_valid_node(field);
   HitStatus st = HitStatus::hit;
   const double g0 = reference_depth(field, x0, y0, st);
-  if (st != HitStatus::hit) {
+  if (st == HitStatus::out_of_grid || (st == HitStatus::hole && z0 >= hole_top)) {
     hit.status = st;
     return hit;
   }
-  if (z0 >= g0) {
+  if (st == HitStatus::hit && z0 >= g0) {
     hit.status = HitStatus::hit;
     hit.p_ned = launch.p0_ned;
     hit.t_oneway_s = 0.0;
@@ -145,11 +158,11 @@ Hit reference_trace(const core::HeightField& field, const core::SvpLayers& svp,
       const double h = arc.h(s_next);
       const double z = arc.z(s_next);
       const double gz = reference_depth(field, x0 + h * cos_az, y0 + h * sin_az, st);
-      if (st != HitStatus::hit) {
+      if (st == HitStatus::out_of_grid || (st == HitStatus::hole && z >= hole_top)) {
         hit.status = st;
         return hit;
       }
-      if (z >= gz) {
+      if (st == HitStatus::hit && z >= gz) {
         // Bisection on the path length between the last point above and this one.
         double lo = s;
         double hi = s_next;
@@ -158,7 +171,9 @@ Hit reference_trace(const core::HeightField& field, const core::SvpLayers& svp,
           const double hm = arc.h(mid);
           HitStatus sm = HitStatus::hit;
           const double gm = reference_depth(field, x0 + hm * cos_az, y0 + hm * sin_az, sm);
-          if (sm == HitStatus::hit && arc.z(mid) < gm) {
+          const bool above = sm == HitStatus::hit ? arc.z(mid) < gm
+                                                  : sm == HitStatus::hole && arc.z(mid) < hole_top;
+          if (above) {
             lo = mid;
           } else {
             hi = mid;

@@ -10,7 +10,8 @@
 // - the hit is the first point where depth >= terrain depth; a ray starting below the terrain
 //   hits at its start;
 // - the ray's horizontal projection outside the grid before a hit -> out_of_grid;
-// - in a cell with a no-data corner before a hit -> hole (any depth: the seabed is unknown);
+// - in a cell with a no-data corner, at or below the hole top (the shallowest valid node of the
+//   grid: where unknown seabed may start), before a hit -> hole; above it the ray goes on;
 // - p c >= 1 reached before a hit -> turned.
 
 #include "src/core/height_field.hpp"

@@ -150,8 +150,12 @@ TEST_CASE("Holes and the grid's edge end a ray without a hit", "[core]") {
   const HasrmTracer tracer(HeightField(g.rows_north, g.cols_east, 0.0, 0.0, 10.0, depth));
   auto scratch = tracer.make_scratch();
   const Eigen::Vector3d p0(500.0, 600.0, 5.0);
-  // West towards the patch: hole; east: a hit; steep east: off the grid.
-  CHECK(tracer.trace(launch(p0, 70.0, 270.0), svp, *scratch).status == HitStatus::hole);
+  // West over the patch (at most 118 m deep over the 200 m hole top) to a hit beyond it; west
+  // at 50 degrees down into it: hole; east: a hit; steep east: off the grid.
+  const Hit over = tracer.trace(launch(p0, 70.0, 270.0), svp, *scratch);
+  CHECK(over.status == HitStatus::hit);
+  CHECK(over.p_ned.y() < 290.0);
+  CHECK(tracer.trace(launch(p0, 50.0, 270.0), svp, *scratch).status == HitStatus::hole);
   CHECK(tracer.trace(launch(p0, 40.0, 90.0), svp, *scratch).status == HitStatus::hit);
   const Hit off = tracer.trace(launch(p0, 75.0, 90.0), svp, *scratch);
   CHECK(off.status == HitStatus::out_of_grid);
@@ -228,25 +232,34 @@ TEST_CASE("Every pyramid level bounds the bilinear surface over its footprint", 
   CHECK(static_cast<double>(pyr.memory_bytes()) + grid_bytes <= 1.5 * grid_bytes);
 }
 
-TEST_CASE("A hole makes every pyramid level above it demand a descent", "[core]") {
+TEST_CASE("A hole bounds every pyramid level above it at the grid's shallowest valid depth",
+          "[core]") {
   GridSpec g;
   g.rows_north = 33;
   g.cols_east = 33;
   std::vector<float> depth = flat_terrain(g, 100.0).nodes();
   depth[17 * 33 + 9] = std::numeric_limits<float>::quiet_NaN();
+  depth[30 * 33 + 30] = 80.0F;  // the shallowest valid node, far from the hole
   const HeightField field(33, 33, 0.0, 0.0, 10.0, depth);
   const MinPyramid pyr(field);
+  CHECK(pyr.hole_top_m() == 80.0F);
+  const auto holds = [](std::size_t i, std::size_t j, std::size_t size, std::size_t ni,
+                        std::size_t nj) {
+    return ni >= i * size && ni <= (i + 1) * size && nj >= j * size && nj <= (j + 1) * size;
+  };
   for (std::size_t level = 1; level < pyr.levels(); ++level) {
     const std::size_t size = std::size_t{1} << level;
-    // Every cell whose footprint (far edges included) holds node (17, 9).
+    // Every cell whose footprint (far edges included) holds node (17, 9) or node (30, 30).
     for (std::size_t i = 0; i < pyr.rows(level); ++i) {
       for (std::size_t j = 0; j < pyr.cols(level); ++j) {
-        const bool holds = 17 >= i * size && 17 <= (i + 1) * size && 9 >= j * size && 9 <= (j + 1) * size;
-        CHECK((pyr.bound(level, i, j) == -std::numeric_limits<float>::infinity()) == holds);
+        const bool shallow = holds(i, j, size, 17, 9) || holds(i, j, size, 30, 30);
+        CHECK(pyr.bound(level, i, j) == (shallow ? 80.0F : 100.0F));
       }
     }
   }
-  CHECK(pyr.cell_min(16, 8) == -std::numeric_limits<float>::infinity());
+  CHECK(pyr.is_hole(16, 8));
+  CHECK(pyr.cell_min(16, 8) == 80.0F);
+  CHECK_FALSE(pyr.is_hole(15, 8));
   CHECK(pyr.cell_min(15, 8) == 100.0F);
 }
 

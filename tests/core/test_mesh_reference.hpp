@@ -5,7 +5,7 @@
 // the ray by Ray::at_path_length (the engine's closed forms, tested on their own against the
 // engine's independent reference), marched in 1 cm steps of arc from the depth of the shallowest
 // node, the crossing found by bisection on the arc length. Status conventions as the engine's
-// reference (tests/core/reference_tracer.hpp). Slow by design; thread safe.
+// reference (tests/core/reference_tracer.hpp), holes included. Slow by design; thread safe.
 // Sharing nothing with DASRM or the BVH caster (no KD-tree, no Moller-Trumbore, no BVH).
 
 #include <algorithm>
@@ -58,12 +58,19 @@ inline core::Hit triangulated_reference(const core::HeightField& f, const core::
   double shallowest = std::numeric_limits<double>::infinity();
   for (float z : f.nodes())
     if (!std::isnan(z)) shallowest = std::min(shallowest, static_cast<double>(z));
+  // Unknown seabed in a hole cell starts at the shallowest valid node (none valid: at once).
+  const double hole_top = std::isinf(shallowest) ? -shallowest : shallowest;
   core::RayPoint pt;
-  // The surface's status and depth under the current point pt.
+  // The surface's status and depth under the current point pt; a hole cell above the hole top
+  // is open water (no seabed there).
   auto status_at = [&](double& ground) {
     core::HitStatus st = core::HitStatus::hit;
     const Eigen::Vector3d p = ray.position(pt);
     ground = triangulated_depth(f, p.x(), p.y(), st);
+    if (st == core::HitStatus::hole && p.z() < hole_top) {
+      ground = std::numeric_limits<double>::infinity();
+      return core::HitStatus::hit;
+    }
     return st;
   };
   // Above the shallowest node no hit is possible: check only the projection's statuses there
