@@ -60,6 +60,16 @@ int clamp_round(double v, int lo, int hi) {
   return static_cast<int>(std::clamp(r, static_cast<double>(lo), static_cast<double>(hi)));
 }
 
+// A rewritten sentence: its start character ('$' or '!'), the body, a new checksum; no CR LF.
+std::string framed(char start, std::string_view body) {
+  std::string out;
+  out.reserve(body.size() + 4);
+  out.push_back(start);
+  out.append(body);
+  appendf(out, "*%02X", static_cast<unsigned>(nmea::checksum(body)));
+  return out;
+}
+
 }  // namespace
 
 void append_sentence(std::string& out, std::string_view body) {
@@ -206,12 +216,7 @@ std::string translate_sentence(std::string_view sentence, double dlat_deg, doubl
       body.append(f[i]);
     }
   }
-  std::string out;
-  out.reserve(body.size() + 4);
-  out.push_back(sentence.front());
-  out.append(body);
-  appendf(out, "*%02X", static_cast<unsigned>(nmea::checksum(body)));
-  return out;
+  return framed(sentence.front(), body);
 }
 
 namespace {
@@ -289,12 +294,7 @@ std::string retime_sentence(std::string_view sentence, std::int64_t shift_ns) {
       body.append(f[i]);
     }
   }
-  std::string out;
-  out.reserve(body.size() + 4);
-  out.push_back(sentence.front());
-  out.append(body);
-  appendf(out, "*%02X", static_cast<unsigned>(nmea::checksum(body)));
-  return out;
+  return framed(sentence.front(), body);
 }
 
 void retime_kmb(std::span<std::uint8_t> frame, std::int64_t shift_ns) noexcept {
