@@ -342,7 +342,10 @@ void encode_skm(std::span<const model::AttitudeSample> samples, Identity id,
     w.put<float>(static_cast<float>(a.pitch_rate_deg_s));
     w.put<float>(static_cast<float>(a.yaw_rate_deg_s));
     for (int k = 0; k < 3; ++k) w.put<float>(0.0F);   // velocities N/E/D: not available
-    for (int k = 0; k < 7; ++k) w.put<float>(-1.0F);  // error fields: -1 = not implemented
+    // Error estimates (lat/lon/height/velocity/roll/pitch/heading): the model carries none, so
+    // each standard deviation is written as -1, an impossible value that no reader can take for
+    // a real estimate.
+    for (int k = 0; k < 7; ++k) w.put<float>(-1.0F);
     for (int k = 0; k < 3; ++k) w.put<float>(0.0F);   // accelerations: flagged invalid
     // KMdelayedHeave: not available (status bit 5); the real-time heave is repeated.
     w.put<std::uint32_t>(sec);
