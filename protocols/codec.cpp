@@ -1,5 +1,8 @@
 #include "protocols/codec.hpp"
 
+#include <algorithm>
+#include <array>
+
 namespace mbemu::protocols {
 
 std::string_view format_name(Format f) noexcept {
@@ -24,6 +27,41 @@ std::string_view status_name(DecodeStatus s) noexcept {
     case DecodeStatus::unsupported: return "unsupported";
   }
   return "unknown";
+}
+
+namespace {
+
+std::array<const Codec*, 3> all_codecs() { return {&kmall_codec(), &all_codec(), &s7k_codec()}; }
+
+}  // namespace
+
+const Codec* codec_for_name(std::string_view name) {
+  for (const Codec* c : all_codecs())
+    if (format_name(c->format) == name) return c;
+  return nullptr;
+}
+
+const Codec* codec_for_path(std::string_view path) {
+  for (const Codec* c : all_codecs())
+    if (path.size() > c->extension.size() && path.ends_with(c->extension)) return c;
+  return nullptr;
+}
+
+const Codec* detect_codec(std::span<const std::uint8_t> bytes) {
+  const auto head = bytes.first(std::min<std::size_t>(bytes.size(), 1U << 16U));
+  for (const Codec* c : all_codecs())
+    if (c->sniff(head)) return c;
+  const Codec* best = nullptr;
+  std::size_t best_ok = 0;
+  for (const Codec* c : all_codecs()) {
+    std::size_t ok = 0;
+    c->decode(bytes, [&](const Decoded& d) { ok += d.info.status == DecodeStatus::ok ? 1 : 0; });
+    if (ok > best_ok) {
+      best_ok = ok;
+      best = c;
+    }
+  }
+  return best;
 }
 
 }  // namespace mbemu::protocols

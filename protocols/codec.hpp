@@ -92,4 +92,13 @@ struct Codec {
 [[nodiscard]] const Codec& all_codec();
 [[nodiscard]] const Codec& s7k_codec();
 
+/// The codec of a format name ("kmall", "all", "s7k"); nullptr for any other name.
+[[nodiscard]] const Codec* codec_for_name(std::string_view name);
+/// The codec whose extension ends `path` (".kmall", ".all", ".s7k"); nullptr for none.
+[[nodiscard]] const Codec* codec_for_path(std::string_view path);
+/// The format of a recording: the codec whose sniff accepts its first 64 KiB; when none does (a
+/// corrupt start), the codec that decodes the most datagrams of it as ok; nullptr when none
+/// decodes any. Never throws on the bytes.
+[[nodiscard]] const Codec* detect_codec(std::span<const std::uint8_t> bytes);
+
 }  // namespace mbemu::protocols

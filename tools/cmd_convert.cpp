@@ -20,23 +20,10 @@
 
 namespace mbemu::tools {
 
-// Defined in cmd_decode.cpp: the codec of a recording (sniff, then the best decode), or nullptr.
-const protocols::Codec* detect_codec(std::span<const std::uint8_t> bytes);
-
 namespace {
 
 using protocols::Decoded;
 using protocols::Record;
-
-const protocols::Codec* codec_for_extension(const std::string& path) {
-  for (const protocols::Codec* c :
-       {&protocols::kmall_codec(), &protocols::all_codec(), &protocols::s7k_codec()}) {
-    const std::string_view ext = c->extension;
-    if (path.size() > ext.size() && path.compare(path.size() - ext.size(), ext.size(), ext) == 0)
-      return c;
-  }
-  return nullptr;
-}
 
 // A sentence as a raw_sentence field holds it: without the CR LF the formatters end it with.
 std::string without_crlf(std::string s) {
@@ -80,7 +67,7 @@ int run_convert(const Args& args) {
   if (args.positional().size() != 2) throw UsageError("expected IN and OUT");
   const std::string& in_path = args.positional()[0];
   const std::string& out_path = args.positional()[1];
-  const protocols::Codec* out_codec = codec_for_extension(out_path);
+  const protocols::Codec* out_codec = protocols::codec_for_path(out_path);
   if (out_codec == nullptr) throw UsageError("OUT must end in .kmall, .all or .s7k: " + out_path);
 
   std::ifstream in(in_path, std::ios::binary);
@@ -89,7 +76,7 @@ int run_convert(const Args& args) {
     return 1;
   }
   const std::vector<std::uint8_t> bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  const protocols::Codec* in_codec = detect_codec(bytes);
+  const protocols::Codec* in_codec = protocols::detect_codec(bytes);
   if (in_codec == nullptr) {
     std::cerr << "mbemu convert: " << in_path << " is not a KMALL, .all or s7k recording\n";
     return 1;

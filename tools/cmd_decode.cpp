@@ -22,30 +22,6 @@
 
 namespace mbemu::tools {
 
-// The format of a recording: the codec whose sniff accepts its first 64 KiB; when none does (a
-// corrupt start), the codec that decodes the most datagrams of it as ok; nullptr when none
-// decodes any. Also used by cmd_convert.cpp.
-const protocols::Codec* detect_codec(std::span<const std::uint8_t> bytes) {
-  const std::array<const protocols::Codec*, 3> codecs{
-      &protocols::kmall_codec(), &protocols::all_codec(), &protocols::s7k_codec()};
-  const auto head = bytes.first(std::min<std::size_t>(bytes.size(), 1U << 16U));
-  for (const protocols::Codec* c : codecs)
-    if (c->sniff(head)) return c;
-  const protocols::Codec* best = nullptr;
-  std::size_t best_ok = 0;
-  for (const protocols::Codec* c : codecs) {
-    std::size_t ok = 0;
-    c->decode(bytes, [&](const protocols::Decoded& d) {
-      ok += d.info.status == protocols::DecodeStatus::ok ? 1 : 0;
-    });
-    if (ok > best_ok) {
-      best_ok = ok;
-      best = c;
-    }
-  }
-  return best;
-}
-
 namespace {
 
 using protocols::Decoded;
@@ -184,7 +160,7 @@ int run_decode(const Args& args) {
     return 1;
   }
   const std::vector<std::uint8_t> bytes{std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
-  const protocols::Codec* codec = detect_codec(bytes);
+  const protocols::Codec* codec = protocols::detect_codec(bytes);
   if (codec == nullptr) {
     std::cerr << "mbemu decode: " << path << " is not a KMALL, .all or s7k recording\n";
     return 1;

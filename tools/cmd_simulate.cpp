@@ -332,10 +332,7 @@ int run(const Args& args) {
   const std::vector<std::string> formats = split(args.get_or("formats", "kmall,all,s7k"), ',');
   for (const std::string& name : formats) {
     if (name.empty() || name == "none") continue;
-    const protocols::Codec* codec = name == "kmall" ? &protocols::kmall_codec()
-                                    : name == "all" ? &protocols::all_codec()
-                                    : name == "s7k" ? &protocols::s7k_codec()
-                                                    : nullptr;
+    const protocols::Codec* codec = protocols::codec_for_name(name);
     if (codec == nullptr) throw UsageError("--formats: unknown format '" + name + "' (kmall, all, s7k)");
     DatagramOut d;
     d.codec = codec;
