@@ -177,7 +177,10 @@ NavReplay::NavReplay(const NavLog& log, ReplayOptions options) : log_(log), opti
   }
   if (options_.start_utc_ns && t0_utc_ns_ != 0) {
     const std::int64_t d = *options_.start_utc_ns - t0_utc_ns_;
-    dt_ns_ = static_cast<std::int64_t>(std::llround(static_cast<double>(d) / 1e9)) * kNsPerSecondI;
+    // To 10 ms, the resolution of hhmmss.ss: the moved sentences then state their arrival
+    // time to within 5 ms (a whole-second shift would make them up to 0.5 s old or in the future).
+    constexpr std::int64_t kStepNs = 10'000'000;
+    dt_ns_ = static_cast<std::int64_t>(std::llround(static_cast<double>(d) / kStepNs)) * kStepNs;
   }
   model::UtcNs last = t0_utc_ns_;
   for (const LogEntry& e : log_.entries)

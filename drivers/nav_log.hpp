@@ -81,7 +81,7 @@ struct ReplayOptions {
   std::optional<double> origin_lon_deg;
   /// Move the log in time so that its first frame is at this UTC (e.g. now, for a live
   /// consumer): sentence times and dates (GGA/RMC/ZDA/GST/GNS/GLL/PASHR) and KMB times are
-  /// rewritten. The shift is rounded to a whole second so that times keep their resolution.
+  /// rewritten. The shift is rounded to 10 ms, so that hhmmss.ss times stay exact.
   std::optional<model::UtcNs> start_utc_ns;
   /// Start again after the last frame, forever. Each lap is moved in time by the log's span
   /// plus one second (rounded up to whole seconds), so times keep increasing.

@@ -109,7 +109,8 @@ double Daemon::nav_age_s(model::UtcNs t_utc_ns) const {
   const model::UtcNs att = nav_->attitude_newest_utc_ns();
   // Two samples of each are needed to interpolate (NavBuffer does not use a single sample).
   if (nav_->position_count() < 2 || nav_->attitude_count() < 2) return -1.0;
-  return model::seconds_between(std::min(pos, att), t_utc_ns);
+  // A sample stamped after t (an input clock slightly ahead of ours) is fresh, not stale.
+  return std::max(0.0, model::seconds_between(std::min(pos, att), t_utc_ns));
 }
 
 void Daemon::on_deadline() {

@@ -315,6 +315,24 @@ TEST_CASE("Replay moved in time rewrites sentence times and dates across midnigh
     CHECK(clk[i].t_utc_ns == log.clocks[i].t_utc_ns - 30 * kNsPerSecond);
 }
 
+TEST_CASE("Replay started at any sub-second phase states arrival times to within 5 ms",
+          "[driver]") {
+  MBEMU_REQUIRE_DATA(path, "navlogs/NBP1406_s330-2014-08-01");
+  const NavLog log = read_nav_log(path);
+  // First frame at logger time 00:00:00.285; start 10.703 s later, so the shift is 10.70 s
+  // (10 ms steps). A whole-second shift (11 s) would put every sentence 0.3 s in the future.
+  ReplayOptions o;
+  o.rate = 0.0;
+  o.start_utc_ns = k20140801 + 10'988'000'000;
+  NavReplay r(log, o);
+  CHECK(r.time_shift_ns() == 10'700'000'000);
+  const auto item = r.next();
+  REQUIRE(item);
+  // "$INZDA,000000.17,01,08,2014,,*7E" moved by 10.70 s.
+  CHECK(item->bytes.rfind("$INZDA,000010.87,01,08,2014,,*", 0) == 0);
+  CHECK(std::abs(item->t_utc_ns - *o.start_utc_ns) <= 5'000'000);
+}
+
 TEST_CASE("A looped replay moves each lap later so that times keep increasing", "[driver]") {
   MBEMU_REQUIRE_DATA(path, "navlogs/rst39.log");
   const NavLog log = read_nav_log(path);
