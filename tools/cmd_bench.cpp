@@ -17,6 +17,7 @@
 #include <iostream>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -232,19 +233,33 @@ int run_bench(const Args& args) {
   const unsigned hw = std::max(1U, std::thread::hardware_concurrency());
   std::vector<unsigned> thread_counts = {hw};
   if (hw > 1) thread_counts.push_back(1);
+  // Filters for profiling one configuration: Table 2 only, one method (HASRM kept for the
+  // ratios), one rays-per-beam count, one thread count.
+  const std::optional<std::string> only_method = args.get("method");
+  if (only_method && std::find(core::kTracerMethods.begin(), core::kTracerMethods.end(),
+                               *only_method) == core::kTracerMethods.end())
+    throw UsageError("--method must be hasrm, dasrm or bvh");
+  const long only_rays = args.integer_or("rays-per-beam", 0);
+  if (only_rays < 0 || only_rays > 10'000) throw UsageError("--rays-per-beam must be 1..10000");
+  const long only_threads = args.integer_or("threads", 0);
+  if (only_threads < 0 || only_threads > 1024) throw UsageError("--threads must be 1..1024");
+  if (only_threads > 0) thread_counts = {static_cast<unsigned>(only_threads)};
+  const bool filtered = only_method || only_rays > 0;
 
   const core::SvpLayers munk = core::munk_svp(51, 5000.0);
   const core::SvpLayers ctd = core::dense_munk_svp(1.0, 1000.0);
   const std::vector<double> depths = quick ? std::vector<double>{100.0}
                                            : std::vector<double>{100.0, 500.0, 1000.0};
   const double table2_depth = quick ? 100.0 : 1000.0;
-  const std::vector<int> table2_rays = quick ? std::vector<int>{4, 16}
-                                             : std::vector<int>{4, 16, 25, 100, 400};
+  const std::vector<int> table2_rays = only_rays > 0 ? std::vector<int>{static_cast<int>(only_rays)}
+                                     : quick        ? std::vector<int>{4, 16}
+                                                    : std::vector<int>{4, 16, 25, 100, 400};
 
   std::vector<Row> rows;
   auto run_scene = [&](int table, double depth_m, const std::vector<int>& rays_per_beam) {
     Scene scene{depth_m, bench_terrain(depth_m, seed, pings)};
     for (std::string_view method : core::kTracerMethods) {
+      if (only_method && method != "hasrm" && method != *only_method) continue;
       const auto t0 = std::chrono::steady_clock::now();
       const auto tracer = core::make_tracer(method, scene.field);
       const double build_ms =
@@ -269,7 +284,8 @@ int run_bench(const Args& args) {
       }
     }
   };
-  for (double d : depths) run_scene(1, d, {4});
+  if (!filtered)
+    for (double d : depths) run_scene(1, d, {4});
   run_scene(2, table2_depth, table2_rays);
   if (!json) std::cerr << '\n';
 
@@ -293,7 +309,8 @@ int run_bench(const Args& args) {
             << kCellM << " m cells; Munk SVP " << munk.depth_m().size() - 1
             << " layers (ctd_1m: " << ctd.depth_m().size() - 1 << " layers); " << pings
             << " pings per row (bvh: " << bvh_pings << "); seed " << seed << "\n\n";
-  for (unsigned threads : thread_counts) print_table(std::cout, rows, 1, depths, threads, table2_depth);
+  if (!filtered)
+    for (unsigned threads : thread_counts) print_table(std::cout, rows, 1, depths, threads, table2_depth);
   std::vector<double> cols(table2_rays.begin(), table2_rays.end());
   for (unsigned threads : thread_counts) print_table(std::cout, rows, 2, cols, threads, table2_depth);
   std::cout << "all rows (wall ms per ping; CPU ms per ping of all threads; ratios to HASRM):\n"
@@ -320,6 +337,9 @@ const Registrar kBench(Command{
         {"quick", "", "a small run (100 m terrain, 4 and 16 rays per beam, 2 pings): a smoke test"},
         {"pings", "N", "timed pings per row (default 10; 2 with --quick); BVH: N/5, at least 2"},
         {"seed", "S", "terrain seed (default 1)"},
+        {"method", "M", "Table 2 only, for this method (hasrm, dasrm, bvh) and HASRM"},
+        {"rays-per-beam", "N", "Table 2 only, with N rays per beam"},
+        {"threads", "N", "measure with N threads only (default: all, then one)"},
     },
     run_bench,
 });
