@@ -1,10 +1,22 @@
 #include "drivers/transports.hpp"
 
+#include <fcntl.h>
+#include <pthread.h>
+#include <sys/ioctl.h>
+#include <termios.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <csignal>
+#include <ctime>
+#include <mutex>
 #include <optional>
+#include <system_error>
+#include <thread>
 #include <utility>
 
 // GCC 12 at -O3 reports -Wnull-dereference false positives in code inlined from Asio's
@@ -397,6 +409,168 @@ void FileReplayInput::stop() {
   impl_->timer.cancel();
 }
 std::uint64_t FileReplayInput::frames_sent() const noexcept { return impl_->sent; }
+
+// ---------------------------------------------------------------------------------------------
+// 1PPS on DCD: a thread blocked in TIOCMIWAIT (or polling TIOCMGET), edges posted to the io
+// thread. The thread holds the shared state, so a thread that never answers (see stop()) can be
+// left behind without touching freed memory.
+
+namespace {
+
+void on_wake_signal(int /*signal*/) {}  // only interrupts the ioctl or the sleep (EINTR)
+
+int wake_signal() noexcept { return SIGRTMIN + 2; }
+
+/// Installs the do-nothing handler once, without SA_RESTART, so a blocked ioctl returns EINTR.
+void install_wake_handler() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    struct sigaction sa {};
+    sa.sa_handler = on_wake_signal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = 0;
+    (void)::sigaction(wake_signal(), &sa, nullptr);
+  });
+}
+
+std::string errno_text(int e) { return std::error_code(e, std::generic_category()).message(); }
+
+}  // namespace
+
+struct DcdPpsSource::Impl : std::enable_shared_from_this<DcdPpsSource::Impl> {
+  Impl(asio::io_context& i, std::string d, std::function<std::int64_t()> s)
+      : io(i), device(std::move(d)), stamp(std::move(s)) {}
+  asio::io_context& io;
+  std::string device;
+  std::function<std::int64_t()> stamp;  ///< called on the watcher thread
+  Handlers handlers;                    ///< io thread
+  bool active = false;                  ///< io thread: handlers may run
+  std::atomic<bool> stopping{false};
+  std::atomic<bool> exited{false};
+  int fd = -1;  ///< the watcher thread's once started
+  std::thread thread;
+
+  void post_edge(std::int64_t t_ns) {
+    if (stopping.load(std::memory_order_acquire)) return;
+    asio::post(io, [self = shared_from_this(), t_ns] {
+      if (self->active && self->handlers.edge) self->handlers.edge(t_ns);
+    });
+  }
+  void post_note(std::string text) {
+    if (stopping.load(std::memory_order_acquire)) return;
+    asio::post(io, [self = shared_from_this(), text = std::move(text)] {
+      if (self->active && self->handlers.note) self->handlers.note(text);
+    });
+  }
+  static void sleep_ns(long ns) noexcept {
+    timespec ts{ns / 1'000'000'000L, ns % 1'000'000'000L};
+    (void)::nanosleep(&ts, nullptr);  // a wake signal cuts it short: the loop re-checks
+  }
+  /// DCD asserted now; false and errno set on failure.
+  bool read_dcd(bool& dcd) const noexcept {
+    int bits = 0;
+    if (::ioctl(fd, TIOCMGET, &bits) != 0) return false;
+    dcd = (bits & TIOCM_CD) != 0;
+    return true;
+  }
+
+  void run() {
+    sigset_t set;
+    sigemptyset(&set);
+    sigaddset(&set, wake_signal());
+    (void)::pthread_sigmask(SIG_UNBLOCK, &set, nullptr);
+    bool polling = false;
+    bool waited_once = false;   // TIOCMIWAIT has worked at least once
+    bool failing = false;       // reported the current run of errors
+    bool dcd_before = false;
+    (void)read_dcd(dcd_before);
+    while (!stopping.load(std::memory_order_acquire)) {
+      if (!polling) {
+        if (::ioctl(fd, TIOCMIWAIT, TIOCM_CD) != 0) {
+          const int e = errno;
+          if (e == EINTR) continue;
+          if (!waited_once) {
+            polling = true;
+            post_note("TIOCMIWAIT unsupported (" + errno_text(e) + "): polling DCD every 1 ms");
+            continue;
+          }
+          if (!failing) post_note("waiting for DCD failed (" + errno_text(e) + "): retrying every second");
+          failing = true;
+          sleep_ns(1'000'000'000L);
+          continue;
+        }
+        waited_once = true;
+      } else {
+        sleep_ns(1'000'000L);
+      }
+      const std::int64_t t_ns = stamp();  // as close to the edge as this thread gets
+      bool dcd = false;
+      if (!read_dcd(dcd)) {
+        const int e = errno;
+        if (e == EINTR) continue;
+        if (!failing) post_note("reading DCD failed (" + errno_text(e) + "): retrying every second");
+        failing = true;
+        sleep_ns(1'000'000'000L);
+        continue;
+      }
+      if (failing) post_note("reading DCD again");
+      failing = false;
+      if (dcd && !dcd_before) post_edge(t_ns);
+      dcd_before = dcd;
+    }
+    ::close(fd);
+    fd = -1;
+    exited.store(true, std::memory_order_release);
+  }
+
+  void stop() noexcept {
+    active = false;
+    if (!thread.joinable()) return;
+    stopping.store(true, std::memory_order_release);
+    // A signal sent just before the thread enters the ioctl is lost: repeat until it has left
+    // (bounded: 2 s).
+    for (int i = 0; i < 2000 && !exited.load(std::memory_order_acquire); ++i) {
+      (void)::pthread_kill(thread.native_handle(), wake_signal());
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    if (exited.load(std::memory_order_acquire))
+      thread.join();
+    else
+      thread.detach();  // it holds its own reference to this state and posts nothing more
+  }
+};
+
+DcdPpsSource::DcdPpsSource(asio::io_context& io, std::string device,
+                           std::function<std::int64_t()> stamp)
+    : impl_(std::make_shared<Impl>(io, std::move(device), std::move(stamp))) {}
+DcdPpsSource::~DcdPpsSource() { impl_->stop(); }
+
+bool DcdPpsSource::start(Handlers handlers, std::string& why) {
+  Impl& m = *impl_;
+  if (m.thread.joinable() || m.stopping.load()) {
+    why = "already started";
+    return false;
+  }
+  m.fd = ::open(m.device.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+  if (m.fd < 0) {
+    why = "cannot open " + m.device + ": " + errno_text(errno);
+    return false;
+  }
+  int bits = 0;
+  if (::ioctl(m.fd, TIOCMGET, &bits) != 0) {
+    why = "cannot read the modem lines of " + m.device + " (TIOCMGET: " + errno_text(errno) + ")";
+    ::close(m.fd);
+    m.fd = -1;
+    return false;
+  }
+  install_wake_handler();
+  m.handlers = std::move(handlers);
+  m.active = true;
+  m.thread = std::thread([self = impl_] { self->run(); });
+  return true;
+}
+
+void DcdPpsSource::stop() noexcept { impl_->stop(); }
 
 // ---------------------------------------------------------------------------------------------
 // Outputs for the tools.

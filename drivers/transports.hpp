@@ -3,7 +3,9 @@
 // UDP receiver (unicast or multicast), TCP client with reconnect and back-off, and file replay
 // with the log's timing. Each feeds the bytes it receives, stamped on arrival, into a NavDecoder
 // (which cuts, parses, counts and calls the sample handlers). Also two small outputs used by
-// `mbemu navgen`/`mbemu replay`: UDP sender and serial writer.
+// `mbemu navgen`/`mbemu replay`: UDP sender and serial writer. And a 1PPS edge source on a serial
+// line's DCD (DcdPpsSource), the one transport here with a thread of its own (the ioctl that waits
+// for a modem-line change blocks); it hands each edge to the io_context's thread.
 //
 // Start-up errors (a device that cannot be opened, a port already bound, a bad address) throw
 // model::ConfigError naming the device/address and the option; run-time I/O errors are counted
@@ -137,6 +139,46 @@ class FileReplayInput {
   void start(std::function<void()> on_done = {});
   void stop();
   [[nodiscard]] std::uint64_t frames_sent() const noexcept;
+
+ private:
+  struct Impl;
+  std::shared_ptr<Impl> impl_;
+};
+
+/// A source of 1PPS edges, injectable so tests drive the clock discipline without hardware.
+/// Each rising edge (the start of a UTC second at the reference) is reported with a time stamp
+/// read as soon as the edge was seen, on the clock the source was given.
+/// Thread safety: start() and stop() on the io thread; the handlers run on the io thread.
+class PpsEdgeSource {
+ public:
+  struct Handlers {
+    std::function<void(std::int64_t t_ns)> edge;  ///< one rising edge, stamped
+    std::function<void(const std::string&)> note;  ///< a one-off change of state, for the log
+  };
+  virtual ~PpsEdgeSource() = default;
+  /// Starts watching. False, with the reason in `why`, when the line cannot be watched (then no
+  /// handler is ever called).
+  virtual bool start(Handlers handlers, std::string& why) = 0;
+  /// Stops watching; no handler runs after it returns. Idempotent.
+  virtual void stop() noexcept = 0;
+};
+
+/// Rising edges of DCD (carrier detect, where GNSS receivers put 1PPS) on a serial device
+/// (Linux). The device is opened a second time, for the modem-line ioctls only. A thread waits
+/// in ioctl(TIOCMIWAIT, TIOCM_CD) and, on each change, stamps it (`stamp` is called on that
+/// thread and must be thread safe) and reads TIOCMGET: DCD now asserted and before not is a
+/// rising edge. Where the driver has no TIOCMIWAIT, the thread polls TIOCMGET every 1 ms
+/// instead (edges stamped to about 1 ms; reported once through Handlers::note). Where TIOCMGET
+/// itself fails (a pty: ENOTTY) start() returns false. stop() interrupts the wait with a signal
+/// to the thread (a real-time signal whose handler does nothing) and joins it.
+class DcdPpsSource final : public PpsEdgeSource {
+ public:
+  DcdPpsSource(boost::asio::io_context& io, std::string device, std::function<std::int64_t()> stamp);
+  ~DcdPpsSource() override;
+  DcdPpsSource(const DcdPpsSource&) = delete;
+  DcdPpsSource& operator=(const DcdPpsSource&) = delete;
+  bool start(Handlers handlers, std::string& why) override;
+  void stop() noexcept override;
 
  private:
   struct Impl;
