@@ -207,6 +207,8 @@ InputConfig read_input(MapReader m, const std::string& base_dir) {
       else m.fail("formats", f, "'" + v + "' is not one of: nmea, tss1, em3000, kmb");
     }
   }
+  if (type != "serial" && m.has("pps"))
+    m.fail("pps", m.child("pps"), "1PPS is read from a serial line's DCD: only serial inputs have pps");
   if (type == "builtin") {
     in.type = InputType::builtin;
     if (!m.has("builtin")) m.fail("builtin", {}, "a builtin input needs its 'builtin' section");
@@ -228,6 +230,9 @@ InputConfig read_input(MapReader m, const std::string& base_dir) {
     in.parity = parity == "none" ? Parity::none : parity == "even" ? Parity::even : Parity::odd;
     in.data_bits = static_cast<std::uint8_t>(m.integer("data_bits", 8, 5, 8));
     in.stop_bits = static_cast<std::uint8_t>(m.integer("stop_bits", 1, 1, 2));
+    in.pps = m.choice("pps", {"none", "dcd"}) == "dcd" ? PpsLine::dcd : PpsLine::none;
+    const YAML::Node pps = m.child("pps");
+    in.pps_line = pps && line_of(pps) > 0 ? line_of(pps) : in.line;
   } else {
     in.type = InputType::file;
     in.file = resolve(base_dir, m.text("file", ""));
@@ -389,6 +394,23 @@ DaemonConfig read_root(const YAML::Node& root, const std::string& name, const st
       if (!found)
         m.fail("zda_input", m.child("zda_input"),
                "'" + k.zda_input + "' is not the name of a navigation input");
+    }
+    // 1PPS pairs each edge with the ZDA of the same line: at most one input, the ZDA input.
+    const InputConfig* pps_input = nullptr;
+    for (const InputConfig& in : c.navigation.inputs) {
+      if (in.pps == PpsLine::none) continue;
+      const std::string at = "navigation.inputs[" +
+                             std::to_string(&in - c.navigation.inputs.data()) + "].pps";
+      if (pps_input != nullptr)
+        throw ConfigError(name, in.pps_line, at,
+                          "only one input may have pps (already on '" + pps_input->name + "')");
+      if (k.source != ClockSource::zda)
+        throw ConfigError(name, in.pps_line, at, "pps: dcd needs clock.source: zda");
+      if (k.zda_input != in.name)
+        throw ConfigError(name, in.pps_line, at,
+                          "pps: dcd needs clock.zda_input: " + in.name +
+                              " (each edge is paired with the ZDA of the same line)");
+      pps_input = &in;
     }
     k.window = static_cast<int>(m.integer("window", k.window, 1, 256));
     k.max_step_s = m.number("max_step_s", k.max_step_s, 0.001, 86'400.0);

@@ -22,6 +22,8 @@ struct Endpoint {
 enum class InputType : std::uint8_t { builtin, udp, tcp, serial, file };
 enum class Parity : std::uint8_t { none, even, odd };
 enum class OnStale : std::uint8_t { stop, flag };
+/// Where a serial input's 1PPS comes from: none, or the rising edge of DCD (carrier detect).
+enum class PpsLine : std::uint8_t { none, dcd };
 
 /// The built-in navigation source: survey lines through waypoints with vessel motion.
 struct BuiltinNavConfig {
@@ -56,6 +58,8 @@ struct InputConfig {
   Parity parity = Parity::none;
   std::uint8_t data_bits = 8;
   std::uint8_t stop_bits = 1;
+  PpsLine pps = PpsLine::none;   ///< serial: 1PPS on this modem line (needs clock.source zda)
+  int pps_line = 0;              ///< line of the pps key (for the clock section's checks)
   // file replay
   std::string file;
   double speed_factor = 1.0;     ///< 1 = original timing, N = N times faster, 0 = as fast as possible
@@ -180,7 +184,9 @@ enum class ClockSource : std::uint8_t { system, zda };
 /// offset estimated from ZDA messages (stated time minus arrival time), the largest of the last
 /// `window` offsets (transmission delay and the ZDA's truncation to 0.01 s only make an offset
 /// smaller). The first estimate is stepped to; later differences above max_step_s are stepped
-/// (the ping grid restarts), smaller ones slewed at up to slew_rate_ppm.
+/// (the ping grid restarts), smaller ones slewed at up to slew_rate_ppm. With 1PPS on the ZDA
+/// input (InputConfig::pps), a ZDA that follows an edge within 1 s gives the offset (the second it
+/// names) minus (the edge's local time) instead; 2 s without edges falls back to ZDA alone.
 struct ClockConfig {
   ClockSource source = ClockSource::system;
   std::string zda_input;          ///< only ZDA from this input ("" = any input)
