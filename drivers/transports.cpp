@@ -449,6 +449,7 @@ struct DcdPpsSource::Impl : std::enable_shared_from_this<DcdPpsSource::Impl> {
   std::atomic<bool> exited{false};
   int fd = -1;  ///< the watcher thread's once started
   std::thread thread;
+  bool left_behind = false;  ///< io thread: stop() gave up waiting and detached the thread
 
   void post_edge(std::int64_t t_ns) {
     if (stopping.load(std::memory_order_acquire)) return;
@@ -533,10 +534,12 @@ struct DcdPpsSource::Impl : std::enable_shared_from_this<DcdPpsSource::Impl> {
       (void)::pthread_kill(thread.native_handle(), wake_signal());
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
-    if (exited.load(std::memory_order_acquire))
+    if (exited.load(std::memory_order_acquire)) {
       thread.join();
-    else
+    } else {
       thread.detach();  // it holds its own reference to this state and posts nothing more
+      left_behind = true;
+    }
   }
 };
 
@@ -571,6 +574,7 @@ bool DcdPpsSource::start(Handlers handlers, std::string& why) {
 }
 
 void DcdPpsSource::stop() noexcept { impl_->stop(); }
+bool DcdPpsSource::detached() const noexcept { return impl_->left_behind; }
 
 // ---------------------------------------------------------------------------------------------
 // Outputs for the tools.

@@ -179,6 +179,9 @@ class DcdPpsSource final : public PpsEdgeSource {
   DcdPpsSource& operator=(const DcdPpsSource&) = delete;
   bool start(Handlers handlers, std::string& why) override;
   void stop() noexcept override;
+  /// The thread did not leave within 2 s of stop() and was left behind (holding only its own
+  /// state, posting nothing more). For tests; not expected on Linux.
+  [[nodiscard]] bool detached() const noexcept;
 
  private:
   struct Impl;

@@ -15,6 +15,13 @@ namespace mbemu::daemon {
 namespace {
 
 constexpr std::size_t kAttitudeBatch = 1024;
+// 1PPS: a ZDA arriving within this long after a trusted edge names that edge's second; an edge
+// is trusted when it comes a whole number of seconds (within the tolerance) after the newest
+// trusted edge, or 1 s after the edge before it when there is no recent trusted one; with no
+// trusted edge for kPpsStaleNs the clock falls back to ZDA alone.
+constexpr model::UtcNs kPpsPairWindowNs = model::kNsPerSecond;
+constexpr model::UtcNs kPpsGridToleranceNs = 20'000'000;
+constexpr model::UtcNs kPpsStaleNs = 2 * model::kNsPerSecond;
 
 ControlState controls_from(const DaemonConfig& c, bool pinging) {
   ControlState s;
@@ -43,6 +50,9 @@ Daemon::Daemon(boost::asio::io_context& io, Clock& clock, DaemonConfig config,
       controls_(controls_from(config_, config_.ping.start_pinging)) {
   attitude_batch_.reserve(kAttitudeBatch);
   zda_offsets_ns_.reserve(static_cast<std::size_t>(config_.clock.window));
+  if (config_.clock.source == ClockSource::zda)
+    for (const InputConfig& in : config_.navigation.inputs)
+      if (in.pps == PpsLine::dcd) pps_input_ = in.name;
   physics_interval_s_ = engine_->initial_interval_s();
   ping_timer_ = clock_.make_timer(io_);
   status_timer_ = clock_.make_timer(io_);
@@ -272,12 +282,34 @@ void Daemon::clock(const model::ClockSample& c, const std::string& input_name) {
     ++counters_.zda_ignored;
     return;
   }
-  ++counters_.zda_used;
   // The arrival was stamped on the sonar clock in this same handler: remove the offset to get
   // the local time, so the estimate does not feed back on itself.
   const std::int64_t offset_now_ns = sonar_clock_.offset_ns();
   const model::UtcNs arrival_local_ns = c.t_received_utc_ns - offset_now_ns;
-  const std::int64_t raw_ns = c.t_utc_ns - arrival_local_ns;
+  std::int64_t raw_ns = c.t_utc_ns - arrival_local_ns;
+  if (!pps_input_.empty()) {
+    check_pps_fresh(arrival_local_ns);
+    const model::UtcNs after_edge_ns = arrival_local_ns - pps_trusted_local_ns_;
+    if (pps_have_trusted_ && !pps_trusted_used_ && after_edge_ns >= 0 &&
+        after_edge_ns < kPpsPairWindowNs) {
+      // The edge marked the start of the second this ZDA names: the offset is exact but for the
+      // edge's stamping latency (which, like a ZDA's delay, only makes it smaller).
+      pps_trusted_used_ = true;
+      ++counters_.pps_used;
+      const model::UtcNs named_ns = c.t_utc_ns - c.t_utc_ns % model::kNsPerSecond;
+      raw_ns = named_ns - pps_trusted_local_ns_;
+      if (!pps_in_use_) set_pps_in_use(true, "edges paired with ZDA");
+    } else if (pps_in_use_) {
+      // 1PPS runs but this ZDA has no trusted edge of its own (missed, or off the grid): its
+      // own arrival would pull the clock back by its delay, so the clock stays as it is.
+      ++counters_.zda_unpaired;
+      model::ClockSample out = c;
+      out.pps_in_use = true;
+      for (auto& o : outputs_) o->clock(out);
+      return;
+    }
+  }
+  ++counters_.zda_used;
   const auto window = static_cast<std::size_t>(k.window);
   if (zda_offsets_ns_.size() < window) {
     zda_offsets_ns_.push_back(raw_ns);
@@ -293,13 +325,62 @@ void Daemon::clock(const model::ClockSample& c, const std::string& input_name) {
     clock_set_ = true;
     last_clock_adjust_local_ns_ = arrival_local_ns;
     set_clock_offset(estimate_ns, true);
+  } else {
+    const double elapsed_s = std::max(0.0, model::seconds_between(last_clock_adjust_local_ns_,
+                                                                  arrival_local_ns));
+    last_clock_adjust_local_ns_ = arrival_local_ns;
+    const std::int64_t max_change_ns = model::seconds_to_ns(elapsed_s * k.slew_rate_ppm * 1e-6);
+    set_clock_offset(offset_now_ns + std::clamp(diff_ns, -max_change_ns, max_change_ns), false);
+  }
+  // The outputs log the message as the sonar used it: arrival on the adjusted sonar time.
+  model::ClockSample out = c;
+  out.t_received_utc_ns = arrival_local_ns + sonar_clock_.offset_ns();
+  out.pps_in_use = pps_in_use_;
+  for (auto& o : outputs_) o->clock(out);
+}
+
+void Daemon::pps_edge(model::UtcNs t_local_utc_ns, const std::string& input_name) {
+  if (shutting_down_ || pps_input_.empty() || input_name != pps_input_) return;
+  ++counters_.pps_edges;
+  // A pulse is trusted when it keeps the 1 s grid: a glitch on the line is never paired with a
+  // ZDA, and a missed pulse costs nothing (the next one is 2 s after the trusted one).
+  const bool recent = pps_have_trusted_ &&
+                      t_local_utc_ns - pps_trusted_local_ns_ <= kPpsStaleNs + kPpsGridToleranceNs;
+  bool trusted = false;
+  if (recent || pps_have_edge_) {
+    const model::UtcNs since_ns =
+        t_local_utc_ns - (recent ? pps_trusted_local_ns_ : pps_edge_local_ns_);
+    const model::UtcNs seconds = (since_ns + model::kNsPerSecond / 2) / model::kNsPerSecond;
+    trusted = seconds >= 1 && (recent || seconds == 1) &&
+              std::abs(since_ns - seconds * model::kNsPerSecond) <= kPpsGridToleranceNs;
+  }
+  pps_have_edge_ = true;
+  pps_edge_local_ns_ = t_local_utc_ns;
+  if (!trusted) {
+    ++counters_.pps_off_grid;
     return;
   }
-  const double elapsed_s = std::max(0.0, model::seconds_between(last_clock_adjust_local_ns_,
-                                                                arrival_local_ns));
-  last_clock_adjust_local_ns_ = arrival_local_ns;
-  const std::int64_t max_change_ns = model::seconds_to_ns(elapsed_s * k.slew_rate_ppm * 1e-6);
-  set_clock_offset(offset_now_ns + std::clamp(diff_ns, -max_change_ns, max_change_ns), false);
+  pps_have_trusted_ = true;
+  pps_trusted_local_ns_ = t_local_utc_ns;
+  pps_trusted_used_ = false;
+}
+
+void Daemon::check_pps_fresh(model::UtcNs now_local_ns) {
+  if (pps_in_use_ && now_local_ns - pps_trusted_local_ns_ > kPpsStaleNs)
+    set_pps_in_use(false, "no edge for 2 s");
+}
+
+void Daemon::set_pps_in_use(bool in_use, const char* why) {
+  pps_in_use_ = in_use;
+  // The window holds offsets of one kind only: from edges, or from ZDA arrivals.
+  zda_offsets_ns_.clear();
+  zda_next_ = 0;
+  if (in_use)
+    MBEMU_LOG(LogLevel::info, "clock: 1PPS on " << pps_input_ << " in use (" << why
+                                                << "): the offset comes from the edges");
+  else
+    MBEMU_LOG(LogLevel::warning, "clock: 1PPS on " << pps_input_ << " lost (" << why
+                                                   << "): ZDA alone sets the clock");
 }
 
 void Daemon::set_clock_offset(std::int64_t offset_ns, bool step) {
@@ -309,7 +390,9 @@ void Daemon::set_clock_offset(std::int64_t offset_ns, bool step) {
   ++counters_.clock_steps;
   MBEMU_LOG(LogLevel::info, "clock: sonar time stepped by " << model::seconds_between(0, delta_ns)
                                                             << " s to local + "
-                                                            << clock_offset_s() << " s (ZDA)");
+                                                            << clock_offset_s() << " s ("
+                                                            << (pps_in_use_ ? "ZDA and 1PPS" : "ZDA")
+                                                            << ")");
   // Timers armed before the step would fire at the old local instants: re-arm them on the new
   // time. The ping grid restarts from the stepped time.
   last_status_utc_ns_ += delta_ns;
@@ -459,8 +542,9 @@ std::string Daemon::status_line() const {
   else if (!clock_set_)
     os << " | clock zda (none yet)";
   else
-    os << " | clock zda " << std::showpos << std::setprecision(3) << clock_offset_s() << " s"
-       << std::noshowpos << std::setprecision(1);
+    os << " | clock " << (pps_in_use_ ? "zda+pps " : "zda ") << std::showpos
+       << std::setprecision(3) << clock_offset_s() << " s" << std::noshowpos
+       << std::setprecision(1);
   if (s.missed_pings || counters_.overruns || counters_.skipped_stale)
     os << " | missed " << s.missed_pings << " overrun " << counters_.overruns << " stale "
        << counters_.skipped_stale;
@@ -482,6 +566,7 @@ void Daemon::on_status() {
   pings_at_last_status_ = counters_.pings_out;
   last_status_utc_ns_ = now;
   if (!controls_.pinging) flush_attitude();
+  if (!pps_input_.empty()) check_pps_fresh(sonar_clock_.base().now_utc_ns());
 
   if (log_enabled(LogLevel::info)) {
     std::ostringstream os;
@@ -489,6 +574,10 @@ void Daemon::on_status() {
        << " nav_invalid " << counters_.nav_invalid << " flagged " << counters_.flagged_stale
        << " | zda " << counters_.zda_used << " used, " << counters_.zda_ignored << " ignored, "
        << counters_.clock_steps << " steps";
+    if (!pps_input_.empty())
+      os << ", pps " << counters_.pps_edges << " edges (" << counters_.pps_off_grid
+         << " off grid), " << counters_.pps_used << " used, " << counters_.zda_unpaired
+         << " zda unpaired";
     for (const auto& in : inputs_) {
       const InputCounters ic = in->counters();
       os << " | in " << in->name() << (ic.connected ? "" : " (disconnected)") << ": "

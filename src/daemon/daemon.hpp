@@ -57,6 +57,10 @@ class Daemon final : public NavSink {
     std::uint64_t zda_used = 0;        ///< clock messages used for the sonar clock
     std::uint64_t zda_ignored = 0;     ///< clock messages not used (source system, other input)
     std::uint64_t clock_steps = 0;     ///< sonar clock steps (the first setting included)
+    std::uint64_t pps_edges = 0;       ///< 1PPS edges seen on the ZDA input
+    std::uint64_t pps_off_grid = 0;    ///< edges off the 1 s grid (+-20 ms): not used
+    std::uint64_t pps_used = 0;        ///< ZDA paired with an edge (offset from the edge)
+    std::uint64_t zda_unpaired = 0;    ///< ZDA without its edge while 1PPS runs (not used)
   };
 
   /// `clock` is the local clock; the daemon's sonar clock (sonar_clock()) runs on it with the
@@ -113,6 +117,9 @@ class Daemon final : public NavSink {
   void attitude(const model::AttitudeSample& att) override;
   void heading(model::UtcNs t_utc_ns, double heading_deg) override;
   void clock(const model::ClockSample& clock, const std::string& input_name) override;
+  void pps_edge(model::UtcNs t_local_utc_ns, const std::string& input_name) override;
+  /// 1PPS on the ZDA input sets the offset now (fresh edges paired with ZDA).
+  [[nodiscard]] bool pps_in_use() const noexcept { return pps_in_use_; }
 
   /// The sonar's time (local clock + offset): what pings, datagrams, recordings and inputs use.
   [[nodiscard]] SonarClock& sonar_clock() noexcept { return sonar_clock_; }
@@ -131,6 +138,9 @@ class Daemon final : public NavSink {
   [[nodiscard]] double nav_age_s(model::UtcNs t_utc_ns) const;
   [[nodiscard]] bool withhold_datagram() noexcept;
   void set_clock_offset(std::int64_t offset_ns, bool step);
+  /// Falls back to ZDA alone when the newest trusted edge is older than kPpsStale (logged).
+  void check_pps_fresh(model::UtcNs now_local_ns);
+  void set_pps_in_use(bool in_use, const char* why);
 
   boost::asio::io_context& io_;
   SonarClock sonar_clock_;
@@ -165,6 +175,14 @@ class Daemon final : public NavSink {
   std::size_t zda_next_ = 0;
   bool clock_set_ = false;
   model::UtcNs last_clock_adjust_local_ns_ = 0;
+  // 1PPS on the ZDA input (config: navigation.inputs[].pps, checked to be clock.zda_input).
+  std::string pps_input_;                  ///< "" = no 1PPS configured
+  model::UtcNs pps_edge_local_ns_ = 0;     ///< newest edge, trusted or not (local time)
+  bool pps_have_edge_ = false;
+  model::UtcNs pps_trusted_local_ns_ = 0;  ///< newest trusted edge (on the 1 s grid)
+  bool pps_have_trusted_ = false;
+  bool pps_trusted_used_ = false;          ///< it was paired with a ZDA already
+  bool pps_in_use_ = false;
   Counters counters_;
   TimingStats timing_;
   bool started_ = false;

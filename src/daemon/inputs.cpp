@@ -24,7 +24,9 @@ std::int64_t steady_now_ns() noexcept {
 /// Bytes from a transport through a NavDecoder into the sink.
 class DecoderInput final : public NavInput {
  public:
-  DecoderInput(Clock& clock, const InputConfig& c, NavSink& sink) : name_(c.name), clock_(clock) {
+  /// Arrival stamps on `clock`, 1PPS edges on `local`.
+  DecoderInput(Clock& clock, Clock& local, const InputConfig& c, NavSink& sink)
+      : name_(c.name), clock_(clock), local_(local), sink_(sink) {
     drivers::NavDecoderOptions o;
     o.lexer.nmea = c.nmea;
     o.lexer.tss1 = c.tss1;
@@ -56,6 +58,13 @@ class DecoderInput final : public NavInput {
     o.char_size = c.data_bits;
     serial_ = std::make_unique<drivers::SerialInput>(io, o, *decoder_, stamp_clock());
     serial_->start();
+    if (c.pps == PpsLine::dcd) {
+      // Edges on the local clock (the sonar clock's base), read on the watcher's thread.
+      auto source = std::make_unique<drivers::DcdPpsSource>(
+          io, c.device, [&local = local_] { return local.now_utc_ns(); });
+      pps_ = std::make_unique<PpsWatch>(std::move(source), sink_, name_);
+      (void)pps_->start();  // unavailable: logged, ZDA alone sets the clock
+    }
   }
   void start_udp(boost::asio::io_context& io, const InputConfig& c) {
     drivers::UdpInputOptions o;
@@ -122,6 +131,7 @@ class DecoderInput final : public NavInput {
     return ic;
   }
   void close() noexcept override {
+    if (pps_) pps_->close();
     if (serial_) serial_->stop();
     if (udp_) udp_->stop();
     if (tcp_) tcp_->stop();
@@ -131,12 +141,15 @@ class DecoderInput final : public NavInput {
  private:
   std::string name_;
   Clock& clock_;
+  Clock& local_;
+  NavSink& sink_;
   std::unique_ptr<drivers::NavDecoder> decoder_;
   std::unique_ptr<drivers::NavLog> log_;
   std::unique_ptr<drivers::SerialInput> serial_;
   std::unique_ptr<drivers::UdpInput> udp_;
   std::unique_ptr<drivers::TcpClientInput> tcp_;
   std::unique_ptr<drivers::FileReplayInput> replay_;
+  std::unique_ptr<PpsWatch> pps_;
 };
 
 /// The built-in navigation source sampled on absolute deadlines of the daemon clock.
@@ -202,13 +215,36 @@ class BuiltinInput final : public NavInput {
 
 }  // namespace
 
-std::unique_ptr<NavInput> make_input(boost::asio::io_context& io, Clock& clock,
+PpsWatch::PpsWatch(std::unique_ptr<drivers::PpsEdgeSource> source, NavSink& sink,
+                   std::string input_name)
+    : source_(std::move(source)), sink_(sink), input_name_(std::move(input_name)) {}
+
+bool PpsWatch::start() {
+  drivers::PpsEdgeSource::Handlers h;
+  h.edge = [this](std::int64_t t_ns) { sink_.pps_edge(t_ns, input_name_); };
+  h.note = [this](const std::string& text) {
+    MBEMU_LOG(LogLevel::info, "input " << input_name_ << ": 1PPS: " << text);
+  };
+  std::string why;
+  available_ = source_->start(std::move(h), why);
+  if (!available_)
+    MBEMU_LOG(LogLevel::warning, "input " << input_name_ << ": 1PPS unavailable (" << why
+                                          << "): ZDA alone sets the sonar clock");
+  return available_;
+}
+
+void PpsWatch::close() noexcept {
+  if (source_) source_->stop();
+  available_ = false;
+}
+
+std::unique_ptr<NavInput> make_input(boost::asio::io_context& io, SonarClock& clock,
                                      const InputConfig& c, NavSink& sink,
                                      const std::string& config_file, std::size_t index) {
   const std::string key = "navigation.inputs[" + std::to_string(index) + "]";
   try {
     if (c.type == InputType::builtin) return std::make_unique<BuiltinInput>(io, clock, c, sink);
-    auto in = std::make_unique<DecoderInput>(clock, c, sink);
+    auto in = std::make_unique<DecoderInput>(clock, clock.base(), c, sink);
     switch (c.type) {
       case InputType::serial: in->start_serial(io, c); break;
       case InputType::udp: in->start_udp(io, c); break;

@@ -77,7 +77,7 @@ Mbemud::Mbemud(boost::asio::io_context& io, Clock& clock, DaemonConfig config) {
   daemon_ = std::make_unique<Daemon>(io, clock, std::move(config), std::move(engine), nav,
                                      env_.sonar.installation, env_.svp);
   // Everything downstream runs on the sonar's time (local clock + the ZDA offset when set).
-  Clock& sonar = daemon_->sonar_clock();
+  SonarClock& sonar = daemon_->sonar_clock();
   const auto& out = cfg.outputs;
   if (out.kmall_udp.enabled) daemon_->add_output(make_kmall_udp_output(io, out.kmall_udp, sonar, file));
   if (out.all_udp.enabled)

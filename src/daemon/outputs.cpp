@@ -72,6 +72,11 @@ class KmallUdpOutput final : public Output {
     protocols::kmall::encode_svp(p, id_, buf_);
     (void)sender_.send(buf_);
   }
+  void clock(const model::ClockSample& c) override {
+    buf_.clear();
+    protocols::kmall::encode_scl(c, id_, buf_);
+    (void)sender_.send(buf_);
+  }
   void count_injected_loss() noexcept override { ++injected_; }
   [[nodiscard]] OutputCounters counters() const override {
     const auto& s = sender_.stats();
@@ -109,6 +114,7 @@ class AllUdpOutput final : public Output {
     sender_.send(rec_);
   }
   void svp(const model::SoundVelocityProfile& p) override { send_as(p); }
+  void clock(const model::ClockSample& c) override { send_as(c); }
   void count_injected_loss() noexcept override { ++injected_; }
   [[nodiscard]] OutputCounters counters() const override {
     const auto& s = sender_.stats();
@@ -283,6 +289,7 @@ class RecordingOutput final : public Output {
     have_svp_ = true;
     write_as(p);
   }
+  void clock(const model::ClockSample& c) override { write_as(c); }
   void count_injected_loss() noexcept override { ++injected_; }
   [[nodiscard]] OutputCounters counters() const override {
     OutputCounters c;

@@ -30,6 +30,9 @@ class NavSink {
   /// A clock message (ZDA) from the input named `input_name`; t_received_utc_ns is stamped on
   /// the clock the input was given (the daemon's sonar clock).
   virtual void clock(const model::ClockSample& clock, const std::string& input_name) = 0;
+  /// A rising 1PPS edge on the input named `input_name`, stamped on the local clock (the sonar
+  /// clock's base, without its offset) when the edge was seen.
+  virtual void pps_edge(model::UtcNs t_local_utc_ns, const std::string& input_name) = 0;
 };
 
 /// One named count ("bad_checksum": 3).
@@ -70,6 +73,8 @@ class Output {
   virtual void position(const model::PositionSample& fix) = 0;
   virtual void attitude(std::span<const model::AttitudeSample> samples) = 0;
   virtual void svp(const model::SoundVelocityProfile& profile) = 0;
+  /// A clock message the sonar clock used (KMALL #SCL, .all 'C'; 7k has none: ignored).
+  virtual void clock(const model::ClockSample& /*clock*/) {}
   /// Counts a datagram the daemon chose not to send (the datagram-loss fault).
   virtual void count_injected_loss() noexcept = 0;
   [[nodiscard]] virtual OutputCounters counters() const = 0;

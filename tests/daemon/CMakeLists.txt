@@ -9,5 +9,6 @@ mbemu_add_test(test_daemon
     test_recording.cpp
     test_multicast.cpp
     test_clock.cpp
+    test_pps.cpp
   LIBS mbemu::daemon mbemu_modbus)
 add_dependencies(test_daemon mbemud)  # the SIGTERM test runs the executable
