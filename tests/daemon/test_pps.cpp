@@ -537,11 +537,13 @@ TEST_CASE("A DCD watch blocked on a real serial port stops when asked", "[daemon
   }
   boost::asio::io_context io;
   int edges = 0;
+  std::vector<std::string> notes;
   {
     mbemu::drivers::DcdPpsSource src(io, device, [] { return std::int64_t{1}; });
     std::string why;
     mbemu::drivers::PpsEdgeSource::Handlers h;
     h.edge = [&](std::int64_t) { ++edges; };
+    h.note = [&](const std::string& n) { notes.push_back(n); };
     REQUIRE(src.start(std::move(h), why));
     io.run_for(std::chrono::milliseconds(50));
     src.stop();
@@ -550,4 +552,5 @@ TEST_CASE("A DCD watch blocked on a real serial port stops when asked", "[daemon
   }
   io.poll();  // nothing posted before the stop may call the handler after it
   CHECK(edges == 0);
+  for (const auto& n : notes) WARN("1PPS note: " << n);  // e.g. a driver without TIOCMIWAIT
 }
