@@ -2,6 +2,7 @@
 list(APPEND MBEMU_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/svp_layers.cpp
   ${CMAKE_CURRENT_LIST_DIR}/ray.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/ray_bundle.cpp
   ${CMAKE_CURRENT_LIST_DIR}/height_field.cpp
   ${CMAKE_CURRENT_LIST_DIR}/synthetic_svp.cpp
   ${CMAKE_CURRENT_LIST_DIR}/pyramid.cpp

@@ -67,8 +67,8 @@ struct Interval {
 /// One trace: the ray, its line through the grid, the work counters.
 class Walk {
  public:
-  Walk(const Ray& ray, const MinPyramid& pyramid, HasrmStats& stats) noexcept
-      : ray_(ray), pyr_(pyramid), field_(pyramid.field()), stats_(stats) {}
+  Walk(const Ray& ray, const MinPyramid& pyramid, double deepest_m, HasrmStats& stats) noexcept
+      : ray_(ray), pyr_(pyramid), field_(pyramid.field()), deepest_m_(deepest_m), stats_(stats) {}
 
   Hit run() noexcept;
 
@@ -90,9 +90,11 @@ class Walk {
   const Ray& ray_;
   const MinPyramid& pyr_;
   const HeightField& field_;
+  double deepest_m_;  ///< the field's deepest node
   HasrmStats& stats_;
   // The line: level-0 cell coordinates u (north), v (east) at h = 0 and per metre of h.
   double u0_ = 0.0, v0_ = 0.0, du_ = 0.0, dv_ = 0.0;
+  double inv_du_ = 0.0, inv_dv_ = 0.0;  ///< 1 / du_, 1 / dv_ (0 where the line is parallel)
   double z_turn_ = kInf, h_turn_ = kInf;
   // Known point of the ray above the terrain: all of the ray up to h_lo_ is clear, and the
   // ray is at depth z_lo_ there.
@@ -274,8 +276,16 @@ Hit Walk::run() noexcept {
   if (!(u0_ >= 0.0 && u0_ <= u_max && v0_ >= 0.0 && v0_ <= v_max)) return hit;
   du_ = ray_.cos_azimuth() / cell;
   dv_ = ray_.sin_azimuth() / cell;
+  // Cell exits by multiplication (a division per cell and axis is the walk's slowest step).
+  // A component so small that its inverse overflows is taken as parallel to that axis.
+  inv_du_ = 1.0 / du_;
+  inv_dv_ = 1.0 / dv_;
+  if (!std::isfinite(inv_du_)) du_ = inv_du_ = 0.0;
+  if (!std::isfinite(inv_dv_)) dv_ = inv_dv_ = 0.0;
   z_turn_ = ray_.turning_depth_m();
-  h_turn_ = std::isfinite(z_turn_) ? h_of(z_turn_) : kInf;
+  // A ray that turns below the deepest node meets the seabed or leaves the grid first: its
+  // turning point never matters (and its table need not reach it).
+  h_turn_ = z_turn_ <= deepest_m_ ? h_of(z_turn_) : kInf;
   z_lo_ = p0.z();
   h_lo_ = 0.0;
   (void)ray_.h_at_depth(z_lo_, &tan_lo_);
@@ -305,8 +315,10 @@ Hit Walk::run() noexcept {
     const double u_hi = std::min(u_lo + size, u_max);
     const double v_lo = static_cast<double>(j) * size;
     const double v_hi = std::min(v_lo + size, v_max);
-    const double exit_u = du_ > 0.0 ? (u_hi - u0_) / du_ : du_ < 0.0 ? (u_lo - u0_) / du_ : kInf;
-    const double exit_v = dv_ > 0.0 ? (v_hi - v0_) / dv_ : dv_ < 0.0 ? (v_lo - v0_) / dv_ : kInf;
+    const double exit_u =
+        du_ > 0.0 ? (u_hi - u0_) * inv_du_ : du_ < 0.0 ? (u_lo - u0_) * inv_du_ : kInf;
+    const double exit_v =
+        dv_ > 0.0 ? (v_hi - v0_) * inv_dv_ : dv_ < 0.0 ? (v_lo - v0_) * inv_dv_ : kInf;
     const double h_exit = std::max(h_cur, std::min(exit_u, exit_v));
 
     // Check the ray against the cell's bound: above it up to the exit -> skip the cell; else move
@@ -391,7 +403,10 @@ Hit Walk::run() noexcept {
 }  // namespace
 
 HasrmTracer::HasrmTracer(std::shared_ptr<const HeightField> field)
-    : field_(std::move(field)), pyramid_(*field_) {}
+    : field_(std::move(field)), pyramid_(*field_) {
+  for (const float z : field_->nodes())
+    if (std::isfinite(z)) deepest_m_ = std::max(deepest_m_, static_cast<double>(z));
+}
 
 HasrmTracer::HasrmTracer(HeightField field)
     : HasrmTracer(std::make_shared<const HeightField>(std::move(field))) {}
@@ -402,12 +417,31 @@ std::unique_ptr<TraceScratch> HasrmTracer::make_scratch() const {
 
 Hit HasrmTracer::trace(const RayLaunch& ray, const SvpLayers& svp,
                        TraceScratch& scratch) const noexcept {
+  Hit hit;
+  trace_many(std::span(&ray, 1), svp, std::span(&hit, 1), scratch);
+  return hit;
+}
+
+void HasrmTracer::trace_many(std::span<const RayLaunch> rays, const SvpLayers& svp,
+                             std::span<Hit> hits, TraceScratch& scratch) const noexcept {
   // The scratch comes from make_scratch() of this class (the Tracer contract).
   auto& s = static_cast<HasrmScratch&>(scratch);
-  s.stats = HasrmStats{};
-  if (!s.ray.init(svp, ray.p0_ned, ray.dir_ned)) return Hit{};
-  Walk walk(s.ray, pyramid_, s.stats);
-  return walk.run();
+  const std::size_t n = std::min(rays.size(), hits.size());
+  for (std::size_t first = 0; first < n; first += RayBundle::kMaxRays) {
+    const std::size_t count = std::min(RayBundle::kMaxRays, n - first);
+    for (std::size_t k = 0; k < count; ++k)
+      (void)s.rays[k].init(svp, rays[first + k].p0_ned, rays[first + k].dir_ned);
+    s.rays.cover_depth(count, deepest_m_);
+    for (std::size_t k = 0; k < count; ++k) {
+      s.stats = HasrmStats{};
+      if (!s.rays[k].valid()) {
+        hits[first + k] = Hit{};
+        continue;
+      }
+      Walk walk(s.rays[k], pyramid_, deepest_m_, s.stats);
+      hits[first + k] = walk.run();
+    }
+  }
 }
 
 }  // namespace mbemu::core

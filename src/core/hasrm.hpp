@@ -17,6 +17,7 @@
 #include "src/core/height_field.hpp"
 #include "src/core/pyramid.hpp"
 #include "src/core/ray.hpp"
+#include "src/core/ray_bundle.hpp"
 #include "src/core/tracer.hpp"
 
 namespace mbemu::core {
@@ -29,8 +30,8 @@ struct HasrmStats {
 
 class HasrmScratch final : public TraceScratch {
  public:
-  Ray ray;
-  HasrmStats stats;
+  RayBundle rays;     ///< the rays of one trace_many step (trace() uses the first)
+  HasrmStats stats;   ///< of the last ray traced
 };
 
 class HasrmTracer final : public Tracer {
@@ -42,6 +43,10 @@ class HasrmTracer final : public Tracer {
   [[nodiscard]] std::unique_ptr<TraceScratch> make_scratch() const override;
   Hit trace(const RayLaunch& ray, const SvpLayers& svp,
             TraceScratch& scratch) const noexcept override;
+  /// The same hits as trace(), with the layer tables of up to RayBundle::kMaxRays rays built
+  /// together (vectorised across the rays) down to the terrain's deepest node.
+  void trace_many(std::span<const RayLaunch> rays, const SvpLayers& svp, std::span<Hit> hits,
+                  TraceScratch& scratch) const noexcept override;
   [[nodiscard]] const char* name() const noexcept override { return "hasrm"; }
 
   [[nodiscard]] const HeightField& field() const noexcept { return *field_; }
@@ -50,6 +55,7 @@ class HasrmTracer final : public Tracer {
  private:
   std::shared_ptr<const HeightField> field_;
   MinPyramid pyramid_;
+  double deepest_m_ = 0.0;  ///< the deepest valid node: no query of a walk goes below it
 };
 
 }  // namespace mbemu::core

@@ -66,7 +66,7 @@ bool Ray::start(const SvpLayers& svp, const Eigen::Vector3d& p0_ned, double sin0
   if (nodes_.capacity() < n + 2) nodes_.reserve(n + 2);  // the only allocation, amortised
   nodes_.clear();
   nodes_.push_back(Node{z0, c0, cos0, 0.0, 0.0, 0.0, g0});
-  hint_ = 0;
+  first_point_ = next_point_;
   complete_ = (next_point_ == n);
 
   // Turning depth: the first profile point below the start where p c >= 1 ends the segment in
@@ -196,15 +196,6 @@ void Ray::cover_depth(double depth_m) const noexcept {
     extend_run(below >= next_point_ ? below + 1 - next_point_ : 1);
   }
 }
-
-std::size_t Ray::segment_search(double depth_m) const noexcept {
-  const auto it = std::upper_bound(nodes_.begin(), nodes_.end(), depth_m,
-                                   [](double z, const Node& n) { return z < n.z_m; });
-  const auto k = static_cast<std::size_t>(it - nodes_.begin());
-  hint_ = k == 0 ? 0 : k - 1;
-  return hint_;
-}
-
 
 void Ray::point_in_segment(const Node& n, double depth_m, double cos2,
                            RayPoint& out) const noexcept {

@@ -40,6 +40,21 @@ SvpLayers::SvpLayers(std::span<const double> depth_m, std::span<const double> sp
   for (std::size_t k = max_speed_from_.size() - 1; k-- > 0;) {
     max_speed_from_[k] = std::max(max_speed_from_[k], max_speed_from_[k + 1]);
   }
+  // Bins no wider than the thinnest layer (at most 8192; then a few steps per lookup).
+  const double range_m = depth_m_.back() - depth_m_.front();
+  double thinnest_m = range_m;
+  for (std::size_t k = 0; k + 1 < depth_m_.size(); ++k)
+    thinnest_m = std::min(thinnest_m, depth_m_[k + 1] - depth_m_[k]);
+  const auto bins = static_cast<std::size_t>(
+      std::clamp(std::ceil(range_m / thinnest_m), 1.0, 8192.0));
+  bins_per_m_ = static_cast<double>(bins) / range_m;
+  bin_first_.resize(bins);
+  std::size_t k = 0;
+  for (std::size_t b = 0; b < bins; ++b) {
+    const double top_m = depth_m_.front() + static_cast<double>(b) / bins_per_m_;
+    while (k < depth_m_.size() && depth_m_[k] <= top_m) ++k;
+    bin_first_[b] = k;
+  }
 }
 
 SvpLayers SvpLayers::constant(double speed_m_s) {

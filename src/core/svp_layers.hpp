@@ -4,6 +4,7 @@
 // speed is constant above the first point and below the last. Depth in metres below the water
 // surface (down); speed m/s; gradient 1/s. Immutable after construction: thread safe to share.
 
+#include <algorithm>
 #include <cstddef>
 #include <span>
 #include <vector>
@@ -26,6 +27,18 @@ class SvpLayers {
   /// the first point, depth_m().size() - 2 at or below the last point (where the speed is
   /// constant, not that layer's gradient: use speed_at there).
   [[nodiscard]] std::size_t layer_of(double depth_m) const noexcept;
+  /// Number of profile points at or above depth_m (std::upper_bound's index), in constant time:
+  /// a table of bins over the profile's depth range, then a step or two. depth_m not NaN.
+  [[nodiscard]] std::size_t points_above(double depth_m) const noexcept {
+    if (!(depth_m >= depth_m_.front())) return 0;
+    if (depth_m >= depth_m_.back()) return depth_m_.size();
+    const auto bin = std::min(static_cast<std::size_t>((depth_m - depth_m_.front()) * bins_per_m_),
+                              bin_first_.size() - 1);
+    std::size_t k = bin_first_[bin];
+    while (k > 0 && depth_m_[k - 1] > depth_m) --k;  // a bin top rounded above depth_m
+    while (depth_m_[k] <= depth_m) ++k;              // ends: depth_m < depth_m_.back()
+    return k;
+  }
 
   [[nodiscard]] std::span<const double> depth_m() const noexcept { return depth_m_; }
   [[nodiscard]] std::span<const double> speed_m_s() const noexcept { return speed_m_s_; }
@@ -40,6 +53,10 @@ class SvpLayers {
   std::vector<double> speed_m_s_;
   std::vector<double> gradient_per_s_;
   std::vector<double> max_speed_from_;
+  // points_above: bin b covers depths from depth_m_[0] + b / bins_per_m_; bin_first_[b] is the
+  // number of points at or above its top.
+  double bins_per_m_ = 0.0;
+  std::vector<std::size_t> bin_first_;
 };
 
 }  // namespace mbemu::core

@@ -19,6 +19,12 @@ std::uint64_t Tracer::next_instance_id() noexcept {
   return next.fetch_add(1, std::memory_order_relaxed);
 }
 
+void Tracer::trace_many(std::span<const RayLaunch> rays, const SvpLayers& svp,
+                        std::span<Hit> hits, TraceScratch& scratch) const noexcept {
+  const std::size_t n = std::min(rays.size(), hits.size());
+  for (std::size_t k = 0; k < n; ++k) hits[k] = trace(rays[k], svp, scratch);
+}
+
 namespace {
 
 constexpr std::size_t kChunkRays = 64;
@@ -56,10 +62,9 @@ void work(Batch& batch) {
   for (;;) {
     const std::size_t first = batch.next_chunk.fetch_add(1, std::memory_order_relaxed) * kChunkRays;
     if (first >= n) return;
-    const std::size_t last = std::min(n, first + kChunkRays);
-    for (std::size_t k = first; k < last; ++k) {
-      batch.hits[k] = batch.tracer->trace(batch.rays[k], *batch.svp, scratch);
-    }
+    const std::size_t count = std::min(n, first + kChunkRays) - first;
+    batch.tracer->trace_many(batch.rays.subspan(first, count), *batch.svp,
+                             batch.hits.subspan(first, count), scratch);
   }
 }
 

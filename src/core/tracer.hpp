@@ -36,6 +36,11 @@ class Tracer {
   [[nodiscard]] virtual std::unique_ptr<TraceScratch> make_scratch() const = 0;
   /// Traces one ray; never throws; a ray with no bottom returns a status and NaN fields.
   virtual Hit trace(const RayLaunch& ray, const SvpLayers& svp, TraceScratch& scratch) const noexcept = 0;
+  /// Traces rays[i] into hits[i] (the common prefix of both spans) with one scratch: what
+  /// trace() does for each, which is the default; a method may share work between the rays
+  /// (HASRM builds their layer tables together) as long as each hit equals trace()'s.
+  virtual void trace_many(std::span<const RayLaunch> rays, const SvpLayers& svp,
+                          std::span<Hit> hits, TraceScratch& scratch) const noexcept;
   [[nodiscard]] virtual const char* name() const noexcept = 0;
   /// Unique per tracer object for the life of the process: trace_batch keeps each worker
   /// thread's scratch keyed on it, so that batches allocate nothing in steady state.

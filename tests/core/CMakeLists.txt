@@ -7,7 +7,7 @@ target_link_libraries(mbemu_test_reference_tracer PUBLIC mbemu::core PRIVATE mbe
   mbemu_opt)
 
 mbemu_add_test(test_core_engine
-  SOURCES test_svp_layers.cpp test_ray.cpp test_hasrm.cpp test_real_terrain.cpp
+  SOURCES test_svp_layers.cpp test_ray.cpp test_ray_bundle.cpp test_hasrm.cpp test_real_terrain.cpp
   LIBS mbemu::core mbemu::geo mbemu_test_reference_tracer)
 
 include(baselines.cmake OPTIONAL)

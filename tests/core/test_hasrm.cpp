@@ -297,6 +297,49 @@ TEST_CASE("trace_batch gives the same hits as tracing one ray at a time", "[core
   CHECK(hits > rays.size() / 2);
 }
 
+TEST_CASE("trace_many over mixed rays (start depths, invalid, turning) equals trace one by one",
+          "[core]") {
+  const SvpLayers svp = thermocline_svp();
+  GridSpec g;
+  g.rows_north = 151;
+  g.cols_east = 151;
+  const HasrmTracer tracer(rough_terrain(g, 200.0, 40.0, 9));
+  std::vector<RayLaunch> rays;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> theta(0.0, 89.0);
+  std::uniform_real_distribution<double> az(0.0, 360.0);
+  for (int k = 0; k < 100; ++k) {
+    // Runs of one start depth broken by others, some rays upward (invalid) or grazing.
+    const double z0 = k % 7 == 0 ? 30.0 : (k % 11 == 0 ? 2.0 : 6.0);
+    RayLaunch r = launch(Eigen::Vector3d(g.centre_x_m(), g.centre_y_m(), z0), theta(rng), az(rng));
+    if (k % 13 == 0) r.dir_ned.z() = -r.dir_ned.z();
+    if (k % 17 == 0) r = launch(r.p0_ned, 89.99, az(rng));
+    rays.push_back(r);
+  }
+  auto scratch = tracer.make_scratch();
+  std::vector<Hit> one(rays.size());
+  for (std::size_t k = 0; k < rays.size(); ++k) one[k] = tracer.trace(rays[k], svp, *scratch);
+  std::vector<Hit> many(rays.size());
+  tracer.trace_many(rays, svp, many, *scratch);
+  std::size_t hits = 0;
+  std::size_t others = 0;
+  for (std::size_t k = 0; k < rays.size(); ++k) {
+    INFO("ray " << k);
+    REQUIRE(many[k].status == one[k].status);
+    if (one[k].ok()) {
+      ++hits;
+      CHECK(many[k].p_ned == one[k].p_ned);
+      CHECK(many[k].t_oneway_s == one[k].t_oneway_s);
+      CHECK(many[k].path_m == one[k].path_m);
+      compare(tracer, svp, rays[k], *scratch);
+    } else {
+      ++others;
+    }
+  }
+  CHECK(hits > 50);
+  CHECK(others >= 8);  // the upward rays at least
+}
+
 TEST_CASE("Random rays over steep random relief find the same first contact as the reference",
           "[core]") {
   const int which_svp = GENERATE(0, 1);

@@ -1,0 +1,229 @@
+#include "src/core/ray_bundle.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "src/core/layer_math.hpp"
+#include "src/core/simd.hpp"
+
+namespace mbemu::core {
+
+namespace {
+
+constexpr std::size_t kLanes = RayBundle::kMaxRays;
+/// Series of log1p(u)/u and atan(r)/r hold to 1e-19 below this (layer_math.hpp, steps()).
+constexpr double kSeriesRange = 1e-2;
+
+/// Shared inputs of one boundary b: the segment above it runs from depth zt[b] (speed ct[b],
+/// gradient g[b]) to the boundary at zb[b] (speed cb[b]).
+struct Segments {
+  const double* zt;
+  const double* ct;
+  const double* g;
+  const double* zb;
+  const double* cb;
+};
+
+/// The table kernel: for nb boundaries and kLanes rays (Snell parameter p, cosine cos0 at the
+/// common start of speed c0), the ray's cosine at each boundary (from the start: exact
+/// differences c - c0) and the cumulative h, t, s there, each segment by the branch-free series
+/// forms, with the series' range for the exact recomputation afterwards. Output arrays are
+/// boundary-major (b * kLanes + lane).
+MBEMU_SIMD_CLONES
+void table_kernel(std::size_t nb, const Segments& seg, double c0, const double* p,
+                  const double* cos0, double* cos_out, double* h_out, double* t_out,
+                  double* s_out, double* range_out) noexcept {
+  alignas(64) double prev[kLanes];
+  alignas(64) double p2[kLanes];
+  alignas(64) double cos0_sq[kLanes];
+  alignas(64) double h[kLanes] = {};
+  alignas(64) double t[kLanes] = {};
+  alignas(64) double s[kLanes] = {};
+  for (std::size_t r = 0; r < kLanes; ++r) {
+    prev[r] = cos0[r];
+    p2[r] = p[r] * p[r];
+    cos0_sq[r] = cos0[r] * cos0[r];
+  }
+  for (std::size_t b = 0; b < nb; ++b) {
+    const double dz = seg.zb[b] - seg.zt[b];
+    const double c1 = seg.ct[b];
+    const double c2 = seg.cb[b];
+    const double g = seg.g[b];
+    const double sum_c = c1 + c2;
+    const double dc0 = (c2 - c0) * (c2 + c0);
+    const double c1c2 = c1 * c2;
+    double* cos_b = cos_out + b * kLanes;
+    double* h_b = h_out + b * kLanes;
+    double* t_b = t_out + b * kLanes;
+    double* s_b = s_out + b * kLanes;
+    double* range_b = range_out + b * kLanes;
+#pragma GCC ivdep
+#pragma GCC unroll 1
+    for (std::size_t r = 0; r < kLanes; ++r) {
+      const double cos1 = prev[r];
+      const double cos2 = std::sqrt(std::max(0.0, cos0_sq[r] - p2[r] * dc0));
+      const double d = c2 * cos1 + c1 * cos2;
+      const double e = cos1 + cos2;
+      const double f = c1 * (1.0 + cos2);
+      const double cos_d = cos1 * cos2 + p2[r] * c1c2;
+      // One division for the four denominators (as layer::step).
+      const double de = d * e;
+      const double def = de * f;
+      const double inv_all = 1.0 / (def * cos_d);
+      const double inv_cos_d = inv_all * def;
+      const double inv_def = inv_all * cos_d;
+      const double inv_f = inv_def * de;
+      const double inv_de = inv_def * f;
+      const double inv_e = inv_de * d;
+      const double inv_d = inv_de * e;
+      h[r] += p[r] * sum_c * dz * inv_e;
+      h_b[r] = h[r];
+      const double k = (1.0 + sum_c * inv_d) * inv_f;
+      const double u = g * dz * k;
+      const double lu =
+          1.0 +
+          u * (-1.0 / 2.0 +
+               u * (1.0 / 3.0 +
+                    u * (-1.0 / 4.0 +
+                         u * (1.0 / 5.0 +
+                              u * (-1.0 / 6.0 + u * (1.0 / 7.0 + u * (-1.0 / 8.0 + u / 9.0)))))));
+      t[r] += dz * k * lu;
+      t_b[r] = t[r];
+      const double a = dz * sum_c * inv_d;
+      const double x = p[r] * g * a * inv_cos_d;
+      const double x2 = x * x;
+      s[r] += a * (1.0 + x2 * (-1.0 / 3.0 + x2 * (1.0 / 5.0 + x2 * (-1.0 / 7.0 + x2 / 9.0)))) *
+              inv_cos_d;
+      s_b[r] = s[r];
+      range_b[r] = std::max(std::fabs(u), std::fabs(x));
+      cos_b[r] = cos2;
+      prev[r] = cos2;
+    }
+  }
+}
+
+}  // namespace
+
+void RayBundle::cover_depth(std::size_t count, double depth_m) noexcept {
+  count = std::min(count, kMaxRays);
+  // Rays with more than their start node (or none) extend alone; the fresh ones go through the
+  // kernel in groups of one start depth and profile, so that a ray's table never depends on
+  // which rays share its bundle.
+  std::array<bool, kMaxRays> pending{};
+  for (std::size_t k = 0; k < count; ++k) {
+    Ray& ray = rays_[k];
+    if (!ray.valid()) continue;
+    if (ray.nodes_.size() == 1 && !ray.complete_)
+      pending[k] = true;
+    else
+      ray.cover_depth(depth_m);
+  }
+  for (std::size_t first = 0; first < count; ++first) {
+    if (!pending[first]) continue;
+    const Ray& lead = rays_[first];
+    std::array<bool, kMaxRays> group{};
+    for (std::size_t k = first; k < count; ++k) {
+      if (pending[k] && rays_[k].svp_ == lead.svp_ && rays_[k].p0_ned_.z() == lead.p0_ned_.z()) {
+        group[k] = true;
+        pending[k] = false;
+      }
+    }
+    cover_group(group, count, depth_m);
+  }
+}
+
+void RayBundle::cover_group(const std::array<bool, kMaxRays>& in_group, std::size_t count,
+                            double depth_m) noexcept {
+  const Ray* lead = nullptr;
+  for (std::size_t k = 0; k < count && lead == nullptr; ++k)
+    if (in_group[k]) lead = &rays_[k];
+  if (lead == nullptr || !(depth_m > lead->p0_ned_.z())) return;
+
+  const SvpLayers& svp = *lead->svp_;
+  const auto depth = svp.depth_m();
+  const auto speed = svp.speed_m_s();
+  const auto grad = svp.gradient_per_s();
+  const std::size_t n = depth.size();
+  const std::size_t j0 = lead->next_point_;
+  // Boundaries j0 .. last: all above depth_m and the first at or below it.
+  const auto below = static_cast<std::size_t>(
+      std::lower_bound(depth.begin() + static_cast<std::ptrdiff_t>(j0), depth.end(), depth_m) -
+      depth.begin());
+  const std::size_t nb = std::min(n, below + 1) - j0;
+  if (nb == 0) return;
+
+  // Shared per-boundary inputs, then the lanes' own.
+  shared_.resize(6 * nb);
+  double* s_zt = shared_.data();
+  double* s_ct = s_zt + nb;
+  double* s_g = s_ct + nb;
+  double* s_zb = s_g + nb;
+  double* s_cb = s_zb + nb;
+  double* s_gb = s_cb + nb;  // gradient below the boundary
+  const Ray::Node& start = lead->nodes_.front();
+  for (std::size_t b = 0; b < nb; ++b) {
+    const std::size_t q = j0 + b;
+    s_zt[b] = b == 0 ? start.z_m : depth[q - 1];
+    s_ct[b] = b == 0 ? start.c_m_s : speed[q - 1];
+    s_g[b] = b == 0 ? start.g_per_s : grad[q - 1];
+    s_zb[b] = depth[q];
+    s_cb[b] = speed[q];
+    s_gb[b] = q + 1 < n ? grad[q] : 0.0;
+  }
+  alignas(64) std::array<double, kMaxRays> p{};
+  alignas(64) std::array<double, kMaxRays> cos0{};
+  for (std::size_t k = 0; k < kMaxRays; ++k) {
+    const bool use = k < count && in_group[k];
+    p[k] = use ? rays_[k].p_ : 0.0;  // idle lanes: a vertical ray, finite throughout
+    cos0[k] = use ? rays_[k].nodes_.front().cos : 1.0;
+  }
+  const std::size_t cells = nb * kMaxRays;
+  cos_.resize(cells);
+  h_.resize(cells);
+  t_.resize(cells);
+  s_.resize(cells);
+  range_.resize(cells);
+  table_kernel(nb, Segments{s_zt, s_ct, s_g, s_zb, s_cb}, start.c_m_s, p.data(), cos0.data(),
+               cos_.data(), h_.data(), t_.data(), s_.data(), range_.data());
+
+  for (std::size_t k = 0; k < count; ++k) {
+    if (!in_group[k]) continue;
+    Ray& ray = rays_[k];
+    // Boundaries above the turning depth only; the turning node is left to the lazy extension.
+    const auto m = static_cast<std::size_t>(
+        std::lower_bound(s_zb, s_zb + nb, ray.turning_depth_m_) - s_zb);
+    ray.nodes_.resize(1 + m);
+    Ray::Node* out = ray.nodes_.data() + 1;
+    // Where a series was out of range, the exact step, and the correction carried below.
+    double fix_h = 0.0;
+    double fix_t = 0.0;
+    double fix_s = 0.0;
+    double cos_top = cos0[k];
+    for (std::size_t b = 0; b < m; ++b) {
+      const std::size_t at = b * kMaxRays + k;
+      Ray::Node& node = out[b];
+      node.z_m = s_zb[b];
+      node.c_m_s = s_cb[b];
+      node.cos = cos_[at];
+      node.g_per_s = s_gb[b];
+      if (!(range_[at] < kSeriesRange)) {
+        const double series_h = h_[at] - (b > 0 ? h_[at - kMaxRays] : 0.0);
+        const double series_t = t_[at] - (b > 0 ? t_[at - kMaxRays] : 0.0);
+        const double series_s = s_[at] - (b > 0 ? s_[at - kMaxRays] : 0.0);
+        const layer::Step st =
+            layer::step(p[k], s_g[b], s_zb[b] - s_zt[b], s_ct[b], s_cb[b], cos_top, node.cos);
+        fix_h += st.dh_m - series_h;
+        fix_t += st.dt_s - series_t;
+        fix_s += st.ds_m - series_s;
+      }
+      node.h_m = h_[at] + fix_h;
+      node.t_s = t_[at] + fix_t;
+      node.s_m = s_[at] + fix_s;
+      cos_top = node.cos;
+    }
+    ray.next_point_ = j0 + m;
+    ray.complete_ = ray.next_point_ == n;
+  }
+}
+
+}  // namespace mbemu::core
