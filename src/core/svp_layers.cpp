@@ -48,11 +48,15 @@ SvpLayers::SvpLayers(std::span<const double> depth_m, std::span<const double> sp
   const auto bins = static_cast<std::size_t>(
       std::clamp(std::ceil(range_m / thinnest_m), 1.0, 8192.0));
   bins_per_m_ = static_cast<double>(bins) / range_m;
-  bin_first_.resize(bins);
+  // The bin of a point by the lookup's own expression: the bin is monotonic in depth, so a point
+  // in a lower bin is shallower than any depth in a higher one (no rounding case to correct).
+  const auto bin_of = [&](double z) {
+    return std::min(static_cast<std::size_t>((z - depth_m_.front()) * bins_per_m_), bins - 1);
+  };
+  bin_first_.assign(bins, 0);
   std::size_t k = 0;
   for (std::size_t b = 0; b < bins; ++b) {
-    const double top_m = depth_m_.front() + static_cast<double>(b) / bins_per_m_;
-    while (k < depth_m_.size() && depth_m_[k] <= top_m) ++k;
+    while (k < depth_m_.size() && bin_of(depth_m_[k]) < b) ++k;
     bin_first_[b] = k;
   }
 }

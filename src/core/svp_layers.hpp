@@ -35,8 +35,7 @@ class SvpLayers {
     const auto bin = std::min(static_cast<std::size_t>((depth_m - depth_m_.front()) * bins_per_m_),
                               bin_first_.size() - 1);
     std::size_t k = bin_first_[bin];
-    while (k > 0 && depth_m_[k - 1] > depth_m) --k;  // a bin top rounded above depth_m
-    while (depth_m_[k] <= depth_m) ++k;              // ends: depth_m < depth_m_.back()
+    while (depth_m_[k] <= depth_m) ++k;  // ends: depth_m < depth_m_.back()
     return k;
   }
 
@@ -53,8 +52,8 @@ class SvpLayers {
   std::vector<double> speed_m_s_;
   std::vector<double> gradient_per_s_;
   std::vector<double> max_speed_from_;
-  // points_above: bin b covers depths from depth_m_[0] + b / bins_per_m_; bin_first_[b] is the
-  // number of points at or above its top.
+  // points_above: a depth's bin is (depth - depth_m_[0]) * bins_per_m_, truncated (and capped);
+  // bin_first_[b] counts the points whose bin is below b, all shallower than any depth in bin b.
   double bins_per_m_ = 0.0;
   std::vector<std::size_t> bin_first_;
 };
