@@ -83,15 +83,13 @@ struct MarchLimits {
   return true;
 }
 
-/// The start shared by the marching baselines (DASRM, fixed step): prepares the ray and its
-/// march limits. False when the trace is already decided: `hit` then holds the answer (no
+/// The start shared by the marching baselines (DASRM, fixed step): the march limits of an
+/// initialised ray. False when the trace is already decided: `hit` then holds the answer (no
 /// launch, off the grid, in a hole at the start, or starting at or below the seabed).
 [[nodiscard]] inline bool begin_march(const TriangleMesh& mesh, const HeightField* field,
-                                      const HoleMap& holes, const SvpLayers& svp,
-                                      const Eigen::Vector3d& p0_ned, const Eigen::Vector3d& dir_ned,
-                                      Ray& ray, MarchLimits& limits, Hit& hit) noexcept {
-  if (mesh.empty()) return false;
-  if (!ray.init(svp, p0_ned, dir_ned)) return false;
+                                      const HoleMap& holes, const Ray& ray, MarchLimits& limits,
+                                      Hit& hit) noexcept {
+  if (mesh.empty() || !ray.valid()) return false;
   limits = march_limits(mesh, field ? &holes : nullptr, ray);
   if (limits.h_exit_m < 0.0) return false;
   if (limits.status_at(0.0) != HitStatus::hit) {

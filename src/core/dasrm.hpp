@@ -38,6 +38,7 @@
 #include "src/core/hole_map.hpp"
 #include "src/core/kd_tree.hpp"
 #include "src/core/ray.hpp"
+#include "src/core/ray_bundle.hpp"
 #include "src/core/tracer.hpp"
 #include "src/core/triangle_mesh.hpp"
 
@@ -59,7 +60,7 @@ struct DasrmOptions {
 /// Per-thread memory of DasrmTracer (and statistics of the last ray traced with it).
 class DasrmScratch final : public TraceScratch {
  public:
-  Ray ray;
+  RayBundle rays;  ///< the rays of one trace_many step (trace() uses the first)
   std::vector<std::uint32_t> vertices;   ///< KD-tree radius query result (capacity reused)
   std::vector<std::uint32_t> triangles;  ///< candidate triangles of one chord
   int iterations = 0;                    ///< marching steps of the last trace
@@ -78,6 +79,10 @@ class DasrmTracer final : public Tracer {
   [[nodiscard]] std::unique_ptr<TraceScratch> make_scratch() const override;
   /// scratch must come from this tracer's make_scratch().
   Hit trace(const RayLaunch& ray, const SvpLayers& svp, TraceScratch& scratch) const noexcept override;
+  /// The same hits as trace(), the rays' layer tables built together (ray_bundle.hpp) down to
+  /// the mesh's deepest vertex, as HASRM does, so that the comparison is of the methods alone.
+  void trace_many(std::span<const RayLaunch> rays, const SvpLayers& svp, std::span<Hit> hits,
+                  TraceScratch& scratch) const noexcept override;
   [[nodiscard]] const char* name() const noexcept override { return "dasrm"; }
 
   [[nodiscard]] const TriangleMesh& mesh() const noexcept { return mesh_; }
@@ -86,6 +91,8 @@ class DasrmTracer final : public Tracer {
   [[nodiscard]] double near_chord_m() const noexcept { return chord_m_; }
 
  private:
+  /// One ray's march (the ray initialised, its table built as far as wanted).
+  Hit march(const Ray& ray, DasrmScratch& scratch) const noexcept;
   void init();
 
   std::shared_ptr<const HeightField> field_;  // null for a plain mesh

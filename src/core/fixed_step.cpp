@@ -36,16 +36,26 @@ std::unique_ptr<TraceScratch> FixedStepBvhTracer::make_scratch() const {
 }
 
 Hit FixedStepBvhTracer::trace(const RayLaunch& launch, const SvpLayers& svp,
-                              TraceScratch& scratch) const noexcept {
+                             TraceScratch& scratch) const noexcept {
+  Hit hit;
+  trace_many(std::span(&launch, 1), svp, std::span(&hit, 1), scratch);
+  return hit;
+}
+
+void FixedStepBvhTracer::trace_many(std::span<const RayLaunch> rays, const SvpLayers& svp,
+                                   std::span<Hit> hits, TraceScratch& scratch) const noexcept {
   auto& sc = static_cast<FixedStepScratch&>(scratch);
+  trace_bundled(sc.rays, rays, svp, hits, mesh_.bounds_hi().z(),
+                [&](const Ray& ray) { return march(ray, sc); });
+}
+
+Hit FixedStepBvhTracer::march(const Ray& ray, FixedStepScratch& sc) const noexcept {
   sc.steps = 0;
   sc.bvh_queries = 0;
   Hit hit;  // out_of_grid, NaN fields
-  Ray& ray = sc.ray;
   // How far the projection may go (grid, holes), and the depth below which nothing is hit.
   MarchLimits limits;
-  if (!begin_march(mesh_, field_.get(), holes_, svp, launch.p0_ned, launch.dir_ned, ray, limits, hit))
-    return hit;
+  if (!begin_march(mesh_, field_.get(), holes_, ray, limits, hit)) return hit;
   const double z_bottom_m = mesh_.bounds_hi().z();
   const Aabb& scene = bvh_.bounds();
   const double d_limit_m = step_m_;

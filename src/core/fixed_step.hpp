@@ -18,6 +18,7 @@
 #include "src/core/height_field.hpp"
 #include "src/core/hole_map.hpp"
 #include "src/core/ray.hpp"
+#include "src/core/ray_bundle.hpp"
 #include "src/core/tracer.hpp"
 #include "src/core/triangle_mesh.hpp"
 
@@ -27,7 +28,7 @@ inline constexpr double kFixedStepDefault_m = 20.0;
 
 class FixedStepScratch final : public TraceScratch {
  public:
-  Ray ray;
+  RayBundle rays;  ///< the rays of one trace_many step (trace() uses the first)
   int steps = 0;       ///< steps of the last trace
   int bvh_queries = 0; ///< steps of the last trace that walked the BVH
 };
@@ -46,6 +47,10 @@ class FixedStepBvhTracer final : public Tracer {
   [[nodiscard]] std::unique_ptr<TraceScratch> make_scratch() const override;
   /// scratch must come from this tracer's make_scratch().
   Hit trace(const RayLaunch& ray, const SvpLayers& svp, TraceScratch& scratch) const noexcept override;
+  /// The same hits as trace(), the rays' layer tables built together (ray_bundle.hpp) down to
+  /// the mesh's deepest vertex, as HASRM does, so that the comparison is of the methods alone.
+  void trace_many(std::span<const RayLaunch> rays, const SvpLayers& svp, std::span<Hit> hits,
+                  TraceScratch& scratch) const noexcept override;
   [[nodiscard]] const char* name() const noexcept override { return "bvh"; }
 
   [[nodiscard]] const TriangleMesh& mesh() const noexcept { return mesh_; }
@@ -53,6 +58,8 @@ class FixedStepBvhTracer final : public Tracer {
   [[nodiscard]] double step_m() const noexcept { return step_m_; }
 
  private:
+  /// One ray's march (the ray initialised, its table built as far as wanted).
+  Hit march(const Ray& ray, FixedStepScratch& scratch) const noexcept;
   std::shared_ptr<const HeightField> field_;
   HoleMap holes_;  // used only with a field
   TriangleMesh mesh_;

@@ -426,22 +426,11 @@ void HasrmTracer::trace_many(std::span<const RayLaunch> rays, const SvpLayers& s
                              std::span<Hit> hits, TraceScratch& scratch) const noexcept {
   // The scratch comes from make_scratch() of this class (the Tracer contract).
   auto& s = static_cast<HasrmScratch&>(scratch);
-  const std::size_t n = std::min(rays.size(), hits.size());
-  for (std::size_t first = 0; first < n; first += RayBundle::kMaxRays) {
-    const std::size_t count = std::min(RayBundle::kMaxRays, n - first);
-    for (std::size_t k = 0; k < count; ++k)
-      (void)s.rays[k].init(svp, rays[first + k].p0_ned, rays[first + k].dir_ned);
-    s.rays.cover_depth(count, deepest_m_);
-    for (std::size_t k = 0; k < count; ++k) {
-      s.stats = HasrmStats{};
-      if (!s.rays[k].valid()) {
-        hits[first + k] = Hit{};
-        continue;
-      }
-      Walk walk(s.rays[k], pyramid_, deepest_m_, s.stats);
-      hits[first + k] = walk.run();
-    }
-  }
+  trace_bundled(s.rays, rays, svp, hits, deepest_m_, [&](const Ray& ray) {
+    s.stats = HasrmStats{};
+    Walk walk(ray, pyramid_, deepest_m_, s.stats);
+    return walk.run();
+  });
 }
 
 }  // namespace mbemu::core

@@ -7,11 +7,15 @@
 // the one it would build alone, to rounding.
 // Frame and units as ray.hpp. Not thread safe: one bundle per thread (it owns its rays).
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <vector>
 
+#include <span>
+
 #include "src/core/ray.hpp"
+#include "src/core/tracer.hpp"
 
 namespace mbemu::core {
 
@@ -41,5 +45,22 @@ class RayBundle {
   std::vector<double> cos_, h_, t_, s_, range_;
   std::vector<double> shared_;  ///< per boundary: segment top depth, speed, gradient; boundary depth, speed
 };
+
+/// The loop of a Tracer::trace_many built on bundles: rays go in groups of kMaxRays, each ray
+/// is initialised from its launch, the group's tables are built together down to
+/// cover_depth_m, then march(ray) gives each hit (a launch that init refuses gives Hit{}).
+template <class March>
+void trace_bundled(RayBundle& bundle, std::span<const RayLaunch> rays, const SvpLayers& svp,
+                   std::span<Hit> hits, double cover_depth_m, March&& march) noexcept {
+  const std::size_t n = std::min(rays.size(), hits.size());
+  for (std::size_t first = 0; first < n; first += RayBundle::kMaxRays) {
+    const std::size_t count = std::min(RayBundle::kMaxRays, n - first);
+    for (std::size_t k = 0; k < count; ++k)
+      (void)bundle[k].init(svp, rays[first + k].p0_ned, rays[first + k].dir_ned);
+    bundle.cover_depth(count, cover_depth_m);
+    for (std::size_t k = 0; k < count; ++k)
+      hits[first + k] = bundle[k].valid() ? march(bundle[k]) : Hit{};
+  }
+}
 
 }  // namespace mbemu::core

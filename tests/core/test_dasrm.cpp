@@ -20,6 +20,7 @@
 #include "src/core/fixed_step.hpp"
 #include "src/core/synthetic_svp.hpp"
 #include "src/core/synthetic_terrain.hpp"
+#include "src/core/tracer_factory.hpp"
 #include "tests/core/reference_tracer.hpp"
 #include "tests/core/test_dasrm_cases.hpp"
 #include "tests/core/test_mesh_reference.hpp"
@@ -254,4 +255,40 @@ TEST_CASE("The baselines report a ray that starts below the seabed as a hit at i
   }
   CHECK(below > 5);
   CHECK(above > 5);
+}
+
+TEST_CASE("Every method gives the same hits in batches as one ray at a time", "[core]") {
+  // trace_batch hands chunks to trace_many, which builds the rays' tables together: the hits
+  // must not depend on it (nor on which rays share a bundle), bit for bit.
+  GridSpec g;
+  g.rows_north = 121;
+  g.cols_east = 121;
+  const auto field = std::make_shared<const HeightField>(rough_terrain(g, 150.0, 20.0, 3));
+  const SvpLayers svp = thermocline_svp();
+  std::vector<RayLaunch> rays;
+  for (int k = 0; k < 150; ++k) {
+    const double theta = (-65.0 + 130.0 * k / 149.0) * kPi / 180.0;
+    const double z0 = k % 9 == 0 ? 12.0 : 4.0;  // bundles with two start depths
+    rays.push_back({Vector3d(g.centre_x_m(), g.centre_y_m(), z0),
+                    Vector3d(0.01 * (k % 3 - 1), std::sin(theta), std::cos(theta))});
+  }
+  rays[7].dir_ned.z() = -1.0;  // refused launch
+  for (const auto method : kTracerMethods) {
+    const auto tracer = make_tracer(method, field);
+    auto scratch = tracer->make_scratch();
+    std::vector<Hit> batch(rays.size());
+    trace_batch(*tracer, svp, rays, batch, 2);
+    std::size_t hits = 0;
+    for (std::size_t k = 0; k < rays.size(); ++k) {
+      const Hit one = tracer->trace(rays[k], svp, *scratch);
+      INFO(method << " ray " << k);
+      REQUIRE(batch[k].status == one.status);
+      if (!one.ok()) continue;
+      ++hits;
+      CHECK(batch[k].p_ned == one.p_ned);
+      CHECK(batch[k].t_oneway_s == one.t_oneway_s);
+    }
+    CHECK(hits > 120);
+    CHECK_FALSE(batch[7].ok());
+  }
 }
