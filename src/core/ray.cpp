@@ -60,8 +60,7 @@ bool Ray::start(const SvpLayers& svp, const Eigen::Vector3d& p0_ned, double sin0
 
   // Start node; the segment below it is the layer holding z0, or constant speed outside the
   // profile.
-  next_point_ = static_cast<std::size_t>(std::upper_bound(depth.begin(), depth.end(), z0) -
-                                         depth.begin());
+  next_point_ = svp.points_above(z0);
   const double g0 = (next_point_ == 0 || next_point_ == n) ? 0.0 : grad[next_point_ - 1];
   if (nodes_.capacity() < n + 2) nodes_.reserve(n + 2);  // the only allocation, amortised
   nodes_.clear();

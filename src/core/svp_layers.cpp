@@ -72,8 +72,7 @@ std::size_t SvpLayers::layer_of(double depth_m) const noexcept {
   if (depth_m_.size() < 2) return 0;
   // First point deeper than depth_m; the layer above it holds depth_m. Clamped to the first and
   // last layers outside the profile (where speed is constant, not the layer's gradient).
-  const auto it = std::upper_bound(depth_m_.begin(), depth_m_.end(), depth_m);
-  const auto idx = static_cast<std::size_t>(it - depth_m_.begin());
+  const std::size_t idx = points_above(depth_m);
   if (idx == 0) return 0;
   return std::min(idx - 1, depth_m_.size() - 2);
 }

@@ -385,8 +385,7 @@ PingStatus Sonar::ping(model::UtcNs t_tx, const NavBuffer& nav, model::Ping& out
   if (config_.trace_threads > 1) {
     core::trace_batch(*tracer_, true_svp_, m.launches, m.hits, config_.trace_threads);
   } else {
-    for (std::size_t i = 0; i < m.launches.size(); ++i)
-      m.hits[i] = tracer_->trace(m.launches[i], true_svp_, *m.scratch);
+    tracer_->trace_many(m.launches, true_svp_, m.hits, *m.scratch);
   }
 
   // Seabed normal (up) from the slope of the bilinear surface in the hit's cell (exact for the
