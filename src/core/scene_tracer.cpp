@@ -1,5 +1,6 @@
 #include "src/core/scene_tracer.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "src/core/hasrm.hpp"
@@ -33,19 +34,37 @@ std::unique_ptr<TraceScratch> SceneTracer::make_scratch() const {
   return s;
 }
 
+Hit SceneTracer::nearer(const Hit& ground, const Hit& object, bool& from_object) noexcept {
+  from_object = object.ok() && (!ground.ok() || object.path_m < ground.path_m);
+  return from_object ? object : ground;
+}
+
 Hit SceneTracer::trace(const RayLaunch& ray, const SvpLayers& svp,
                        TraceScratch& scratch) const noexcept {
   auto& sc = static_cast<SceneScratch&>(scratch);
   const Hit ground = terrain_->trace(ray, svp, *sc.terrain);
   sc.last_hit_object = false;
   if (objects_.mesh().empty()) return ground;
-  const Hit object = objects_.trace(ray, svp, *sc.objects);
-  // Nearest along the ray wins.
-  if (object.ok() && (!ground.ok() || object.path_m < ground.path_m)) {
-    sc.last_hit_object = true;
-    return object;
+  return nearer(ground, objects_.trace(ray, svp, *sc.objects), sc.last_hit_object);
+}
+
+void SceneTracer::trace_many(std::span<const RayLaunch> rays, const SvpLayers& svp,
+                             std::span<Hit> hits, TraceScratch& scratch) const noexcept {
+  auto& sc = static_cast<SceneScratch&>(scratch);
+  const std::size_t n = std::min(rays.size(), hits.size());
+  terrain_->trace_many(rays.first(n), svp, hits.first(n), *sc.terrain);
+  sc.last_hit_object = false;
+  if (objects_.mesh().empty() || n == 0) return;
+  try {
+    if (sc.object_hits.size() < n) sc.object_hits.resize(n);
+  } catch (...) {  // out of memory: ray by ray, no buffer needed
+    for (std::size_t k = 0; k < n; ++k)
+      hits[k] = nearer(hits[k], objects_.trace(rays[k], svp, *sc.objects), sc.last_hit_object);
+    return;
   }
-  return ground;
+  const std::span<Hit> object_hits(sc.object_hits.data(), n);
+  objects_.trace_many(rays.first(n), svp, object_hits, *sc.objects);
+  for (std::size_t k = 0; k < n; ++k) hits[k] = nearer(hits[k], object_hits[k], sc.last_hit_object);
 }
 
 }  // namespace mbemu::core

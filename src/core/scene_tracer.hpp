@@ -10,6 +10,8 @@
 // scratch per thread.
 
 #include <memory>
+#include <span>
+#include <vector>
 
 #include "src/core/dasrm.hpp"
 #include "src/core/height_field.hpp"
@@ -23,6 +25,7 @@ class SceneScratch final : public TraceScratch {
   std::unique_ptr<TraceScratch> terrain;
   std::unique_ptr<TraceScratch> objects;
   bool last_hit_object = false;  ///< whether the last trace's hit came from an object
+  std::vector<Hit> object_hits;  ///< trace_many's object hits (capacity reused)
 };
 
 class SceneTracer final : public Tracer {
@@ -36,12 +39,19 @@ class SceneTracer final : public Tracer {
   [[nodiscard]] std::unique_ptr<TraceScratch> make_scratch() const override;
   /// scratch must come from this tracer's make_scratch().
   Hit trace(const RayLaunch& ray, const SvpLayers& svp, TraceScratch& scratch) const noexcept override;
+  /// The same hits as trace(), each tracer given the whole span (so HASRM's bundles work).
+  /// Allocates only while the scratch's object-hit buffer grows.
+  void trace_many(std::span<const RayLaunch> rays, const SvpLayers& svp, std::span<Hit> hits,
+                  TraceScratch& scratch) const noexcept override;
   [[nodiscard]] const char* name() const noexcept override { return "scene"; }
 
   [[nodiscard]] const Tracer& terrain() const noexcept { return *terrain_; }
   [[nodiscard]] const DasrmTracer& objects() const noexcept { return objects_; }
 
  private:
+  /// The nearer of a terrain and an object hit along the ray.
+  static Hit nearer(const Hit& ground, const Hit& object, bool& from_object) noexcept;
+
   std::shared_ptr<const Tracer> terrain_;
   DasrmTracer objects_;
 };

@@ -80,6 +80,27 @@ TEST_CASE("A ray over a box wreck hits its top at the analytic depth", "[core]")
   CHECK_FALSE(ss.last_hit_object);
   CHECK(h.p_ned.z() == Approx(100.0).margin(1e-6));
   CHECK(std::string(scene.name()) == "scene");
+
+  // A fan across the wreck in a batch: the same hits as one by one, wreck and seabed both met.
+  const SvpLayers munk_like = two_point(1500.0, 500.0, 1490.0);
+  std::vector<RayLaunch> fan;
+  for (int k = 0; k < 70; ++k) {
+    const double a = (-30.0 + 60.0 * k / 69.0) * kDeg;
+    fan.push_back({Vector3d(410.0, 400.0, 5.0), Vector3d(0.0, std::sin(a), std::cos(a))});
+  }
+  std::vector<Hit> batch(fan.size());
+  trace_batch(scene, munk_like, fan, batch, 2);
+  int on_wreck = 0;
+  for (std::size_t k = 0; k < fan.size(); ++k) {
+    const Hit one = scene.trace(fan[k], munk_like, *scratch);
+    REQUIRE(one.ok());
+    REQUIRE(batch[k].status == one.status);
+    CHECK(batch[k].p_ned == one.p_ned);
+    CHECK(batch[k].path_m == one.path_m);
+    on_wreck += ss.last_hit_object ? 1 : 0;
+  }
+  CHECK(on_wreck > 3);
+  CHECK(on_wreck < 60);
 }
 
 TEST_CASE("A ray onto a pipeline's crest hits two radii above the seabed", "[core]") {
