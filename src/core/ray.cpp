@@ -66,6 +66,7 @@ bool Ray::start(const SvpLayers& svp, const Eigen::Vector3d& p0_ned, double sin0
   nodes_.clear();
   nodes_.push_back(Node{z0, c0, cos0, 0.0, 0.0, 0.0, g0});
   first_point_ = next_point_;
+  hint_ = 0;
   complete_ = (next_point_ == n);
 
   // Turning depth: the first profile point below the start where p c >= 1 ends the segment in
@@ -194,6 +195,16 @@ void Ray::cover_depth(double depth_m) const noexcept {
   while (!complete_ && nodes_.back().z_m < depth_m) {
     extend_run(below >= next_point_ ? below + 1 - next_point_ : 1);
   }
+}
+
+std::size_t Ray::segment_search(double depth_m) const noexcept {
+  // Node k >= 1 lies on profile point first_point_ + k - 1 (a constant-time lookup), except
+  // the turning node, last, which starts its own segment at the turning depth.
+  const std::size_t above = svp_->points_above(depth_m);
+  std::size_t k = above <= first_point_ ? 0 : std::min(above - first_point_, nodes_.size() - 1);
+  if (k + 1 < nodes_.size() && nodes_[k + 1].z_m <= depth_m) ++k;
+  hint_ = k;
+  return k;
 }
 
 void Ray::point_in_segment(const Node& n, double depth_m, double cos2,

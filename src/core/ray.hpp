@@ -93,13 +93,14 @@ class Ray {
   void cover_depth(double depth_m) const noexcept;
   /// Index of the node starting the segment that holds depth_m (table covers depth_m).
   [[nodiscard]] std::size_t segment_of_depth(double depth_m) const noexcept {
-    // Node k >= 1 lies on profile point first_point_ + k - 1 (a constant-time lookup), except
-    // the turning node, last, which starts its own segment at the turning depth.
-    const std::size_t above = svp_->points_above(depth_m);
-    std::size_t k = above <= first_point_ ? 0 : std::min(above - first_point_, nodes_.size() - 1);
-    if (k + 1 < nodes_.size() && nodes_[k + 1].z_m <= depth_m) ++k;
-    return k;
+    // Queries come in runs at nearby depths: try the last answer first.
+    const std::size_t h = hint_;
+    if (nodes_[h].z_m <= depth_m && (h + 1 == nodes_.size() || depth_m < nodes_[h + 1].z_m)) {
+      return h;
+    }
+    return segment_search(depth_m);
   }
+  [[nodiscard]] std::size_t segment_search(double depth_m) const noexcept;
   /// Fills out from a node and a depth step inside its segment.
   void point_in_segment(const Node& n, double depth_m, double cos2, RayPoint& out) const noexcept;
 
@@ -115,6 +116,7 @@ class Ray {
   mutable std::size_t next_point_ = 0;  ///< index of the next profile point below the table
   mutable bool complete_ = true;        ///< no node left to add
   std::size_t first_point_ = 0;         ///< the first profile point below the start
+  mutable std::size_t hint_ = 0;        ///< segment of the last depth query
 };
 
 inline double Ray::h_at_depth(double depth_m, double* tan_theta) const noexcept {
