@@ -7,7 +7,6 @@
 #include <utility>
 
 namespace mbemu::core {
-unsigned long g_cnt[8];
 
 namespace {
 
@@ -74,9 +73,7 @@ class Walk {
  private:
   enum class CellOutcome { hit, clear };
 
-  int phase_ = 0;
   double h_of(double z, double* tan_theta = nullptr) noexcept {
-    ++g_cnt[phase_];
     ++stats_.depth_evals;
     return ray_.h_at_depth(z, tan_theta);
   }
@@ -163,7 +160,6 @@ Walk::CellOutcome Walk::solve_cell(std::size_t i, std::size_t j, double h_a,
       zu = z_turn_;
       hu = h_turn_;
     }
-    phase_ = 1; ++g_cnt[7];
     iv.za = depth_at_h(h_a, z_lo_, h_lo_, zu, hu, iv.ta);
     iv.ha = h_a;
   }
@@ -174,9 +170,7 @@ Walk::CellOutcome Walk::solve_cell(std::size_t i, std::size_t j, double h_a,
   }
   // Ray depth at the cell exit, or at the deepest corner if the ray gets there first (then a
   // crossing is certain: no point of the cell is deeper).
-  phase_ = 2;
   const double h_deep = h_of(deepest, &iv.tb);
-  phase_ = 3;
   bool certain = false;
   if (h_deep <= h_b) {
     iv.zb = deepest;
@@ -197,7 +191,6 @@ Walk::CellOutcome Walk::solve_cell(std::size_t i, std::size_t j, double h_a,
 
   // Phase 2: bisection on depth, first (shallowest) half first. A half is discarded when its
   // deepest ray point lies above the surface's exact minimum over its horizontal range.
-  phase_ = 4;
   std::array<Interval, 128> stack;
   std::size_t top = 0;
   stack[top++] = iv;
@@ -215,7 +208,6 @@ Walk::CellOutcome Walk::solve_cell(std::size_t i, std::size_t j, double h_a,
       if (single || s.zb - s.za < kDepthResolutionM) {
         // Phase 3: the linear (first-order) parametric model of P through the bracket, then
         // safeguarded Newton on the exact ray and surface.
-        phase_ = 5;
         double lo = s.za, plo = s.pa, hi = s.zb, phi = s.pb;
         double z = lo - plo * (hi - lo) / (phi - plo);
         for (int it = 0; it < 60; ++it) {
@@ -350,10 +342,7 @@ Hit Walk::run() noexcept {
         hit.status = HitStatus::hole;
         return hit;
       }
-      ++g_cnt[6];
-      const auto oc = solve_cell(i, j, h_cur, std::min(h_exit, h_turn_));
-      phase_ = 0;
-      if (oc == CellOutcome::hit) {
+      if (solve_cell(i, j, h_cur, std::min(h_exit, h_turn_)) == CellOutcome::hit) {
         return make_hit(z_hit_);
       }
       clear = true;
