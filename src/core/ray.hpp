@@ -9,6 +9,8 @@
 
 #include <cstddef>
 #include <limits>
+#include <memory>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -112,7 +114,27 @@ class Ray {
   double turning_depth_m_ = 0.0;
   // Cumulative values at each boundary below the start (index 0 = the start point), built
   // lazily: only as deep as a query needed (mutable: a cache, not observable state).
-  mutable std::vector<Node> nodes_;
+  /// std::allocator whose value-initialisation leaves a trivial type uninitialised, so that
+  /// resize() before every field is written costs no zero fill (RayBundle's tables).
+  template <class T>
+  struct UninitAllocator : std::allocator<T> {
+    template <class U>
+    struct rebind {
+      using other = UninitAllocator<U>;
+    };
+    UninitAllocator() = default;
+    template <class U>
+    UninitAllocator(const UninitAllocator<U>&) noexcept {}  // NOLINT(google-explicit-constructor)
+    template <class U>
+    void construct(U* p) noexcept {
+      ::new (static_cast<void*>(p)) U;
+    }
+    template <class U, class... Args>
+    void construct(U* p, Args&&... args) {
+      ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+    }
+  };
+  mutable std::vector<Node, UninitAllocator<Node>> nodes_;
   mutable std::size_t next_point_ = 0;  ///< index of the next profile point below the table
   mutable bool complete_ = true;        ///< no node left to add
   std::size_t first_point_ = 0;         ///< the first profile point below the start
