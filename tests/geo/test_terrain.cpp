@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -21,7 +23,8 @@ using mbemu::geo::TerrainOptions;
 namespace {
 
 std::filesystem::path temp_dir() {
-  auto d = std::filesystem::temp_directory_path() / "mbemu_test_geo";
+  // Per process: test cases run in parallel, and so may two test runs on one machine.
+  auto d = std::filesystem::temp_directory_path() / ("mbemu_test_geo-" + std::to_string(::getpid()));
   std::filesystem::create_directories(d);
   return d;
 }

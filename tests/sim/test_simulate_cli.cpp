@@ -4,6 +4,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -22,7 +24,8 @@ TEST_CASE("mbemu simulate writes soundings.csv and a decodable .kmall of the sam
           "[sim][tools]") {
   const fs::path exe = fs::path(MBEMU_BUILD_DIR) / "mbemu";
   REQUIRE(fs::exists(exe));
-  const fs::path out = fs::temp_directory_path() / "mbemu_test_simulate_cli";
+  const fs::path out =
+      fs::temp_directory_path() / ("mbemu_test_simulate_cli-" + std::to_string(::getpid()));
   fs::remove_all(out);
   const fs::path config = fs::path(MBEMU_REPO_DATA_DIR) / ".." / "config" / "sim-example.yaml";
   const std::string cmd = exe.string() + " simulate --config " + config.string() +

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <unistd.h>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -17,8 +18,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// One directory per test process: CTest runs the test cases of this file in parallel, and a
+// shared directory let two of them overwrite each other's err.txt.
 fs::path work_dir() {
-  const fs::path d = fs::temp_directory_path() / "mbemu_test_tools";
+  const fs::path d =
+      fs::temp_directory_path() / ("mbemu_test_tools-" + std::to_string(::getpid()));
   fs::create_directories(d);
   return d;
 }
