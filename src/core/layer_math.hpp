@@ -151,9 +151,54 @@ struct Step {
   return out;
 }
 
+/// One layer step by the branch-free series forms of step(): log1p(u)/u and atan(r)/r by their
+/// series (exact to 1e-19 for |u|, |r| < 1e-2), one division for the four denominators. `range`
+/// = max(|u|, |r|): where it reaches 1e-2 the caller must use step() instead. p2 = p^2. Written
+/// so that loops over layers or over rays vectorise.
+struct SeriesStep {
+  double dh_m, dt_s, ds_m, range;
+};
+[[nodiscard]] inline SeriesStep series_step(double p_s_per_m, double p2, double g_per_s,
+                                            double dz_m, double c1, double c2, double cos1,
+                                            double cos2) noexcept {
+  const double sum_c = c1 + c2;
+  const double d = c2 * cos1 + c1 * cos2;
+  const double e = cos1 + cos2;
+  const double f = c1 * (1.0 + cos2);
+  const double cos_d = cos1 * cos2 + p2 * c1 * c2;
+  const double de = d * e;
+  const double def = de * f;
+  const double inv_all = 1.0 / (def * cos_d);
+  const double inv_cos_d = inv_all * def;
+  const double inv_def = inv_all * cos_d;
+  const double inv_f = inv_def * de;
+  const double inv_de = inv_def * f;
+  const double inv_e = inv_de * d;
+  const double inv_d = inv_de * e;
+  SeriesStep out{};
+  out.dh_m = p_s_per_m * sum_c * dz_m * inv_e;
+  const double k = (1.0 + sum_c * inv_d) * inv_f;
+  const double u = g_per_s * dz_m * k;
+  const double lu =
+      1.0 +
+      u * (-1.0 / 2.0 +
+           u * (1.0 / 3.0 +
+                u * (-1.0 / 4.0 +
+                     u * (1.0 / 5.0 +
+                          u * (-1.0 / 6.0 + u * (1.0 / 7.0 + u * (-1.0 / 8.0 + u / 9.0)))))));
+  out.dt_s = dz_m * k * lu;
+  const double a = dz_m * sum_c * inv_d;
+  const double r = p_s_per_m * g_per_s * a * inv_cos_d;
+  const double r2 = r * r;
+  out.ds_m =
+      a * (1.0 + r2 * (-1.0 / 3.0 + r2 * (1.0 / 5.0 + r2 * (-1.0 / 7.0 + r2 / 9.0)))) * inv_cos_d;
+  out.range = std::max(std::fabs(u), std::fabs(r));
+  return out;
+}
+
 /// The same closed forms as step() for a run of layers at once, written without branches so
-/// that the compiler vectorises the loop: the series of log1p(u)/u and atan(r)/r are used for
-/// every layer, and layers where |u| or |r| reaches 1e-2 are recomputed by step() afterwards.
+/// that the compiler vectorises the loop: series_step() for every layer, and layers where |u| or
+/// |r| reaches 1e-2 are recomputed by step() afterwards.
 /// Arrays hold m + 1 boundaries (index 0 = the top of the first layer); g[i] is the gradient
 /// below boundary i; dz > 0 and cos[i] + cos[i+1] > 0 for every layer. range is scratch (m).
 inline void steps(std::size_t m, double p_s_per_m, const double* z_m, const double* c_m_s,
@@ -161,43 +206,12 @@ inline void steps(std::size_t m, double p_s_per_m, const double* z_m, const doub
                   double* ds_m, double* range) noexcept {
   const double p2 = p_s_per_m * p_s_per_m;
   for (std::size_t i = 0; i < m; ++i) {
-    const double dz = z_m[i + 1] - z_m[i];
-    const double c1 = c_m_s[i];
-    const double c2 = c_m_s[i + 1];
-    const double cos1 = cos[i];
-    const double cos2 = cos[i + 1];
-    const double g = g_per_s[i];
-    const double sum_c = c1 + c2;
-    const double d = c2 * cos1 + c1 * cos2;
-    const double e = cos1 + cos2;
-    const double f = c1 * (1.0 + cos2);
-    const double cos_d = cos1 * cos2 + p2 * c1 * c2;
-    const double de = d * e;
-    const double def = de * f;
-    const double inv_all = 1.0 / (def * cos_d);
-    const double inv_cos_d = inv_all * def;
-    const double inv_def = inv_all * cos_d;
-    const double inv_f = inv_def * de;
-    const double inv_de = inv_def * f;
-    const double inv_e = inv_de * d;
-    const double inv_d = inv_de * e;
-    dh_m[i] = p_s_per_m * sum_c * dz * inv_e;
-    const double k = (1.0 + sum_c * inv_d) * inv_f;
-    const double u = g * dz * k;
-    const double lu =
-        1.0 +
-        u * (-1.0 / 2.0 +
-             u * (1.0 / 3.0 +
-                  u * (-1.0 / 4.0 +
-                       u * (1.0 / 5.0 +
-                            u * (-1.0 / 6.0 + u * (1.0 / 7.0 + u * (-1.0 / 8.0 + u / 9.0)))))));
-    dt_s[i] = dz * k * lu;
-    const double a = dz * sum_c * inv_d;
-    const double r = p_s_per_m * g * a * inv_cos_d;
-    const double r2 = r * r;
-    ds_m[i] = a * (1.0 + r2 * (-1.0 / 3.0 + r2 * (1.0 / 5.0 + r2 * (-1.0 / 7.0 + r2 / 9.0)))) *
-              inv_cos_d;
-    range[i] = std::max(std::fabs(u), std::fabs(r));
+    const SeriesStep st = series_step(p_s_per_m, p2, g_per_s[i], z_m[i + 1] - z_m[i], c_m_s[i],
+                                      c_m_s[i + 1], cos[i], cos[i + 1]);
+    dh_m[i] = st.dh_m;
+    dt_s[i] = st.dt_s;
+    ds_m[i] = st.ds_m;
+    range[i] = st.range;
   }
   // Layers outside the series' range (strong gradients, long layers): the exact functions.
   for (std::size_t i = 0; i < m; ++i) {

@@ -49,9 +49,7 @@ void table_kernel(std::size_t nb, const Segments& seg, double c0, const double* 
     const double c1 = seg.ct[b];
     const double c2 = seg.cb[b];
     const double g = seg.g[b];
-    const double sum_c = c1 + c2;
     const double dc0 = (c2 - c0) * (c2 + c0);
-    const double c1c2 = c1 * c2;
     double* cos_b = cos_out + b * kLanes;
     double* h_b = h_out + b * kLanes;
     double* t_b = t_out + b * kLanes;
@@ -62,40 +60,14 @@ void table_kernel(std::size_t nb, const Segments& seg, double c0, const double* 
     for (std::size_t r = 0; r < kLanes; ++r) {
       const double cos1 = prev[r];
       const double cos2 = std::sqrt(std::max(0.0, cos0_sq[r] - p2[r] * dc0));
-      const double d = c2 * cos1 + c1 * cos2;
-      const double e = cos1 + cos2;
-      const double f = c1 * (1.0 + cos2);
-      const double cos_d = cos1 * cos2 + p2[r] * c1c2;
-      // One division for the four denominators (as layer::step).
-      const double de = d * e;
-      const double def = de * f;
-      const double inv_all = 1.0 / (def * cos_d);
-      const double inv_cos_d = inv_all * def;
-      const double inv_def = inv_all * cos_d;
-      const double inv_f = inv_def * de;
-      const double inv_de = inv_def * f;
-      const double inv_e = inv_de * d;
-      const double inv_d = inv_de * e;
-      h[r] += p[r] * sum_c * dz * inv_e;
+      const layer::SeriesStep st = layer::series_step(p[r], p2[r], g, dz, c1, c2, cos1, cos2);
+      h[r] += st.dh_m;
+      t[r] += st.dt_s;
+      s[r] += st.ds_m;
       h_b[r] = h[r];
-      const double k = (1.0 + sum_c * inv_d) * inv_f;
-      const double u = g * dz * k;
-      const double lu =
-          1.0 +
-          u * (-1.0 / 2.0 +
-               u * (1.0 / 3.0 +
-                    u * (-1.0 / 4.0 +
-                         u * (1.0 / 5.0 +
-                              u * (-1.0 / 6.0 + u * (1.0 / 7.0 + u * (-1.0 / 8.0 + u / 9.0)))))));
-      t[r] += dz * k * lu;
       t_b[r] = t[r];
-      const double a = dz * sum_c * inv_d;
-      const double x = p[r] * g * a * inv_cos_d;
-      const double x2 = x * x;
-      s[r] += a * (1.0 + x2 * (-1.0 / 3.0 + x2 * (1.0 / 5.0 + x2 * (-1.0 / 7.0 + x2 / 9.0)))) *
-              inv_cos_d;
       s_b[r] = s[r];
-      range_b[r] = std::max(std::fabs(u), std::fabs(x));
+      range_b[r] = st.range;
       cos_b[r] = cos2;
       prev[r] = cos2;
     }
