@@ -13,6 +13,7 @@
 
 #include "src/daemon/clock.hpp"
 #include "src/daemon/config.hpp"
+#include "tests/daemon/config_support.hpp"
 #include "src/daemon/daemon.hpp"
 #include "src/model/config_error.hpp"
 #include "tests/daemon/doubles.hpp"
@@ -53,15 +54,7 @@ std::string clock_config_with(const std::string& from, const std::string& to) {
   return s;
 }
 
-ConfigError reject(const std::string& text) {
-  try {
-    (void)mbemu::daemon::parse_config(text, "clock.yaml", "/etc/mbemu");
-  } catch (const ConfigError& e) {
-    return e;
-  }
-  FAIL("the configuration was accepted:\n" << text);
-  return ConfigError("", 0, "", "");
-}
+ConfigError reject(const std::string& text) { return mbemu::test::config_rejection(text, "clock.yaml"); }
 
 /// Each ping with the local (base) clock's time when the daemon handed it out.
 struct TimedPings {

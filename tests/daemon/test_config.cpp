@@ -7,6 +7,7 @@
 #include <string>
 
 #include "src/daemon/config.hpp"
+#include "tests/daemon/config_support.hpp"
 #include "src/model/config_error.hpp"
 
 using mbemu::daemon::DaemonConfig;
@@ -48,15 +49,7 @@ outputs:
 )";
 
 /// Parses `text` expecting a ConfigError; returns it.
-ConfigError reject(const std::string& text) {
-  try {
-    (void)parse_config(text, "bad.yaml", "/etc/mbemu");
-  } catch (const ConfigError& e) {
-    return e;
-  }
-  FAIL("the configuration was accepted:\n" << text);
-  return ConfigError("", 0, "", "");
-}
+ConfigError reject(const std::string& text) { return mbemu::test::config_rejection(text, "bad.yaml"); }
 
 /// kGood with `from` replaced by `to` (which must occur).
 std::string good_with(const std::string& from, const std::string& to) {

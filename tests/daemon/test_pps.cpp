@@ -31,6 +31,7 @@
 #include "protocols/codec.hpp"
 #include "src/daemon/clock.hpp"
 #include "src/daemon/config.hpp"
+#include "tests/daemon/config_support.hpp"
 #include "src/daemon/daemon.hpp"
 #include "src/daemon/inputs.hpp"
 #include "src/daemon/log.hpp"
@@ -241,15 +242,7 @@ struct PpsRig {
   }
 };
 
-ConfigError reject(const std::string& text) {
-  try {
-    (void)mbemu::daemon::parse_config(text, "pps.yaml", "/etc/mbemu");
-  } catch (const ConfigError& e) {
-    return e;
-  }
-  FAIL("the configuration was accepted:\n" << text);
-  return ConfigError("", 0, "", "");
-}
+ConfigError reject(const std::string& text) { return mbemu::test::config_rejection(text, "pps.yaml"); }
 
 // Line numbers matter: the tests below name them.
 const char* const kPpsConfig = R"(terrain:
