@@ -108,50 +108,7 @@ inline void arc_factors(double d, double& sin_over, double& one_minus_cos_over) 
   return c1_m_s * e_over_g * (1.0 - q1 * q2) / (1.0 + q22);
 }
 
-/// Horizontal distance, time and arc length of one layer step at once (the same closed forms
-/// as dh_m, dt_s and ds_m), sharing one division among the four denominators
-/// (cos1 + cos2, c2 cos1 + c1 cos2, c1 (1 + cos2), cos(theta2 - theta1)); all are positive for a
-/// step that does not start horizontal.
-struct Step {
-  double dh_m, dt_s, ds_m;
-};
-[[nodiscard]] inline Step step(double p_s_per_m, double g_per_s, double dz_m, double c1_m_s,
-                               double c2_m_s, double cos1, double cos2) noexcept {
-  if (!(dz_m > 0.0)) return {0.0, 0.0, 0.0};
-  const double sum_c = c1_m_s + c2_m_s;
-  const double d = c2_m_s * cos1 + c1_m_s * cos2;
-  const double e = cos1 + cos2;
-  const double f = c1_m_s * (1.0 + cos2);
-  const double cos_d = cos1 * cos2 + p_s_per_m * p_s_per_m * c1_m_s * c2_m_s;
-  // Batch inversion: 1 / (d e f cos_d), then each inverse by products.
-  const double de = d * e;
-  const double def = de * f;
-  const double inv_all = 1.0 / (def * cos_d);
-  const double inv_cos_d = inv_all * def;
-  const double inv_def = inv_all * cos_d;
-  const double inv_f = inv_def * de;
-  const double inv_de = inv_def * f;
-  const double inv_e = inv_de * d;
-  const double inv_d = inv_de * e;
-  Step out{};
-  out.dh_m = p_s_per_m * sum_c * dz_m * inv_e;
-  const double k = (1.0 + sum_c * inv_d) * inv_f;
-  out.dt_s = dz_m * k * log1p_over(g_per_s * dz_m * k);
-  const double a = dz_m * sum_c * inv_d;
-  const double x = p_s_per_m * g_per_s * a;
-  const double r = x * inv_cos_d;
-  double atan_over;
-  if (std::fabs(r) < 1e-2) {
-    const double r2 = r * r;
-    atan_over = (1.0 + r2 * (-1.0 / 3.0 + r2 * (1.0 / 5.0 + r2 * (-1.0 / 7.0 + r2 / 9.0)))) * inv_cos_d;
-  } else {
-    atan_over = std::atan2(x, cos_d) / x;
-  }
-  out.ds_m = a * atan_over;
-  return out;
-}
-
-/// One layer step by the branch-free series forms of step(): log1p(u)/u and atan(r)/r by their
+/// One layer step by the branch-free series forms: log1p(u)/u and atan(r)/r by their
 /// series (exact to 1e-19 for |u|, |r| < 1e-2), one division for the four denominators. `range`
 /// = max(|u|, |r|): where it reaches 1e-2 the caller must use step() instead. p2 = p^2. Written
 /// so that loops over layers or over rays vectorise.
@@ -194,6 +151,21 @@ struct SeriesStep {
       a * (1.0 + r2 * (-1.0 / 3.0 + r2 * (1.0 / 5.0 + r2 * (-1.0 / 7.0 + r2 / 9.0)))) * inv_cos_d;
   out.range = std::max(std::fabs(u), std::fabs(r));
   return out;
+}
+
+/// Horizontal distance, time and arc length of one layer step at once (the same closed forms
+/// as dh_m, dt_s and ds_m): the series forms where they hold, the exact functions elsewhere.
+struct Step {
+  double dh_m, dt_s, ds_m;
+};
+[[nodiscard]] inline Step step(double p_s_per_m, double g_per_s, double dz_m, double c1_m_s,
+                               double c2_m_s, double cos1, double cos2) noexcept {
+  if (!(dz_m > 0.0)) return {0.0, 0.0, 0.0};
+  const SeriesStep st = series_step(p_s_per_m, p_s_per_m * p_s_per_m, g_per_s, dz_m, c1_m_s,
+                                    c2_m_s, cos1, cos2);
+  if (st.range < 1e-2) return {st.dh_m, st.dt_s, st.ds_m};
+  return {st.dh_m, dt_s(g_per_s, dz_m, c1_m_s, c2_m_s, cos1, cos2),
+          ds_m(p_s_per_m, g_per_s, dz_m, c1_m_s, c2_m_s, cos1, cos2)};
 }
 
 /// The same closed forms as step() for a run of layers at once, written without branches so
