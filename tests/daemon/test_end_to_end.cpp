@@ -388,27 +388,16 @@ TEST_CASE("SIGTERM stops the mbemud executable with complete recordings", "[daem
 TEST_CASE("NMEA over a serial line (a socat pty pair) drives pings at the input position",
           "[daemon][slow]") {
   MBEMU_REQUIRE_DATA(bag, "terrain/JD211_public_Release_1-4_UTM.bag");
-  const char* const socat = "/usr/bin/socat";
-  if (!std::filesystem::exists(socat)) {
+  mbemu::daemon::set_log_level(mbemu::daemon::LogLevel::warning);
+  const auto dir = test::temp_dir("mbemud-pty");
+  const test::SocatPair pty(dir);
+  if (!pty.installed()) {
     WARN("skipped: socat is not installed");
     return;
   }
-  mbemu::daemon::set_log_level(mbemu::daemon::LogLevel::warning);
-  const auto dir = test::temp_dir("mbemud-pty");
-  const std::string a = (dir / "ttyA").string();
-  const std::string b = (dir / "ttyB").string();
-  const pid_t socat_pid = ::fork();
-  REQUIRE(socat_pid >= 0);
-  if (socat_pid == 0) {
-    const std::string pa = "pty,raw,echo=0,link=" + a;
-    const std::string pb = "pty,raw,echo=0,link=" + b;
-    ::execl(socat, socat, pa.c_str(), pb.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  for (int i = 0; i < 50 && !(std::filesystem::exists(a) && std::filesystem::exists(b)); ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  REQUIRE(std::filesystem::exists(a));
-  REQUIRE(std::filesystem::exists(b));
+  REQUIRE(pty.ok());
+  const std::string& a = pty.a();
+  const std::string& b = pty.b();
 
   std::ostringstream cfg;
   cfg << "sonar: {preset: em2040}\n"
@@ -450,9 +439,6 @@ TEST_CASE("NMEA over a serial line (a socat pty pair) drives pings at the input 
   });
   io.run_for(std::chrono::seconds(20));
   ::close(fd);
-  ::kill(socat_pid, SIGTERM);
-  int st = 0;
-  ::waitpid(socat_pid, &st, 0);
 
   const auto f = test::only_file(dir / "rec", ".kmall");
   REQUIRE_FALSE(f.empty());

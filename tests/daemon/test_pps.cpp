@@ -450,27 +450,16 @@ TEST_CASE("Bad pps keys are errors naming the file, line and key", "[daemon]") {
 
 TEST_CASE("pps: dcd on a pty (no modem lines) is logged as unavailable and the line still reads",
           "[daemon]") {
-  const char* const socat = "/usr/bin/socat";
-  if (!std::filesystem::exists(socat)) {
+  LogCapture log;
+  const auto dir = test::temp_dir("mbemud-pps-pty");
+  const test::SocatPair pty(dir);
+  if (!pty.installed()) {
     WARN("skipped: socat is not installed");
     return;
   }
-  LogCapture log;
-  const auto dir = test::temp_dir("mbemud-pps-pty");
-  const std::string a = (dir / "ttyA").string();
-  const std::string b = (dir / "ttyB").string();
-  const pid_t socat_pid = ::fork();
-  REQUIRE(socat_pid >= 0);
-  if (socat_pid == 0) {
-    const std::string pa = "pty,raw,echo=0,link=" + a;
-    const std::string pb = "pty,raw,echo=0,link=" + b;
-    ::execl(socat, socat, pa.c_str(), pb.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  for (int i = 0; i < 50 && !(std::filesystem::exists(a) && std::filesystem::exists(b)); ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  REQUIRE(std::filesystem::exists(a));
-  REQUIRE(std::filesystem::exists(b));
+  REQUIRE(pty.ok());
+  const std::string& a = pty.a();
+  const std::string& b = pty.b();
 
   std::string text = kPpsConfig;
   text.replace(text.find("/dev/ttyS0"), 10, a);
@@ -501,9 +490,6 @@ TEST_CASE("pps: dcd on a pty (no modem lines) is logged as unavailable and the l
   input->close();
   input.reset();
   ::close(fd);
-  ::kill(socat_pid, SIGTERM);
-  int st = 0;
-  ::waitpid(socat_pid, &st, 0);
   std::filesystem::remove_all(dir);
 }
 
