@@ -11,7 +11,6 @@
 #include <vector>
 
 #include <sched.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -26,11 +25,11 @@
 
 #include "drivers/transports.hpp"
 #include "tests/test_data.hpp"
+#include "tests/socat_pair.hpp"
 
 using namespace mbemu::drivers;
 namespace asio = boost::asio;
 
-extern char** environ;
 
 namespace {
 
@@ -167,22 +166,17 @@ TEST_CASE("File replay feeds a real log with its timing scaled and the log's tim
 }
 
 TEST_CASE("A serial port through a socat pty pair carries NMEA and EM3000 binary", "[driver]") {
-  if (access("/usr/bin/socat", X_OK) != 0) {
-    WARN("skipped: /usr/bin/socat is not installed");
-    return;
-  }
   const auto dir = std::filesystem::temp_directory_path() /
                    ("mbemu-pty-" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
-  const std::string a = (dir / "a").string(), b = (dir / "b").string();
-  const std::string arg1 = "pty,raw,echo=0,link=" + a, arg2 = "pty,raw,echo=0,link=" + b;
-  char* argv[] = {const_cast<char*>("socat"), const_cast<char*>(arg1.c_str()),
-                  const_cast<char*>(arg2.c_str()), nullptr};
-  pid_t pid = 0;
-  REQUIRE(posix_spawn(&pid, "/usr/bin/socat", nullptr, nullptr, argv, environ) == 0);
-  for (int i = 0; i < 200 && !(std::filesystem::exists(a) && std::filesystem::exists(b)); ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  const bool ready = std::filesystem::exists(a) && std::filesystem::exists(b);
+  const mbemu::test::SocatPair pty(dir);
+  if (!pty.installed()) {
+    WARN("skipped: /usr/bin/socat is not installed");
+    return;
+  }
+  const std::string& a = pty.a();
+  const std::string& b = pty.b();
+  const bool ready = pty.ok();
 
   if (ready) {
     asio::io_context io;
@@ -216,9 +210,6 @@ TEST_CASE("A serial port through a socat pty pair carries NMEA and EM3000 binary
     CHECK(attitudes == 10);
     in.stop();
   }
-  kill(pid, SIGTERM);
-  int status = 0;
-  waitpid(pid, &status, 0);
   std::filesystem::remove_all(dir);
   REQUIRE(ready);
 }
