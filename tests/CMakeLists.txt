@@ -19,7 +19,13 @@ function(mbemu_add_test name)
     MBEMU_REPO_DATA_DIR="${MBEMU_REPO_DATA_DIR}"
     MBEMU_SHARED_DATA_DIR="${MBEMU_SHARED_DATA_DIR}"
     MBEMU_BUILD_DIR="${PROJECT_BINARY_DIR}")
-  catch_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
+  # Under the sanitizers: Debian's libproj (through GDAL) frees with free() what it allocated
+  # with new, which ASan reports in every terrain test; that is not our code.
+  set(env "")
+  if(MBEMU_SANITIZE)
+    set(env PROPERTIES ENVIRONMENT "ASAN_OPTIONS=alloc_dealloc_mismatch=0")
+  endif()
+  catch_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_BINARY_DIR} DISCOVERY_TIMEOUT 60 ${env})
 endfunction()
 
 # Each area's tests live in a folder mirroring the source tree.
