@@ -303,6 +303,7 @@ DaemonConfig read_root(const YAML::Node& root, const std::string& name, const st
     c.ping.max_rate_hz = m.number("max_rate_hz", 0.0, 0.0, 1000.0);
     c.ping.start_pinging = m.scalar<bool>("start_pinging", true);
     c.ping.job_slots = static_cast<int>(m.integer("job_slots", 4, 2, 64));
+    c.ping.realtime_priority = static_cast<int>(m.integer("realtime_priority", 0, 0, 99));
     m.finish();
   }
   {

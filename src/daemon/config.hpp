@@ -110,6 +110,7 @@ struct PingConfig {
   double max_rate_hz = 0.0;      ///< 0 = the model's maximum only
   bool start_pinging = true;
   int job_slots = 4;             ///< preallocated ping jobs (pings in flight), 2..64
+  int realtime_priority = 0;     ///< SCHED_FIFO priority of the io and worker threads; 0 = off
   bool operator==(const PingConfig&) const = default;
 };
 

@@ -8,6 +8,7 @@
 
 #include "src/daemon/log.hpp"
 #include "src/daemon/modbus_server.hpp"
+#include "src/daemon/realtime.hpp"
 #include "src/geo/svp_file.hpp"
 #include "src/model/config_error.hpp"
 
@@ -102,7 +103,23 @@ void Daemon::start() {
                                        << (modbus_ ? ", Modbus on port " +
                                                          std::to_string(modbus_->port())
                                                    : std::string()));
+  if (config_.ping.realtime_priority > 0) apply_realtime_priority();
   if (controls_.pinging) start_pinging();
+}
+
+void Daemon::apply_realtime_priority() {
+  // start() runs on the io thread (the one that runs the io_context).
+  const int prio = config_.ping.realtime_priority;
+  const std::string io_error = set_realtime_priority(pthread_self(), prio);
+  const std::string worker_error = set_realtime_priority(worker_->native_thread(), prio);
+  if (io_error.empty() && worker_error.empty()) {
+    MBEMU_LOG(LogLevel::info, "mbemud: io and ping threads at SCHED_FIFO priority " << prio);
+  } else {
+    MBEMU_LOG(LogLevel::warning,
+              "mbemud: real-time priority " << prio << " refused ("
+                                            << (io_error.empty() ? worker_error : io_error)
+                                            << "): running at normal priority");
+  }
 }
 
 void Daemon::start_pinging() {

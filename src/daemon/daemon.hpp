@@ -136,6 +136,8 @@ class Daemon final : public NavSink {
   void flush_attitude();
   void maybe_finish_shutdown();
   [[nodiscard]] double nav_age_s(model::UtcNs t_utc_ns) const;
+  /// ping.realtime_priority: SCHED_FIFO for the io thread (the caller) and the worker.
+  void apply_realtime_priority();
   [[nodiscard]] bool withhold_datagram() noexcept;
   void set_clock_offset(std::int64_t offset_ns, bool step);
   /// Falls back to ZDA alone when the newest trusted edge is older than kPpsStale (logged).

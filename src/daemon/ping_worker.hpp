@@ -8,6 +8,8 @@
 // Thread safety: acquire/submit/release/in_flight on the io thread only; the engine runs on the
 // worker thread only.
 
+#include <pthread.h>
+
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>
@@ -76,6 +78,8 @@ class PingWorker {
   [[nodiscard]] std::size_t in_flight() const noexcept { return in_flight_; }
   /// Stops the thread after the job it is computing; queued jobs are not computed.
   void stop() noexcept;
+  /// The worker thread (to set its scheduling).
+  [[nodiscard]] pthread_t native_thread() { return thread_.native_handle(); }
 
  private:
   void run() noexcept;

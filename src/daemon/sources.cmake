@@ -7,6 +7,7 @@ set(MBEMU_DAEMON_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/control.cpp
   ${CMAKE_CURRENT_LIST_DIR}/modbus_server.cpp
   ${CMAKE_CURRENT_LIST_DIR}/ping_worker.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/realtime.cpp
   ${CMAKE_CURRENT_LIST_DIR}/timing.cpp
   ${CMAKE_CURRENT_LIST_DIR}/daemon.cpp
   ${CMAKE_CURRENT_LIST_DIR}/outputs.cpp

@@ -2,6 +2,7 @@ mbemu_add_test(test_daemon
   SOURCES
     test_scheduler.cpp
     test_config.cpp
+    test_realtime.cpp
     test_modbus.cpp
     test_daemon_sim.cpp
     test_end_to_end.cpp
