@@ -54,21 +54,8 @@ std::unique_ptr<TraceScratch> DasrmTracer::make_scratch() const {
   return s;
 }
 
-Hit DasrmTracer::trace(const RayLaunch& launch, const SvpLayers& svp,
-                      TraceScratch& scratch) const noexcept {
-  Hit hit;
-  trace_many(std::span(&launch, 1), svp, std::span(&hit, 1), scratch);
-  return hit;
-}
-
-void DasrmTracer::trace_many(std::span<const RayLaunch> rays, const SvpLayers& svp,
-                            std::span<Hit> hits, TraceScratch& scratch) const noexcept {
+Hit DasrmTracer::march(const Ray& ray, BundledScratch& scratch) const noexcept {
   auto& sc = static_cast<DasrmScratch&>(scratch);
-  trace_bundled(sc.rays, rays, svp, hits, mesh_.bounds_hi().z(),
-                [&](const Ray& ray) { return march(ray, sc); });
-}
-
-Hit DasrmTracer::march(const Ray& ray, DasrmScratch& sc) const noexcept {
   sc.iterations = 0;
   sc.triangle_tests = 0;
   Hit hit;  // out_of_grid, NaN fields

@@ -58,16 +58,15 @@ struct DasrmOptions {
 };
 
 /// Per-thread memory of DasrmTracer (and statistics of the last ray traced with it).
-class DasrmScratch final : public TraceScratch {
+class DasrmScratch final : public BundledScratch {
  public:
-  RayBundle rays;  ///< the rays of one trace_many step (trace() uses the first)
   std::vector<std::uint32_t> vertices;   ///< KD-tree radius query result (capacity reused)
   std::vector<std::uint32_t> triangles;  ///< candidate triangles of one chord
   int iterations = 0;                    ///< marching steps of the last trace
   int triangle_tests = 0;                ///< Moller-Trumbore calls of the last trace
 };
 
-class DasrmTracer final : public Tracer {
+class DasrmTracer final : public BundledTracer {
  public:
   /// Any mesh; rays that pass it report out_of_grid.
   explicit DasrmTracer(TriangleMesh mesh, DasrmOptions options = {});
@@ -78,11 +77,6 @@ class DasrmTracer final : public Tracer {
 
   [[nodiscard]] std::unique_ptr<TraceScratch> make_scratch() const override;
   /// scratch must come from this tracer's make_scratch().
-  Hit trace(const RayLaunch& ray, const SvpLayers& svp, TraceScratch& scratch) const noexcept override;
-  /// The same hits as trace(), the rays' layer tables built together (ray_bundle.hpp) down to
-  /// the mesh's deepest vertex, as HASRM does, so that the comparison is of the methods alone.
-  void trace_many(std::span<const RayLaunch> rays, const SvpLayers& svp, std::span<Hit> hits,
-                  TraceScratch& scratch) const noexcept override;
   [[nodiscard]] const char* name() const noexcept override { return "dasrm"; }
 
   [[nodiscard]] const TriangleMesh& mesh() const noexcept { return mesh_; }
@@ -91,8 +85,10 @@ class DasrmTracer final : public Tracer {
   [[nodiscard]] double near_chord_m() const noexcept { return chord_m_; }
 
  private:
-  /// One ray's march (the ray initialised, its table built as far as wanted).
-  Hit march(const Ray& ray, DasrmScratch& scratch) const noexcept;
+  /// trace() and trace_many() (BundledTracer): the rays' layer tables built together down to
+  /// the mesh's deepest vertex, as HASRM does, so that the comparison is of the methods alone.
+  [[nodiscard]] double cover_depth_m() const noexcept override { return mesh_.bounds_hi().z(); }
+  Hit march(const Ray& ray, BundledScratch& scratch) const noexcept override;
   void init();
 
   std::shared_ptr<const HeightField> field_;  // null for a plain mesh

@@ -35,21 +35,8 @@ std::unique_ptr<TraceScratch> FixedStepBvhTracer::make_scratch() const {
   return std::make_unique<FixedStepScratch>();
 }
 
-Hit FixedStepBvhTracer::trace(const RayLaunch& launch, const SvpLayers& svp,
-                             TraceScratch& scratch) const noexcept {
-  Hit hit;
-  trace_many(std::span(&launch, 1), svp, std::span(&hit, 1), scratch);
-  return hit;
-}
-
-void FixedStepBvhTracer::trace_many(std::span<const RayLaunch> rays, const SvpLayers& svp,
-                                   std::span<Hit> hits, TraceScratch& scratch) const noexcept {
+Hit FixedStepBvhTracer::march(const Ray& ray, BundledScratch& scratch) const noexcept {
   auto& sc = static_cast<FixedStepScratch&>(scratch);
-  trace_bundled(sc.rays, rays, svp, hits, mesh_.bounds_hi().z(),
-                [&](const Ray& ray) { return march(ray, sc); });
-}
-
-Hit FixedStepBvhTracer::march(const Ray& ray, FixedStepScratch& sc) const noexcept {
   sc.steps = 0;
   sc.bvh_queries = 0;
   Hit hit;  // out_of_grid, NaN fields

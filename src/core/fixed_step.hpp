@@ -26,14 +26,13 @@ namespace mbemu::core {
 
 inline constexpr double kFixedStepDefault_m = 20.0;
 
-class FixedStepScratch final : public TraceScratch {
+class FixedStepScratch final : public BundledScratch {
  public:
-  RayBundle rays;  ///< the rays of one trace_many step (trace() uses the first)
   int steps = 0;       ///< steps of the last trace
   int bvh_queries = 0; ///< steps of the last trace that walked the BVH
 };
 
-class FixedStepBvhTracer final : public Tracer {
+class FixedStepBvhTracer final : public BundledTracer {
  public:
   /// Any mesh; rays that pass it report out_of_grid. step_m > 0 (throws std::invalid_argument).
   explicit FixedStepBvhTracer(TriangleMesh mesh, double step_m = kFixedStepDefault_m);
@@ -46,11 +45,6 @@ class FixedStepBvhTracer final : public Tracer {
 
   [[nodiscard]] std::unique_ptr<TraceScratch> make_scratch() const override;
   /// scratch must come from this tracer's make_scratch().
-  Hit trace(const RayLaunch& ray, const SvpLayers& svp, TraceScratch& scratch) const noexcept override;
-  /// The same hits as trace(), the rays' layer tables built together (ray_bundle.hpp) down to
-  /// the mesh's deepest vertex, as HASRM does, so that the comparison is of the methods alone.
-  void trace_many(std::span<const RayLaunch> rays, const SvpLayers& svp, std::span<Hit> hits,
-                  TraceScratch& scratch) const noexcept override;
   [[nodiscard]] const char* name() const noexcept override { return "bvh"; }
 
   [[nodiscard]] const TriangleMesh& mesh() const noexcept { return mesh_; }
@@ -58,8 +52,10 @@ class FixedStepBvhTracer final : public Tracer {
   [[nodiscard]] double step_m() const noexcept { return step_m_; }
 
  private:
-  /// One ray's march (the ray initialised, its table built as far as wanted).
-  Hit march(const Ray& ray, FixedStepScratch& scratch) const noexcept;
+  /// trace() and trace_many() (BundledTracer): the rays' layer tables built together down to
+  /// the mesh's deepest vertex, as HASRM does, so that the comparison is of the methods alone.
+  [[nodiscard]] double cover_depth_m() const noexcept override { return mesh_.bounds_hi().z(); }
+  Hit march(const Ray& ray, BundledScratch& scratch) const noexcept override;
   std::shared_ptr<const HeightField> field_;
   HoleMap holes_;  // used only with a field
   TriangleMesh mesh_;

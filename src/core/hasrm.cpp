@@ -415,22 +415,11 @@ std::unique_ptr<TraceScratch> HasrmTracer::make_scratch() const {
   return std::make_unique<HasrmScratch>();
 }
 
-Hit HasrmTracer::trace(const RayLaunch& ray, const SvpLayers& svp,
-                       TraceScratch& scratch) const noexcept {
-  Hit hit;
-  trace_many(std::span(&ray, 1), svp, std::span(&hit, 1), scratch);
-  return hit;
-}
-
-void HasrmTracer::trace_many(std::span<const RayLaunch> rays, const SvpLayers& svp,
-                             std::span<Hit> hits, TraceScratch& scratch) const noexcept {
-  // The scratch comes from make_scratch() of this class (the Tracer contract).
+Hit HasrmTracer::march(const Ray& ray, BundledScratch& scratch) const noexcept {
   auto& s = static_cast<HasrmScratch&>(scratch);
-  trace_bundled(s.rays, rays, svp, hits, deepest_m_, [&](const Ray& ray) {
-    s.stats = HasrmStats{};
-    Walk walk(ray, pyramid_, deepest_m_, s.stats);
-    return walk.run();
-  });
+  s.stats = HasrmStats{};
+  Walk walk(ray, pyramid_, deepest_m_, s.stats);
+  return walk.run();
 }
 
 }  // namespace mbemu::core

@@ -28,31 +28,29 @@ struct HasrmStats {
   unsigned depth_evals = 0;  ///< ray depth -> horizontal distance evaluations (all phases)
 };
 
-class HasrmScratch final : public TraceScratch {
+class HasrmScratch final : public BundledScratch {
  public:
-  RayBundle rays;     ///< the rays of one trace_many step (trace() uses the first)
-  HasrmStats stats;   ///< of the last ray traced
+  HasrmStats stats;  ///< of the last ray traced
 };
 
-class HasrmTracer final : public Tracer {
+/// trace() and trace_many() (BundledTracer): the rays' layer tables built together down to
+/// the terrain's deepest node.
+class HasrmTracer final : public BundledTracer {
  public:
   explicit HasrmTracer(std::shared_ptr<const HeightField> field);
   /// Takes ownership of a field.
   explicit HasrmTracer(HeightField field);
 
   [[nodiscard]] std::unique_ptr<TraceScratch> make_scratch() const override;
-  Hit trace(const RayLaunch& ray, const SvpLayers& svp,
-            TraceScratch& scratch) const noexcept override;
-  /// The same hits as trace(), with the layer tables of up to RayBundle::kMaxRays rays built
-  /// together (vectorised across the rays) down to the terrain's deepest node.
-  void trace_many(std::span<const RayLaunch> rays, const SvpLayers& svp, std::span<Hit> hits,
-                  TraceScratch& scratch) const noexcept override;
   [[nodiscard]] const char* name() const noexcept override { return "hasrm"; }
 
   [[nodiscard]] const HeightField& field() const noexcept { return *field_; }
   [[nodiscard]] const MinPyramid& pyramid() const noexcept { return pyramid_; }
 
  private:
+  [[nodiscard]] double cover_depth_m() const noexcept override { return deepest_m_; }
+  Hit march(const Ray& ray, BundledScratch& scratch) const noexcept override;
+
   std::shared_ptr<const HeightField> field_;
   MinPyramid pyramid_;
   double deepest_m_ = 0.0;  ///< the deepest valid node: no query of a walk goes below it

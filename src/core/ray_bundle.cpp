@@ -198,4 +198,28 @@ void RayBundle::cover_group(const std::array<bool, kMaxRays>& in_group, std::siz
   }
 }
 
+Hit BundledTracer::trace(const RayLaunch& ray, const SvpLayers& svp,
+                         TraceScratch& scratch) const noexcept {
+  Hit hit;
+  trace_many(std::span(&ray, 1), svp, std::span(&hit, 1), scratch);
+  return hit;
+}
+
+void BundledTracer::trace_many(std::span<const RayLaunch> rays, const SvpLayers& svp,
+                               std::span<Hit> hits, TraceScratch& scratch) const noexcept {
+  // The scratch comes from make_scratch() of the derived class (the Tracer contract).
+  auto& sc = static_cast<BundledScratch&>(scratch);
+  RayBundle& bundle = sc.rays;
+  const double cover_m = cover_depth_m();
+  const std::size_t n = std::min(rays.size(), hits.size());
+  for (std::size_t first = 0; first < n; first += RayBundle::kMaxRays) {
+    const std::size_t count = std::min(RayBundle::kMaxRays, n - first);
+    for (std::size_t k = 0; k < count; ++k)
+      (void)bundle[k].init(svp, rays[first + k].p0_ned, rays[first + k].dir_ned);
+    bundle.cover_depth(count, cover_m);
+    for (std::size_t k = 0; k < count; ++k)
+      hits[first + k] = bundle[k].valid() ? march(bundle[k], sc) : Hit{};
+  }
+}
+
 }  // namespace mbemu::core

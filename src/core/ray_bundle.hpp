@@ -46,21 +46,30 @@ class RayBundle {
   std::vector<double> shared_;  ///< per boundary: segment top depth, speed, gradient; boundary depth, speed
 };
 
-/// The loop of a Tracer::trace_many built on bundles: rays go in groups of kMaxRays, each ray
-/// is initialised from its launch, the group's tables are built together down to
-/// cover_depth_m, then march(ray) gives each hit (a launch that init refuses gives Hit{}).
-template <class March>
-void trace_bundled(RayBundle& bundle, std::span<const RayLaunch> rays, const SvpLayers& svp,
-                   std::span<Hit> hits, double cover_depth_m, March&& march) noexcept {
-  const std::size_t n = std::min(rays.size(), hits.size());
-  for (std::size_t first = 0; first < n; first += RayBundle::kMaxRays) {
-    const std::size_t count = std::min(RayBundle::kMaxRays, n - first);
-    for (std::size_t k = 0; k < count; ++k)
-      (void)bundle[k].init(svp, rays[first + k].p0_ned, rays[first + k].dir_ned);
-    bundle.cover_depth(count, cover_depth_m);
-    for (std::size_t k = 0; k < count; ++k)
-      hits[first + k] = bundle[k].valid() ? march(bundle[k]) : Hit{};
-  }
-}
+/// The per-thread scratch of a BundledTracer: the rays of one trace_many step.
+class BundledScratch : public TraceScratch {
+ public:
+  RayBundle rays;  ///< trace() uses the first
+};
+
+/// A tracer built on bundles (HASRM, DASRM, the fixed-step BVH): trace_many takes the rays in
+/// groups of RayBundle::kMaxRays, initialises each from its launch, builds the group's tables
+/// together down to cover_depth_m(), then march()es each (a launch that init refuses gives
+/// Hit{}); trace() is a bundle of one, so both give the same hits bit for bit. make_scratch()
+/// must return a BundledScratch (or a class derived from it).
+class BundledTracer : public Tracer {
+ public:
+  Hit trace(const RayLaunch& ray, const SvpLayers& svp,
+            TraceScratch& scratch) const noexcept final;
+  void trace_many(std::span<const RayLaunch> rays, const SvpLayers& svp, std::span<Hit> hits,
+                  TraceScratch& scratch) const noexcept final;
+
+ protected:
+  /// No march of this tracer queries a ray below this depth (m); deeper queries still work,
+  /// extending the ray's table lazily.
+  [[nodiscard]] virtual double cover_depth_m() const noexcept = 0;
+  /// One ray's trace; `ray` is initialised and its table built to cover_depth_m().
+  virtual Hit march(const Ray& ray, BundledScratch& scratch) const noexcept = 0;
+};
 
 }  // namespace mbemu::core
