@@ -91,4 +91,17 @@ inline void settle(boost::asio::io_context& io, const daemon::Daemon& d) {
   }
 }
 
+/// A navigation fix at 60 N 5 E and a level attitude, both stamped t_utc_ns, into the daemon
+/// (the steady navigation of the daemon-level tests).
+inline void feed_fix(daemon::Daemon& d, model::UtcNs t_utc_ns) {
+  model::PositionSample f;
+  f.t_utc_ns = t_utc_ns;
+  f.lat_deg = 60.0;
+  f.lon_deg = 5.0;
+  d.position(f);
+  model::AttitudeSample a;
+  a.t_utc_ns = t_utc_ns;
+  d.attitude(a);
+}
+
 }  // namespace mbemu::test

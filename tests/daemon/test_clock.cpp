@@ -115,15 +115,7 @@ struct ClockRig {
     while (std::min(next_nav, next_zda) <= t) {
       if (next_nav <= next_zda) {
         advance(next_nav);
-        const UtcNs sonar_now = daemon->sonar_clock().now_utc_ns();
-        mbemu::model::PositionSample f;
-        f.t_utc_ns = sonar_now;
-        f.lat_deg = 60.0;
-        f.lon_deg = 5.0;
-        daemon->position(f);
-        mbemu::model::AttitudeSample a;
-        a.t_utc_ns = sonar_now;
-        daemon->attitude(a);
+        mbemu::test::feed_fix(*daemon, daemon->sonar_clock().now_utc_ns());
         next_nav += 100 * kMs;
       } else {
         // Sent at next_zda (local), stating the reference time truncated to 10 ms.

@@ -63,14 +63,7 @@ int multicast_child() {
   for (int k = 0; k <= 20; ++k) {
     const mbemu::model::UtcNs t = kT0 + k * 100'000'000LL;
     clock.advance_to(t, [&] { mbemu::test::settle(io, daemon); });
-    mbemu::model::PositionSample f;
-    f.t_utc_ns = t;
-    f.lat_deg = 60.0;
-    f.lon_deg = 5.0;
-    daemon.position(f);
-    mbemu::model::AttitudeSample a;
-    a.t_utc_ns = t;
-    daemon.attitude(a);
+    mbemu::test::feed_fix(daemon, t);
     if (k == 1) daemon.start();
   }
   daemon.shutdown({});

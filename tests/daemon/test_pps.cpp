@@ -197,15 +197,7 @@ struct PpsRig {
       if (next > t) break;
       advance(next);
       if (next == next_nav) {
-        const UtcNs sonar_now = daemon->sonar_clock().now_utc_ns();
-        mbemu::model::PositionSample f;
-        f.t_utc_ns = sonar_now;
-        f.lat_deg = 60.0;
-        f.lon_deg = 5.0;
-        daemon->position(f);
-        mbemu::model::AttitudeSample a;
-        a.t_utc_ns = sonar_now;
-        daemon->attitude(a);
+        mbemu::test::feed_fix(*daemon, daemon->sonar_clock().now_utc_ns());
         next_nav += 100 * kMs;
       } else if (next == te) {
         edges->edge(local.now_utc_ns());

@@ -58,14 +58,7 @@ TEST_CASE("Recordings rotate by age into complete files without losing a ping", 
   for (int k = 0; k <= 60; ++k) {  // 6 s of navigation at 10 Hz
     const UtcNs t = kT0 + k * 100 * kMs;
     clock.advance_to(t, [&] { test::settle(io, daemon); });
-    mbemu::model::PositionSample f;
-    f.t_utc_ns = t;
-    f.lat_deg = 60.0;
-    f.lon_deg = 5.0;
-    daemon.position(f);
-    mbemu::model::AttitudeSample a;
-    a.t_utc_ns = t;
-    daemon.attitude(a);
+    mbemu::test::feed_fix(daemon, t);
     if (k == 1) daemon.start();
   }
   bool done = false;
