@@ -212,17 +212,29 @@ void parse_gga(const std::string& s, model::PositionSample& fix) {
   }
 }
 
+/// Where a sensor datagram's (#SPO, #SCL) data begins, after its common part (u16
+/// numBytesCmnPart, u16 sensorSystem, u16 sensorStatus, u16 padding), with the sensor status;
+/// 0 (and `why`) when the common part or `data_bytes` of data after it do not fit.
+std::size_t sensor_data_at(std::span<const std::uint8_t> d, std::size_t data_bytes,
+                           std::uint16_t& status, std::string& why) {
+  ByteReader r(d);
+  const std::size_t cmn = r.peek_at<std::uint16_t>(kHeaderBytes);
+  status = r.peek_at<std::uint16_t>(kHeaderBytes + 4);
+  const std::size_t o = kHeaderBytes + cmn;
+  if (cmn < kSensorCommonBytes || o + data_bytes > d.size() - kTrailerBytes) {
+    why = "common part " + std::to_string(cmn) + " bytes";
+    return 0;
+  }
+  return o;
+}
+
 DecodeStatus decode_spo(std::span<const std::uint8_t> d, const Header& h,
                         model::PositionSample& fix, std::string& why) {
   ByteReader r(d);
   const std::size_t end = d.size() - kTrailerBytes;
-  const std::size_t cmn = r.peek_at<std::uint16_t>(kHeaderBytes);
-  const auto status = r.peek_at<std::uint16_t>(kHeaderBytes + 4);
-  const std::size_t o = kHeaderBytes + cmn;
-  if (cmn < kSensorCommonBytes || o + 40 > end) {
-    why = "common part " + std::to_string(cmn) + " bytes";
-    return DecodeStatus::bad_field;
-  }
+  std::uint16_t status = 0;
+  const std::size_t o = sensor_data_at(d, 40, status, why);
+  if (o == 0) return DecodeStatus::bad_field;
   fix.t_received_utc_ns = h.t_utc_ns;
   fix.t_utc_ns = join_time(r.peek_at<std::uint32_t>(o), r.peek_at<std::uint32_t>(o + 4));
   fix.fix_quality_m = r.peek_at<float>(o + 8);
@@ -327,13 +339,9 @@ DecodeStatus decode_scl(std::span<const std::uint8_t> d, const Header& h, model:
                         std::string& why) {
   ByteReader r(d);
   const std::size_t end = d.size() - kTrailerBytes;
-  const std::size_t cmn = r.peek_at<std::uint16_t>(kHeaderBytes);
-  const auto status = r.peek_at<std::uint16_t>(kHeaderBytes + 4);
-  const std::size_t o = kHeaderBytes + cmn;
-  if (cmn < kSensorCommonBytes || o + 8 > end) {
-    why = "common part " + std::to_string(cmn) + " bytes";
-    return DecodeStatus::bad_field;
-  }
+  std::uint16_t status = 0;
+  const std::size_t o = sensor_data_at(d, 8, status, why);
+  if (o == 0) return DecodeStatus::bad_field;
   const auto offset_s = r.peek_at<float>(o);
   const auto dev_ns = r.peek_at<std::int32_t>(o + 4);
   c.t_received_utc_ns = h.t_utc_ns;
