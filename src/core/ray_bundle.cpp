@@ -14,14 +14,12 @@ constexpr std::size_t kLanes = RayBundle::kMaxRays;
 /// Series of log1p(u)/u and atan(r)/r hold to 1e-19 below this (layer_math.hpp, steps()).
 constexpr double kSeriesRange = 1e-2;
 
-/// Shared inputs of one boundary b: the segment above it runs from depth zt[b] (speed ct[b],
-/// gradient g[b]) to the boundary at zb[b] (speed cb[b]).
+/// The shared inputs, nb + 1 points as in layer::steps: point 0 is the common start, point
+/// b + 1 boundary b; segment b runs from point b to point b + 1 with gradient g[b].
 struct Segments {
-  const double* zt;
-  const double* ct;
+  const double* z;
+  const double* c;
   const double* g;
-  const double* zb;
-  const double* cb;
 };
 
 /// The table kernel: for nb boundaries and kLanes rays (Snell parameter p, cosine cos0 at the
@@ -45,9 +43,9 @@ void table_kernel(std::size_t nb, const Segments& seg, double c0, const double* 
     cos0_sq[r] = cos0[r] * cos0[r];
   }
   for (std::size_t b = 0; b < nb; ++b) {
-    const double dz = seg.zb[b] - seg.zt[b];
-    const double c1 = seg.ct[b];
-    const double c2 = seg.cb[b];
+    const double dz = seg.z[b + 1] - seg.z[b];
+    const double c1 = seg.c[b];
+    const double c2 = seg.c[b + 1];
     const double g = seg.g[b];
     const double dc0 = (c2 - c0) * (c2 + c0);
     double* cos_b = cos_out + b * kLanes;
@@ -124,23 +122,21 @@ void RayBundle::cover_group(const std::array<bool, kMaxRays>& in_group, std::siz
   const std::size_t nb = std::min(n, below + 1) - j0;
   if (nb == 0) return;
 
-  // Shared per-boundary inputs, then the lanes' own.
-  shared_.resize(6 * nb);
-  double* s_zt = shared_.data();
-  double* s_ct = s_zt + nb;
-  double* s_g = s_ct + nb;
-  double* s_zb = s_g + nb;
-  double* s_cb = s_zb + nb;
-  double* s_gb = s_cb + nb;  // gradient below the boundary
+  // Shared inputs (point 0 the start, point b + 1 boundary b, g the gradient below each
+  // point), then the lanes' own.
+  shared_.resize(3 * (nb + 1));
+  double* z = shared_.data();
+  double* c = z + nb + 1;
+  double* g = c + nb + 1;
   const Ray::Node& start = lead->nodes_.front();
+  z[0] = start.z_m;
+  c[0] = start.c_m_s;
+  g[0] = start.g_per_s;
   for (std::size_t b = 0; b < nb; ++b) {
     const std::size_t q = j0 + b;
-    s_zt[b] = b == 0 ? start.z_m : depth[q - 1];
-    s_ct[b] = b == 0 ? start.c_m_s : speed[q - 1];
-    s_g[b] = b == 0 ? start.g_per_s : grad[q - 1];
-    s_zb[b] = depth[q];
-    s_cb[b] = speed[q];
-    s_gb[b] = q + 1 < n ? grad[q] : 0.0;
+    z[b + 1] = depth[q];
+    c[b + 1] = speed[q];
+    g[b + 1] = q + 1 < n ? grad[q] : 0.0;
   }
   alignas(64) std::array<double, kMaxRays> p{};
   alignas(64) std::array<double, kMaxRays> cos0{};
@@ -155,7 +151,7 @@ void RayBundle::cover_group(const std::array<bool, kMaxRays>& in_group, std::siz
   t_.resize(cells);
   s_.resize(cells);
   range_.resize(cells);
-  table_kernel(nb, Segments{s_zt, s_ct, s_g, s_zb, s_cb}, start.c_m_s, p.data(), cos0.data(),
+  table_kernel(nb, Segments{z, c, g}, start.c_m_s, p.data(), cos0.data(),
                cos_.data(), h_.data(), t_.data(), s_.data(), range_.data());
 
   for (std::size_t k = 0; k < count; ++k) {
@@ -163,7 +159,7 @@ void RayBundle::cover_group(const std::array<bool, kMaxRays>& in_group, std::siz
     Ray& ray = rays_[k];
     // Boundaries above the turning depth only; the turning node is left to the lazy extension.
     const auto m = static_cast<std::size_t>(
-        std::lower_bound(s_zb, s_zb + nb, ray.turning_depth_m_) - s_zb);
+        std::lower_bound(z + 1, z + 1 + nb, ray.turning_depth_m_) - (z + 1));
     ray.nodes_.resize(1 + m);
     Ray::Node* out = ray.nodes_.data() + 1;
     // Where a series was out of range, the exact step, and the correction carried below.
@@ -174,16 +170,16 @@ void RayBundle::cover_group(const std::array<bool, kMaxRays>& in_group, std::siz
     for (std::size_t b = 0; b < m; ++b) {
       const std::size_t at = b * kMaxRays + k;
       Ray::Node& node = out[b];
-      node.z_m = s_zb[b];
-      node.c_m_s = s_cb[b];
+      node.z_m = z[b + 1];
+      node.c_m_s = c[b + 1];
       node.cos = cos_[at];
-      node.g_per_s = s_gb[b];
+      node.g_per_s = g[b + 1];
       if (!(range_[at] < kSeriesRange)) {
         const double series_h = h_[at] - (b > 0 ? h_[at - kMaxRays] : 0.0);
         const double series_t = t_[at] - (b > 0 ? t_[at - kMaxRays] : 0.0);
         const double series_s = s_[at] - (b > 0 ? s_[at - kMaxRays] : 0.0);
         const layer::Step st =
-            layer::step(p[k], s_g[b], s_zb[b] - s_zt[b], s_ct[b], s_cb[b], cos_top, node.cos);
+            layer::step(p[k], g[b], z[b + 1] - z[b], c[b], c[b + 1], cos_top, node.cos);
         fix_h += st.dh_m - series_h;
         fix_t += st.dt_s - series_t;
         fix_s += st.ds_m - series_s;

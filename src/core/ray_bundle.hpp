@@ -43,7 +43,7 @@ class RayBundle {
   std::array<Ray, kMaxRays> rays_;
   // Per boundary x lane (boundary-major): cosine, cumulative h, t, s, and the series' range.
   std::vector<double> cos_, h_, t_, s_, range_;
-  std::vector<double> shared_;  ///< per boundary: segment top depth, speed, gradient; boundary depth, speed
+  std::vector<double> shared_;  ///< depth, speed and gradient below of the start and each boundary
 };
 
 /// The per-thread scratch of a BundledTracer: the rays of one trace_many step.
