@@ -51,24 +51,28 @@ Eigen::Vector3d steered_direction(double along_rad, double across_rad) noexcept 
   return {sa, sc, z2 > 0.0 ? std::sqrt(z2) : 0.0};
 }
 
-bool plane_cone_direction(const Eigen::Vector3d& along_axis, const Eigen::Vector3d& across_axis,
-                          double sin_along, double sin_across, Eigen::Vector3d& u) noexcept {
-  // u = x a + y b + w n with n = a x b / |a x b|: two linear equations give x and y,
-  // the unit length gives w, the downward choice its sign.
-  const double ab = along_axis.dot(across_axis);
-  const double det = 1.0 - ab * ab;
-  if (!(det > 1e-12)) return false;
-  const double x = (sin_along - ab * sin_across) / det;
-  const double y = (sin_across - ab * sin_along) / det;
-  const Eigen::Vector3d in_plane = x * along_axis + y * across_axis;
+PlaneCone::PlaneCone(const Eigen::Vector3d& along_axis, const Eigen::Vector3d& across_axis) noexcept
+    : a_(along_axis), b_(across_axis), ab_(along_axis.dot(across_axis)) {
+  const double det = 1.0 - ab_ * ab_;
+  if (!(det > 1e-12)) return;  // parallel: no direction (inv_det_ stays 0)
+  inv_det_ = 1.0 / det;
+  n_ = along_axis.cross(across_axis) / std::sqrt(det);
+}
+
+bool PlaneCone::direction(double sin_along, double sin_across, Eigen::Vector3d& u) const noexcept {
+  // u = x a + y b + w n: two linear equations give x and y, the unit length gives w, the
+  // downward choice its sign.
+  if (inv_det_ == 0.0) return false;
+  const double x = (sin_along - ab_ * sin_across) * inv_det_;
+  const double y = (sin_across - ab_ * sin_along) * inv_det_;
+  const Eigen::Vector3d in_plane = x * a_ + y * b_;
   const double w2 = 1.0 - in_plane.squaredNorm();
   if (!(w2 >= 0.0)) return false;
-  const Eigen::Vector3d n = along_axis.cross(across_axis) / std::sqrt(det);
   double w = std::sqrt(w2);
   // Of the two solutions pick the one pointing down; the other is its mirror through the plane
   // spanned by the axes.
-  if (in_plane.z() + w * n.z() < in_plane.z() - w * n.z()) w = -w;
-  u = in_plane + w * n;
+  if (n_.z() < 0.0) w = -w;
+  u = in_plane + w * n_;
   return u.z() > 0.0;
 }
 

@@ -46,11 +46,21 @@ inline constexpr double kPi = 3.14159265358979323846;
 /// intersection of a transmit plane and a receive cone of orthogonal arrays.
 [[nodiscard]] Eigen::Vector3d steered_direction(double along_rad, double across_rad) noexcept;
 
-/// The unit vector u (z > 0) with u . along_axis = sin_along and u . across_axis = sin_across,
-/// for unit axes that are not parallel: the direction where a transmit plane (normal along_axis)
-/// meets a receive cone (axis across_axis). False when no downward solution exists.
-[[nodiscard]] bool plane_cone_direction(const Eigen::Vector3d& along_axis,
-                                        const Eigen::Vector3d& across_axis, double sin_along,
-                                        double sin_across, Eigen::Vector3d& u) noexcept;
+/// The directions where a transmit plane (normal along_axis) meets receive cones (axis
+/// across_axis), for unit axes that are not parallel. Built once per beam (the axes' products),
+/// then solved per ray.
+class PlaneCone {
+ public:
+  PlaneCone(const Eigen::Vector3d& along_axis, const Eigen::Vector3d& across_axis) noexcept;
+  /// The unit vector u (z > 0) with u . along_axis = sin_along and u . across_axis = sin_across.
+  /// False when no downward solution exists (or the axes are parallel).
+  [[nodiscard]] bool direction(double sin_along, double sin_across, Eigen::Vector3d& u) const noexcept;
+
+ private:
+  Eigen::Vector3d a_, b_;
+  Eigen::Vector3d n_ = Eigen::Vector3d::Zero();  ///< unit normal of the axes' plane
+  double ab_ = 0.0;       ///< a . b
+  double inv_det_ = 0.0;  ///< 1 / (1 - (a . b)^2); 0 for parallel axes
+};
 
 }  // namespace mbemu::sim

@@ -46,18 +46,21 @@ TEST_CASE("A transmit plane and a receive cone meet along the steered direction"
   const double along = GENERATE(0.0, 0.05, -0.1);
   const double across = GENERATE(0.0, 0.4, -1.1);
   Eigen::Vector3d u;
-  REQUIRE(plane_cone_direction(Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
-                               std::sin(along), std::sin(across), u));
+  REQUIRE(PlaneCone(Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY())
+              .direction(std::sin(along), std::sin(across), u));
   CHECK((u - steered_direction(along, across)).norm() < 1e-12);
   // With rotated, non-orthogonal axes the conditions still hold.
   const Eigen::Matrix3d c = body_to_ned(0.1, 0.05, 1.0);
   const Eigen::Vector3d a = c * Eigen::Vector3d::UnitX();
   const Eigen::Vector3d b = (c * Eigen::Vector3d(0.05, 1.0, 0.0)).normalized();
-  REQUIRE(plane_cone_direction(a, b, std::sin(along), std::sin(across), u));
+  REQUIRE(PlaneCone(a, b).direction(std::sin(along), std::sin(across), u));
   CHECK(u.norm() == Approx(1.0));
   CHECK(u.dot(a) == Approx(std::sin(along)).margin(1e-12));
   CHECK(u.dot(b) == Approx(std::sin(across)).margin(1e-12));
   CHECK(u.z() > 0.0);
+  // Parallel axes have no solution, nor has a cone that misses the plane.
+  CHECK_FALSE(PlaneCone(a, a).direction(0.0, 0.0, u));
+  CHECK_FALSE(PlaneCone(a, b).direction(0.9, 0.9, u));
 }
 
 TEST_CASE("Equidistant beams are evenly spaced on a flat seabed, equiangular in angle", "[sim]") {
