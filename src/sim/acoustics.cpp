@@ -59,4 +59,11 @@ double ensonified_area_m2(double range_m, double incidence_rad, double width_alo
   return std::min(beam_limited, pulse_limited);
 }
 
+float speckle_db(std::mt19937_64& engine) noexcept {
+  // u = (k + 1/2) 2^-23 for k < 2^23: exact in single precision, never 0 or 1, so -ln u > 0.
+  const float u = (static_cast<float>(engine() >> 41) + 0.5f) * 0x1.0p-23f;
+  constexpr float kMeanOfDb = -2.5066f;
+  return 10.0f * std::log10(-std::log(u)) - kMeanOfDb;
+}
+
 }  // namespace mbemu::sim

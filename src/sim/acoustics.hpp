@@ -1,7 +1,10 @@
 #pragma once
 // Acoustic models of the echo: absorption (Francois & Garrison 1982), transmission loss,
-// seabed backscatter (a Lambert law plus a near-normal specular lobe) and ensonified area.
-// Pure functions, thread safe. Units in the names; angles in radians unless named _deg.
+// seabed backscatter (a Lambert law plus a near-normal specular lobe), ensonified area and
+// speckle. Pure functions (speckle: of its generator), thread safe. Units in the names; angles
+// in radians unless named _deg.
+
+#include <random>
 
 namespace mbemu::sim {
 
@@ -26,5 +29,12 @@ namespace mbemu::sim {
 [[nodiscard]] double ensonified_area_m2(double range_m, double incidence_rad, double width_along_rad,
                                         double width_across_rad, double pulse_length_s,
                                         double sound_speed_m_s) noexcept;
+
+/// Speckle of one echo sample (dB, zero mean): 10 log10 of an exponentially distributed
+/// intensity (a Rayleigh amplitude), less its mean -10 gamma / ln 10 = -2.5066 dB; standard
+/// deviation 10 pi / (ln 10 sqrt 6) = 5.57 dB. Single precision (every sample of the seabed
+/// image takes one; the datagrams carry 0.1 dB): from 23 random bits, the intensity's quantiles
+/// 2^-24 .. 1 - 2^-24, so the value lies in -69.7 .. +14.7 dB.
+[[nodiscard]] float speckle_db(std::mt19937_64& engine) noexcept;
 
 }  // namespace mbemu::sim

@@ -58,13 +58,6 @@ struct Sonar::Impl {
   std::vector<double> ray_incidence_rad;  // per ray
   std::vector<double> ray_energy;         // per ray, relative
 
-  double speckle_db() noexcept {
-    // Exponentially distributed intensity (Rayleigh amplitude), in dB, zero mean.
-    double u = uniform01(speckle_engine);
-    while (u <= 0.0) u = uniform01(speckle_engine);
-    constexpr double kMeanOfDb = -2.5066;  // E[10 log10(X)], X ~ Exp(1): -10 gamma / ln 10
-    return 10.0 * std::log10(-std::log(u)) - kMeanOfDb;
-  }
 };
 
 Sonar::Sonar(SonarConfig config, std::shared_ptr<const core::Tracer> tracer,
@@ -366,13 +359,13 @@ PingStatus Sonar::ping(model::UtcNs t_tx, const NavBuffer& nav, model::Ping& out
       const double x2 = x * x;
       return 1.0 - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0 * (1.0 - x2 / 56.0)));
     };
+    const PlaneCone cone(a_true, b_true);
     for (std::size_t k = 0; k < rays; ++k) {
       const RayOffset& o = rays_[k];
       const double da = o.along_rad, dc = o.across_rad * widen;
       Eigen::Vector3d u;
-      const bool dir_ok = plane_cone_direction(a_true, b_true,
-                                               s_al * small_cos(da) + c_al * small_sin(da),
-                                               s_ac * small_cos(dc) + c_ac * small_sin(dc), u);
+      const bool dir_ok = cone.direction(s_al * small_cos(da) + c_al * small_sin(da),
+                                         s_ac * small_cos(dc) + c_ac * small_sin(dc), u);
       core::RayLaunch& l = m.launches[b * rays + k];
       l.p0_ned = origin_true;
       l.dir_ned = dir_ok ? u : Eigen::Vector3d::UnitZ();
@@ -558,7 +551,7 @@ PingStatus Sonar::ping(model::UtcNs t_tx, const NavBuffer& nav, model::Ping& out
     s.quality_factor = static_cast<float>(
         100.0 * sigma_r_m * std::cos(theta0) / std::max(1.0, rel_s.z()));
     double refl_db = bs_db;
-    if (err.speckle) refl_db += m.speckle_db();
+    if (err.speckle) refl_db += static_cast<double>(speckle_db(m.speckle_engine));
     s.reflectivity_db = static_cast<float>(refl_db);
     // Seabed image: samples over the echo, the backscatter level with speckle.
     if (p.max_si_samples_per_beam > 0) {
@@ -569,7 +562,7 @@ PingStatus Sonar::ping(model::UtcNs t_tx, const NavBuffer& nav, model::Ping& out
       s.si_centre_sample = static_cast<std::uint16_t>(n_si / 2);
       for (int k = 0; k < n_si; ++k) {
         double v_db = bs_db;
-        if (err.speckle) v_db += m.speckle_db();
+        if (err.speckle) v_db += static_cast<double>(speckle_db(m.speckle_engine));
         out.si_samples_cdb.push_back(
             static_cast<std::int16_t>(std::clamp(std::lround(v_db * 10.0), -32768L, 32767L)));
       }

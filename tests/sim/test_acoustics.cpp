@@ -1,6 +1,9 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
+#include <vector>
 
 #include "src/sim/acoustics.hpp"
 #include "src/sim/frames.hpp"
@@ -58,4 +61,35 @@ TEST_CASE("The ensonified area is beam limited at nadir and pulse limited obliqu
   // 60 deg, 200 m: r w c tau / (2 sin).
   CHECK(ensonified_area_m2(200.0, deg2rad(60.0), w, w, 1e-4, 1500.0) ==
         Approx(200.0 * w * 1500.0 * 1e-4 / (2.0 * std::sin(deg2rad(60.0)))));
+}
+
+TEST_CASE("Speckle in dB follows 10 log10 of an exponential intensity, zero mean", "[sim]") {
+  std::mt19937_64 engine(7);
+  constexpr int kN = 200000;
+  std::vector<double> v(kN);
+  double sum = 0.0, sum2 = 0.0;
+  int non_finite = 0;
+  for (double& x : v) {
+    x = static_cast<double>(speckle_db(engine));
+    non_finite += std::isfinite(x) ? 0 : 1;
+    sum += x;
+    sum2 += x * x;
+  }
+  REQUIRE(non_finite == 0);
+  const double mean = sum / kN;
+  const double sd = std::sqrt(sum2 / kN - mean * mean);
+  const double sd_exact = 10.0 * M_PI / (std::log(10.0) * std::sqrt(6.0));  // 5.57 dB
+  CHECK(std::fabs(mean) < 4.0 * sd_exact / std::sqrt(double(kN)));
+  CHECK(sd == Approx(sd_exact).epsilon(0.01));
+  // The distribution: P(Y <= y) = 1 - exp(-10^((y + mean_of_db) / 10)), at a few quantiles
+  // (binomial standard error below 0.0012).
+  std::sort(v.begin(), v.end());
+  for (const double y : {-20.0, -5.0, 0.0, 3.0, 8.0}) {
+    const double cdf = 1.0 - std::exp(-std::pow(10.0, (y - 2.5066) / 10.0));
+    const double frac =
+        static_cast<double>(std::upper_bound(v.begin(), v.end(), y) - v.begin()) / kN;
+    CHECK(frac == Approx(cdf).margin(0.005));
+  }
+  CHECK(v.front() >= -69.8);
+  CHECK(v.back() <= 14.8);
 }
