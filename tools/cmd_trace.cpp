@@ -103,7 +103,7 @@ int run_trace(const Args& args) {
     if (h.ok()) {
       ++n_hit;
       std::snprintf(buf, sizeof buf, "1,%.6f,%.6f,%.6f,%.12g,%.6f,%.9f", h.p_ned.x(), h.p_ned.y(),
-                    h.p_ned.z(), h.t_oneway_s, h.path_m, h.theta_rad * 180.0 / M_PI);
+                    h.p_ned.z(), h.t_oneway_s, h.path_m, h.theta.rad() * 180.0 / M_PI);
       *out << rays[i].id << ',' << buf << '\n';
     } else {
       *out << rays[i].id << ",0,,,,,,\n";

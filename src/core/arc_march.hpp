@@ -79,7 +79,7 @@ struct MarchLimits {
   hit.p_ned = o;
   hit.t_oneway_s = 0.0;
   hit.path_m = 0.0;
-  hit.theta_rad = start.theta_rad;
+  hit.theta = start.theta;
   return true;
 }
 

@@ -194,7 +194,7 @@ Hit DasrmTracer::march(const Ray& ray, BundledScratch& scratch) const noexcept {
       hit.p_ned = ray.position(ph);
       hit.t_oneway_s = ph.t_s;
       hit.path_m = ph.path_m;
-      hit.theta_rad = ph.theta_rad;
+      hit.theta = ph.theta;
       return hit;
     }
     if (turns) {

@@ -94,7 +94,12 @@ Hit FixedStepBvhTracer::march(const Ray& ray, BundledScratch& scratch) const noe
         hit.p_ned = p;
         hit.t_oneway_s = pa.t_s + bh.t * (pb.t_s - pa.t_s);
         hit.path_m = s_m + bh.t * (sb_m - s_m);
-        hit.theta_rad = pa.theta_rad + bh.t * (pb.theta_rad - pa.theta_rad);
+        // Between the step's ends (the baseline's coarse answer): the direction interpolated
+        // and renormalised.
+        const double sin_t = pa.theta.sin + bh.t * (pb.theta.sin - pa.theta.sin);
+        const double cos_t = pa.theta.cos + bh.t * (pb.theta.cos - pa.theta.cos);
+        const double inv_norm = 1.0 / std::sqrt(sin_t * sin_t + cos_t * cos_t);
+        hit.theta = {sin_t * inv_norm, cos_t * inv_norm};
         return hit;
       }
     }

@@ -259,7 +259,7 @@ Hit Walk::make_hit(double z) noexcept {
   hit.p_ned = ray_.position(pt);
   hit.t_oneway_s = pt.t_s;
   hit.path_m = pt.path_m;
-  hit.theta_rad = pt.theta_rad;
+  hit.theta = pt.theta;
   return hit;
 }
 

@@ -7,6 +7,8 @@
 
 #include <Eigen/Core>
 
+#include "src/core/vertical_angle.hpp"
+
 namespace mbemu::core {
 
 enum class HitStatus : std::uint8_t {
@@ -21,7 +23,7 @@ struct Hit {
   Eigen::Vector3d p_ned = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   double t_oneway_s = std::numeric_limits<double>::quiet_NaN();  ///< one-way travel time (s)
   double path_m = std::numeric_limits<double>::quiet_NaN();      ///< arc length along the ray (m)
-  double theta_rad = std::numeric_limits<double>::quiet_NaN();   ///< ray angle from vertical at arrival
+  VerticalAngle theta;  ///< ray angle from the vertical at arrival
   [[nodiscard]] bool ok() const noexcept { return status == HitStatus::hit; }
 };
 

@@ -216,7 +216,7 @@ void Ray::point_in_segment(const Node& n, double depth_m, double cos2,
   out.h_m = n.h_m + st.dh_m;
   out.t_s = n.t_s + st.dt_s;
   out.path_m = n.s_m + st.ds_m;
-  out.theta_rad = std::atan2(p_ * c2, cos2);
+  out.theta = {p_ * c2, cos2};
 }
 
 bool Ray::at_depth(double depth_m, RayPoint& out) const noexcept {
@@ -254,7 +254,8 @@ bool Ray::at_path_length(double path_m, RayPoint& out) const noexcept {
   out.h_m = n.h_m + dh;
   out.t_s = n.t_s + layer::dt_s(n.g_per_s, dz, n.c_m_s, c2, n.cos, cos2);
   out.path_m = path_m;
-  out.theta_rad = std::atan2(sin1, n.cos) + d;
+  // The angle turned by d from the node's: sin and cos by the same rotation as cos2.
+  out.theta = {std::min(1.0, sin1 * (1.0 - d * omc_over) + n.cos * d * sin_over), cos2};
   return true;
 }
 
@@ -274,7 +275,7 @@ bool Ray::at_time(double t_s, RayPoint& out) const noexcept {
   out.h_m = n.h_m + layer::dh_m(p_, dz, n.c_m_s, c2, n.cos, cos2);
   out.t_s = t_s;
   out.path_m = n.s_m + layer::ds_m(p_, n.g_per_s, dz, n.c_m_s, c2, n.cos, cos2);
-  out.theta_rad = std::atan2(p_ * c2, cos2);
+  out.theta = {p_ * c2, cos2};
   return true;
 }
 

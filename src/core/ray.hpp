@@ -17,6 +17,7 @@
 
 #include "src/core/layer_math.hpp"
 #include "src/core/svp_layers.hpp"
+#include "src/core/vertical_angle.hpp"
 
 namespace mbemu::core {
 
@@ -26,7 +27,7 @@ struct RayPoint {
   double h_m = 0.0;       ///< horizontal distance from the start along the azimuth (m)
   double t_s = 0.0;       ///< one-way travel time from the start (s)
   double path_m = 0.0;    ///< arc length from the start (m)
-  double theta_rad = 0.0; ///< angle from the vertical at this point
+  VerticalAngle theta{0.0, 1.0};  ///< angle from the vertical at this point
 };
 
 class Ray {

@@ -403,7 +403,7 @@ PingStatus Sonar::ping(model::UtcNs t_tx, const NavBuffer& nav, model::Ping& out
     const double horiz = std::sqrt(launch_dir.x() * launch_dir.x() + launch_dir.y() * launch_dir.y());
     const double ca = horiz > 1e-12 ? launch_dir.x() / horiz : 1.0;
     const double sa = horiz > 1e-12 ? launch_dir.y() / horiz : 0.0;
-    const double st = std::sin(h.theta_rad), ct = std::cos(h.theta_rad);
+    const double st = h.theta.sin, ct = h.theta.cos;
     // cos(incidence) = -arrival . n_up with n_up = (dx, dy, -1) / |.|.
     return std::clamp((ct - st * (ca * dx + sa * dy)) / std::sqrt(1.0 + dx * dx + dy * dy), -1.0, 1.0);
   };

@@ -112,7 +112,7 @@ Hit reference_trace(const core::HeightField& field, const core::SvpLayers& svp,
     hit.p_ned = launch.p0_ned;
     hit.t_oneway_s = 0.0;
     hit.path_m = 0.0;
-    hit.theta_rad = std::atan2(horizontal, dir.z());
+    hit.theta = core::VerticalAngle::from_rad(std::atan2(horizontal, dir.z()));
     return hit;
   }
 
@@ -185,7 +185,7 @@ Hit reference_trace(const core::HeightField& field, const core::SvpLayers& svp,
         hit.p_ned = Eigen::Vector3d(x0 + h_hit * cos_az, y0 + h_hit * sin_az, arc.z(s_hit));
         hit.t_oneway_s = t_total + arc.time(s, s_hit);
         hit.path_m = s_total + s_hit;
-        hit.theta_rad = theta_e + arc.k * s_hit;
+        hit.theta = core::VerticalAngle::from_rad(theta_e + arc.k * s_hit);
         return hit;
       }
       t_total += arc.time(s, s_next);

@@ -144,8 +144,8 @@ TEST_CASE("The fixed-step BVH caster finds every hit the references find, within
         // differences of the triangulated depth over 5 cm).
         const Vector3d dir = ray.dir_ned.normalized();
         const double az = std::atan2(dir.y(), dir.x());
-        const Vector3d u(std::sin(want.theta_rad) * std::cos(az),
-                         std::sin(want.theta_rad) * std::sin(az), std::cos(want.theta_rad));
+        const Vector3d u(std::sin(want.theta.rad()) * std::cos(az),
+                         std::sin(want.theta.rad()) * std::sin(az), std::cos(want.theta.rad()));
         HitStatus st = HitStatus::hit;
         const double e = 0.05;
         const double x = want.p_ned.x();

@@ -53,7 +53,7 @@ TEST_CASE("DASRM agrees with the dense references to 1 cm and 1e-6 of travel tim
         CHECK((got.p_ned - want.p_ned).norm() < 0.01);
         CHECK(std::abs(got.t_oneway_s - want.t_oneway_s) < 1e-6 * want.t_oneway_s);
         CHECK(std::abs(got.path_m - want.path_m) < 0.01);
-        CHECK(std::abs(got.theta_rad - want.theta_rad) < 1e-5);
+        CHECK(std::abs(got.theta.rad() - want.theta.rad()) < 1e-5);
       }
       INFO(terrain.name << ", " << svp.name);
       CHECK(hits >= 20);
@@ -132,7 +132,7 @@ TEST_CASE("DASRM in isovelocity water follows straight lines to a flat seabed", 
       CHECK((h.p_ned - want).norm() < 1e-6);
       CHECK(h.path_m == Approx(range).epsilon(1e-9));
       CHECK(h.t_oneway_s == Approx(range / 1500.0).epsilon(1e-9));
-      CHECK(h.theta_rad == Approx(th).margin(1e-9));
+      CHECK(h.theta.rad() == Approx(th).margin(1e-9));
     }
   }
 }
@@ -166,7 +166,7 @@ TEST_CASE("DASRM in one constant-gradient layer follows a circular arc", "[core]
     CHECK(h.p_ned.z() == Approx(400.0).margin(1e-6));
     CHECK(h.p_ned.y() - 1000.0 == Approx(h_want).margin(1e-5));
     CHECK(h.t_oneway_s == Approx(t_want).epsilon(1e-9));
-    CHECK(h.theta_rad == Approx(th).margin(1e-9));
+    CHECK(h.theta.rad() == Approx(th).margin(1e-9));
   }
 }
 

@@ -81,7 +81,7 @@ TEST_CASE("DASRM and the BVH caster agree with the reference on a real BAG with 
         // sag / cos(theta) at most.
         const double p = std::sin(th) / svp.speed_at(p0.z());
         const double sag_m = 20.0 * 20.0 * p * g_max / 8.0;
-        CHECK((b.p_ned - want.p_ned).norm() <= sag_m / std::max(std::cos(want.theta_rad), 0.1) + 1e-3);
+        CHECK((b.p_ned - want.p_ned).norm() <= sag_m / std::max(std::cos(want.theta.rad()), 0.1) + 1e-3);
       }
     }
   }

@@ -55,7 +55,7 @@ void compare(const HasrmTracer& tracer, const SvpLayers& svp, const RayLaunch& r
   CHECK((got.p_ned - ref.p_ned).norm() < 0.01);
   CHECK(std::fabs(got.t_oneway_s - ref.t_oneway_s) < 1e-6 * ref.t_oneway_s);
   CHECK(std::fabs(got.path_m - ref.path_m) < 0.01);
-  CHECK(std::fabs(got.theta_rad - ref.theta_rad) < 1e-4);
+  CHECK(std::fabs(got.theta.rad() - ref.theta.rad()) < 1e-4);
   // The reported point lies on the bilinear surface.
   CHECK(std::fabs(got.p_ned.z() - tracer.field().depth_at(got.p_ned.x(), got.p_ned.y())) < 1e-6);
 }

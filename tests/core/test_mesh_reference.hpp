@@ -142,7 +142,7 @@ inline core::Hit triangulated_reference(const core::HeightField& f, const core::
       hit.p_ned = ray.position(pt);
       hit.t_oneway_s = pt.t_s;
       hit.path_m = pt.path_m;
-      hit.theta_rad = pt.theta_rad;
+      hit.theta = pt.theta;
       return hit;
     }
     prev = s;

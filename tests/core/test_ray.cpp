@@ -64,7 +64,7 @@ SvpLayers linear_svp(double c0, double g, double max_depth) {
 
 bool finite(const RayPoint& pt) {
   return std::isfinite(pt.depth_m) && std::isfinite(pt.h_m) && std::isfinite(pt.t_s) &&
-         std::isfinite(pt.path_m) && std::isfinite(pt.theta_rad);
+         std::isfinite(pt.path_m) && std::isfinite(pt.theta.rad());
 }
 
 }  // namespace
@@ -85,7 +85,7 @@ TEST_CASE("Constant sound speed gives straight rays", "[core]") {
     CHECK(pt.h_m == Approx(dz * std::tan(theta)).epsilon(1e-12).margin(1e-12));
     CHECK(pt.path_m == Approx(dz / std::cos(theta)).epsilon(1e-12).margin(1e-12));
     CHECK(pt.t_s == Approx(dz / (1500.0 * std::cos(theta))).epsilon(1e-12).margin(1e-15));
-    CHECK(pt.theta_rad == Approx(theta).margin(1e-12));
+    CHECK(pt.theta.rad() == Approx(theta).margin(1e-12));
     // On the straight line p0 + path * dir.
     const Eigen::Vector3d expect = p0 + pt.path_m * direction(theta, az);
     CHECK((ray.position(pt) - expect).norm() < 1e-9 * (1.0 + pt.path_m));
@@ -115,8 +115,8 @@ TEST_CASE("One constant-gradient layer gives circular arcs", "[core]") {
     REQUIRE(finite(pt));
     CHECK(std::hypot(pt.h_m - hc, pt.depth_m - zc) == Approx(std::fabs(radius)).epsilon(1e-11));
     // Snell's law and the arc length of a circle.
-    CHECK(std::sin(pt.theta_rad) == Approx(p * svp.speed_at(z)).epsilon(1e-11));
-    CHECK(pt.path_m == Approx(radius * (pt.theta_rad - theta0)).epsilon(1e-9));
+    CHECK(std::sin(pt.theta.rad()) == Approx(p * svp.speed_at(z)).epsilon(1e-11));
+    CHECK(pt.path_m == Approx(radius * (pt.theta.rad() - theta0)).epsilon(1e-9));
   }
 }
 
@@ -151,7 +151,7 @@ TEST_CASE("Turning rays are reported at the turning depth and never give NaN", "
   RayPoint pt;
   REQUIRE(ray.at_depth(ray.turning_depth_m(), pt));
   CHECK(finite(pt));
-  CHECK(pt.theta_rad == Approx(kPi / 2.0).margin(1e-6));
+  CHECK(pt.theta.rad() == Approx(kPi / 2.0).margin(1e-6));
   // The arc's half chord: h = R cos(theta0) at the turning point.
   CHECK(pt.h_m == Approx(std::cos(theta0) / (p * 0.1)).epsilon(1e-9));
   CHECK_FALSE(ray.at_depth(z_turn + 1e-3, pt));
@@ -196,7 +196,7 @@ TEST_CASE("Rays at and near the vertical are exact", "[core]") {
   CHECK(pt.h_m == 0.0);
   CHECK(pt.path_m == Approx(1000.0).epsilon(1e-14));
   CHECK(pt.t_s == Approx(t_expect).epsilon(1e-12));
-  CHECK(pt.theta_rad == 0.0);
+  CHECK(pt.theta.rad() == 0.0);
   // A tiny angle: tan(theta(z)) ~ theta c(z) / c0, so h ~ theta / c0 * integral of c dz.
   const double tiny = 1e-10;
   Ray near;
@@ -223,7 +223,7 @@ TEST_CASE("Near-horizontal rays stay finite and exact", "[core]") {
   REQUIRE(munk.init(svp, Eigen::Vector3d(0.0, 0.0, 200.0), direction(theta, 0.0)));
   REQUIRE(munk.at_depth(1000.0, pt));
   CHECK(finite(pt));
-  CHECK(pt.theta_rad < theta);
+  CHECK(pt.theta.rad() < theta);
   CHECK_FALSE(munk.init(svp, Eigen::Vector3d::Zero(), Eigen::Vector3d(1.0, 0.0, 0.0)));
   CHECK_FALSE(munk.init(svp, Eigen::Vector3d::Zero(), Eigen::Vector3d(1.0, 0.0, -0.1)));
 }

@@ -37,7 +37,7 @@ void same_point(const RayPoint& a, const RayPoint& b) {
   CHECK(a.h_m == Approx(b.h_m).epsilon(1e-12).margin(1e-9));
   CHECK(a.t_s == Approx(b.t_s).epsilon(1e-12).margin(1e-15));
   CHECK(a.path_m == Approx(b.path_m).epsilon(1e-12).margin(1e-9));
-  CHECK(a.theta_rad == Approx(b.theta_rad).epsilon(1e-12).margin(1e-12));
+  CHECK(a.theta.rad() == Approx(b.theta.rad()).epsilon(1e-12).margin(1e-12));
 }
 
 }  // namespace

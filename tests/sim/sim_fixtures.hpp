@@ -47,7 +47,7 @@ class FlatTracer final : public core::Tracer {
     h.p_ned = p;
     h.t_oneway_s = pt.t_s;
     h.path_m = pt.path_m;
-    h.theta_rad = pt.theta_rad;
+    h.theta = pt.theta;
     return h;
   }
   [[nodiscard]] const char* name() const noexcept override { return "flat-test"; }
