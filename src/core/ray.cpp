@@ -18,21 +18,30 @@ bool Ray::init(const SvpLayers& svp, const Eigen::Vector3d& p0_ned,
                const Eigen::Vector3d& dir_ned) noexcept {
   svp_ = nullptr;
   if (!p0_ned.allFinite() || !dir_ned.allFinite() || !(dir_ned.z() > 0.0)) return false;
-  // Scaled by the largest component first: no overflow or underflow (std::hypot is slow).
-  const double scale = std::max({std::fabs(dir_ned.x()), std::fabs(dir_ned.y()), dir_ned.z()});
-  const double dx = dir_ned.x() / scale;
-  const double dy = dir_ned.y() / scale;
-  const double dz = dir_ned.z() / scale;
-  const double hxy = std::sqrt(dx * dx + dy * dy);
-  const double norm = std::sqrt(hxy * hxy + dz * dz);
+  double dx = dir_ned.x();
+  double dy = dir_ned.y();
+  double dz = dir_ned.z();
+  // Directions of ordinary length as they are; others scaled by their largest component first,
+  // so that the squares neither overflow nor underflow (std::hypot is slow).
+  const double norm2 = dx * dx + dy * dy + dz * dz;
+  if (!(norm2 > 1e-200 && norm2 < 1e200)) {
+    const double scale = std::max({std::fabs(dx), std::fabs(dy), dz});
+    dx /= scale;
+    dy /= scale;
+    dz /= scale;
+  }
+  const double hxy2 = dx * dx + dy * dy;
+  const double hxy = std::sqrt(hxy2);
+  const double inv_norm = 1.0 / std::sqrt(hxy2 + dz * dz);
   if (hxy > 0.0) {
-    cos_az_ = dx / hxy;
-    sin_az_ = dy / hxy;
+    const double inv_hxy = 1.0 / hxy;
+    cos_az_ = dx * inv_hxy;
+    sin_az_ = dy * inv_hxy;
   } else {
     cos_az_ = 1.0;
     sin_az_ = 0.0;
   }
-  return start(svp, p0_ned, hxy / norm, dz / norm);
+  return start(svp, p0_ned, hxy * inv_norm, dz * inv_norm);
 }
 
 bool Ray::init_angle(const SvpLayers& svp, const Eigen::Vector3d& p0_ned, double theta0_rad,

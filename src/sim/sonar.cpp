@@ -524,11 +524,11 @@ PingStatus Sonar::ping(model::UtcNs t_tx, const NavBuffer& nav, model::Ping& out
       twtt_meas += err.twtt_noise_scale * sigma_t_s * m.twtt_normal(m.twtt_engine);
 
     // The sonar's measurement: its intended beam through its SVP for the detected time.
-    const Eigen::Vector3d& d_n = m.intended_ned[b];
-    const double theta0 = std::acos(std::clamp(d_n.z(), -1.0, 1.0));
-    const double az = std::atan2(d_n.y(), d_n.x());
+    const Eigen::Vector3d& d_n = m.intended_ned[b];  // unit
+    const double cos_theta0 = std::clamp(d_n.z(), 0.0, 1.0);
+    const double sin_theta0 = std::sqrt(1.0 - cos_theta0 * cos_theta0);
     core::RayPoint pt;
-    if (!m.sonar_ray.init_angle(sonar_svp_, origin_meas, theta0, az) ||
+    if (!m.sonar_ray.init(sonar_svp_, origin_meas, d_n) ||
         !m.sonar_ray.at_time(0.5 * twtt_meas, pt)) {
       reject(model::InvalidReason::refracted);
       continue;
@@ -546,10 +546,9 @@ PingStatus Sonar::ping(model::UtcNs t_tx, const NavBuffer& nav, model::Ping& out
     s.echo_length_s = static_cast<float>(echo_s);
     s.detection_window_s = static_cast<float>(2.0 * echo_s);
     const double sigma_r_m = 0.5 * c_mean * sigma_t_s * std::max(err.twtt_noise_scale, 1.0);
-    s.uncertainty_vertical_m = static_cast<float>(sigma_r_m * std::cos(theta0));
-    s.uncertainty_horizontal_m = static_cast<float>(sigma_r_m * std::sin(theta0));
-    s.quality_factor = static_cast<float>(
-        100.0 * sigma_r_m * std::cos(theta0) / std::max(1.0, rel_s.z()));
+    s.uncertainty_vertical_m = static_cast<float>(sigma_r_m * cos_theta0);
+    s.uncertainty_horizontal_m = static_cast<float>(sigma_r_m * sin_theta0);
+    s.quality_factor = static_cast<float>(100.0 * sigma_r_m * cos_theta0 / std::max(1.0, rel_s.z()));
     double refl_db = bs_db;
     if (err.speckle) refl_db += static_cast<double>(speckle_db(m.speckle_engine));
     s.reflectivity_db = static_cast<float>(refl_db);

@@ -254,5 +254,35 @@ TEST_CASE("Time to point inverts depth to time", "[core]") {
     CHECK(at_s.depth_m == Approx(z).epsilon(1e-9));
     CHECK(at_s.h_m == Approx(at_z.h_m).epsilon(1e-9).margin(1e-9));
     CHECK(at_s.t_s == Approx(at_z.t_s).epsilon(1e-9));
+    // The three agree on the arrival angle, held as sine and cosine of unit norm.
+    for (const RayPoint* q : {&at_t, &at_s}) {
+      CHECK(q->theta.sin == Approx(at_z.theta.sin).epsilon(1e-8).margin(1e-9));
+      CHECK(q->theta.cos == Approx(at_z.theta.cos).epsilon(1e-8).margin(1e-9));
+      CHECK(std::hypot(q->theta.sin, q->theta.cos) == Approx(1.0).epsilon(1e-12));
+    }
+    CHECK(at_z.theta.sin == Approx(ray.snell_p_s_per_m() * svp.speed_at(z)).epsilon(1e-12));
   }
+}
+
+TEST_CASE("A direction's length does not matter, from tiny to huge", "[core]") {
+  const SvpLayers svp = mbemu::core::thermocline_svp();
+  const Eigen::Vector3d u = direction(deg2rad(52.0), deg2rad(-33.0));
+  Ray unit;
+  REQUIRE(unit.init(svp, Eigen::Vector3d(1.0, 2.0, 3.0), u));
+  RayPoint want;
+  REQUIRE(unit.at_depth(60.0, want));
+  for (const double scale : {1e-300, 1e-120, 0.37, 8.0, 1e150, 1e300}) {
+    Ray ray;
+    REQUIRE(ray.init(svp, Eigen::Vector3d(1.0, 2.0, 3.0), scale * u));
+    CHECK(ray.snell_p_s_per_m() == Approx(unit.snell_p_s_per_m()).epsilon(1e-14));
+    CHECK(ray.cos_azimuth() == Approx(unit.cos_azimuth()).epsilon(1e-14));
+    CHECK(ray.sin_azimuth() == Approx(unit.sin_azimuth()).epsilon(1e-14));
+    RayPoint got;
+    REQUIRE(ray.at_depth(60.0, got));
+    CHECK(got.h_m == Approx(want.h_m).epsilon(1e-13));
+    CHECK(got.t_s == Approx(want.t_s).epsilon(1e-13));
+  }
+  Ray vertical;
+  REQUIRE(vertical.init(svp, Eigen::Vector3d::Zero(), Eigen::Vector3d(0.0, 0.0, 1e-310)));
+  CHECK(vertical.snell_p_s_per_m() == 0.0);
 }
