@@ -206,16 +206,6 @@ void Ray::cover_depth(double depth_m) const noexcept {
   }
 }
 
-std::size_t Ray::segment_search(double depth_m) const noexcept {
-  // Node k >= 1 lies on profile point first_point_ + k - 1 (a constant-time lookup), except
-  // the turning node, last, which starts its own segment at the turning depth.
-  const std::size_t above = svp_->points_above(depth_m);
-  std::size_t k = above <= first_point_ ? 0 : std::min(above - first_point_, nodes_.size() - 1);
-  if (k + 1 < nodes_.size() && nodes_[k + 1].z_m <= depth_m) ++k;
-  hint_ = k;
-  return k;
-}
-
 void Ray::point_in_segment(const Node& n, double depth_m, double cos2,
                            RayPoint& out) const noexcept {
   const double dz = depth_m - n.z_m;

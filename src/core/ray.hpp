@@ -7,6 +7,7 @@
 // A Ray is not thread safe (even its const queries extend the lazily built table); make one per
 // thread (init reuses its storage: no allocation once its capacity covers the profile).
 
+#include <algorithm>
 #include <cstddef>
 #include <limits>
 #include <memory>
@@ -101,9 +102,14 @@ class Ray {
     if (nodes_[h].z_m <= depth_m && (h + 1 == nodes_.size() || depth_m < nodes_[h + 1].z_m)) {
       return h;
     }
-    return segment_search(depth_m);
+    // Node k >= 1 lies on profile point first_point_ + k - 1 (a constant-time lookup), except
+    // the turning node, last, which starts its own segment at the turning depth.
+    const std::size_t above = svp_->points_above(depth_m);
+    std::size_t k = above <= first_point_ ? 0 : std::min(above - first_point_, nodes_.size() - 1);
+    if (k + 1 < nodes_.size() && nodes_[k + 1].z_m <= depth_m) ++k;
+    hint_ = k;
+    return k;
   }
-  [[nodiscard]] std::size_t segment_search(double depth_m) const noexcept;
   /// Fills out from a node and a depth step inside its segment.
   void point_in_segment(const Node& n, double depth_m, double cos2, RayPoint& out) const noexcept;
 
