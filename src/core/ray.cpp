@@ -260,7 +260,7 @@ bool Ray::at_path_length(double path_m, RayPoint& out) const noexcept {
 
 bool Ray::at_time(double t_s, RayPoint& out) const noexcept {
   if (svp_ == nullptr || !(t_s >= 0.0) || !std::isfinite(t_s)) return false;
-  while (!complete_ && nodes_.back().t_s < t_s) extend_run(4);
+  while (!complete_ && nodes_.back().t_s < t_s) extend_run(16);
   if (t_s > nodes_.back().t_s && std::isfinite(turning_depth_m_)) return false;
   const auto it = std::upper_bound(nodes_.begin(), nodes_.end(), t_s,
                                    [](double t, const Node& n) { return t < n.t_s; });
