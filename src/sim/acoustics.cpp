@@ -1,8 +1,12 @@
 #include "src/sim/acoustics.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+
+#include "src/core/simd.hpp"
 
 namespace mbemu::sim {
 
@@ -59,11 +63,36 @@ double ensonified_area_m2(double range_m, double incidence_rad, double width_alo
   return std::min(beam_limited, pulse_limited);
 }
 
-float speckle_db(std::mt19937_64& engine) noexcept {
-  // u = (k + 1/2) 2^-23 for k < 2^23: exact in single precision, never 0 or 1, so -ln u > 0.
-  const float u = (static_cast<float>(engine() >> 41) + 0.5f) * 0x1.0p-23f;
+float ln_single(float x) noexcept {
+  // Integer arithmetic only (no selects): the loops of it vectorise.
+  const auto bits = std::bit_cast<std::uint32_t>(x);
+  const std::uint32_t mantissa = bits & 0x007fffffu;
+  const std::uint32_t high = mantissa > 0x3504f3u ? 1u : 0u;  // 1.mantissa > sqrt(2)
+  // m = 1.mantissa, halved when high: [sqrt(1/2), sqrt(2)), exact.
+  const float m = std::bit_cast<float>(mantissa | ((127u - high) << 23));
+  const auto e = static_cast<std::int32_t>((bits >> 23) + high) - 127;
+  const float y = (m - 1.0f) / (m + 1.0f);  // m - 1 exact (Sterbenz)
+  const float y2 = y * y;
+  const float series =
+      y * (2.0f + y2 * (2.0f / 3.0f + y2 * (2.0f / 5.0f + y2 * (2.0f / 7.0f + y2 * (2.0f / 9.0f)))));
+  return static_cast<float>(e) * 0.693147180559945f + series;
+}
+
+namespace {
+/// The transform of speckle_db over drawn uniforms (in place), kept apart so it vectorises.
+MBEMU_SIMD_CLONES
+void speckle_from_uniform(float* v, std::size_t n) noexcept {
+  constexpr float kDbPerNeper = 4.34294481903252f;  // 10 / ln 10
   constexpr float kMeanOfDb = -2.5066f;
-  return 10.0f * std::log10(-std::log(u)) - kMeanOfDb;
+  for (std::size_t k = 0; k < n; ++k) v[k] = kDbPerNeper * ln_single(-ln_single(v[k])) - kMeanOfDb;
+}
+}  // namespace
+
+void speckle_db(std::mt19937_64& engine, std::span<float> out) noexcept {
+  // u = (k + 1/2) 2^-23 for k < 2^23: exact in single precision, never 0 or 1, so -ln u > 0
+  // and both logarithms take normal numbers.
+  for (float& u : out) u = (static_cast<float>(engine() >> 41) + 0.5f) * 0x1.0p-23f;
+  speckle_from_uniform(out.data(), out.size());
 }
 
 }  // namespace mbemu::sim

@@ -5,6 +5,7 @@
 // in radians unless named _deg.
 
 #include <random>
+#include <span>
 
 namespace mbemu::sim {
 
@@ -30,11 +31,24 @@ namespace mbemu::sim {
                                         double width_across_rad, double pulse_length_s,
                                         double sound_speed_m_s) noexcept;
 
-/// Speckle of one echo sample (dB, zero mean): 10 log10 of an exponentially distributed
-/// intensity (a Rayleigh amplitude), less its mean -10 gamma / ln 10 = -2.5066 dB; standard
-/// deviation 10 pi / (ln 10 sqrt 6) = 5.57 dB. Single precision (every sample of the seabed
-/// image takes one; the datagrams carry 0.1 dB): from 23 random bits, the intensity's quantiles
-/// 2^-24 .. 1 - 2^-24, so the value lies in -69.7 .. +14.7 dB.
-[[nodiscard]] float speckle_db(std::mt19937_64& engine) noexcept;
+/// Speckle of echo samples (dB, zero mean), one per element of out: 10 log10 of an
+/// exponentially distributed intensity (a Rayleigh amplitude), less its mean
+/// -10 gamma / ln 10 = -2.5066 dB; standard deviation 10 pi / (ln 10 sqrt 6) = 5.57 dB.
+/// Single precision (every sample of the seabed image takes one; the datagrams carry 0.1 dB),
+/// logarithms by ln_single below: from 23 random bits each, the intensity's quantiles
+/// 2^-24 .. 1 - 2^-24, so values lie in -69.7 .. +14.7 dB. One draw of the engine per sample,
+/// in order.
+void speckle_db(std::mt19937_64& engine, std::span<float> out) noexcept;
+[[nodiscard]] inline float speckle_db(std::mt19937_64& engine) noexcept {
+  float v = 0.0f;
+  speckle_db(engine, std::span(&v, 1));
+  return v;
+}
+
+/// Natural logarithm of a positive normal float, branch free so that loops over arrays
+/// vectorise: x = 2^e m with m in [sqrt(1/2), sqrt(2)), ln m = 2 atanh(y) with
+/// y = (m - 1) / (m + 1), |y| < 0.1716, by its series to y^9 (truncation below 1e-9).
+/// Relative error within a few float roundings (tested against std::log).
+[[nodiscard]] float ln_single(float x) noexcept;
 
 }  // namespace mbemu::sim

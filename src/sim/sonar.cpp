@@ -57,6 +57,7 @@ struct Sonar::Impl {
   std::vector<std::uint8_t> beam_ok;      // per beam: its launch was possible
   std::vector<double> ray_incidence_rad;  // per ray
   std::vector<double> ray_energy;         // per ray, relative
+  std::vector<float> speckle_db;          // one beam's seabed-image samples
 
 };
 
@@ -559,9 +560,10 @@ PingStatus Sonar::ping(model::UtcNs t_tx, const NavBuffer& nav, model::Ping& out
       s.si_first_sample = static_cast<std::uint32_t>(out.si_samples_cdb.size());
       s.si_num_samples = static_cast<std::uint16_t>(n_si);
       s.si_centre_sample = static_cast<std::uint16_t>(n_si / 2);
-      for (int k = 0; k < n_si; ++k) {
-        double v_db = bs_db;
-        if (err.speckle) v_db += static_cast<double>(speckle_db(m.speckle_engine));
+      m.speckle_db.assign(static_cast<std::size_t>(n_si), 0.0f);
+      if (err.speckle) speckle_db(m.speckle_engine, m.speckle_db);
+      for (const float speckle : m.speckle_db) {
+        const double v_db = bs_db + static_cast<double>(speckle);
         out.si_samples_cdb.push_back(
             static_cast<std::int16_t>(std::clamp(std::lround(v_db * 10.0), -32768L, 32767L)));
       }

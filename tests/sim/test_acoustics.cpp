@@ -93,3 +93,27 @@ TEST_CASE("Speckle in dB follows 10 log10 of an exponential intensity, zero mean
   CHECK(v.front() >= -69.8);
   CHECK(v.back() <= 14.8);
 }
+
+TEST_CASE("The single-precision logarithm agrees with std::log", "[sim]") {
+  // Over the speckle's whole range of arguments and beyond: relative error in float roundings.
+  double worst = 0.0;
+  for (float x = 1e-30f; x < 1e30f; x *= 1.0007f) {
+    const double want = std::log(static_cast<double>(x));
+    const double got = static_cast<double>(ln_single(x));
+    worst = std::max(worst, std::fabs(got - want) / std::max(std::fabs(want), 1.0));
+  }
+  CHECK(worst < 3e-7);
+  // Close to 1, where ln x ~ x - 1: relative to the value itself.
+  for (const float x : {1.0f - 0x1.0p-24f, 1.0f + 0x1.0p-23f, 0.999f, 1.001f}) {
+    const double want = std::log(static_cast<double>(x));
+    CHECK(static_cast<double>(ln_single(x)) == Approx(want).epsilon(1e-6));
+  }
+  CHECK(ln_single(1.0f) == 0.0f);
+}
+
+TEST_CASE("Speckle of many samples is the sequence of single draws", "[sim]") {
+  std::mt19937_64 a(3), b(3);
+  std::vector<float> many(37);
+  speckle_db(a, many);
+  for (const float v : many) CHECK(v == speckle_db(b));
+}
