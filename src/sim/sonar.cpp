@@ -55,8 +55,6 @@ struct Sonar::Impl {
   std::vector<Eigen::Vector3d> intended_ned;  // per beam: the direction the sonar believes
   std::vector<double> steer_across_sin;   // per beam: commanded sin of the rx steering angle
   std::vector<std::uint8_t> beam_ok;      // per beam: its launch was possible
-  std::vector<double> ray_incidence_rad;  // per ray
-  std::vector<double> ray_energy;         // per ray, relative
   std::vector<float> speckle_db;          // one beam's seabed-image samples
 
 };
@@ -98,8 +96,6 @@ Sonar::Sonar(SonarConfig config, std::shared_ptr<const core::Tracer> tracer,
   m.intended_ned.resize(beams);
   m.steer_across_sin.resize(beams);
   m.beam_ok.resize(beams);
-  m.ray_incidence_rad.resize(beams * rays);
-  m.ray_energy.resize(beams * rays);
   // Absorption at mid-water of the depth gate, for the echo levels and the datagrams.
   absorption_db_per_km_ =
       francois_garrison_db_per_km(p.frequency_hz, config_.water.temperature_c,
@@ -439,25 +435,10 @@ PingStatus Sonar::ping(model::UtcNs t_tx, const NavBuffer& nav, model::Ping& out
       reject(model::InvalidReason::no_bottom);
       continue;
     }
-    // Per-ray energy (linear, relative): beam pattern, backscatter (the same law as
-    // backscatter_db), two-way spherical spreading r^-4 and absorption.
     const core::Hit* hits = &m.hits[b * rays];
-    double sum_e = 0.0;
-    std::size_t first = rays;
-    for (std::size_t k = 0; k < rays; ++k) {
-      m.ray_energy[b * rays + k] = 0.0;
-      if (!hits[k].ok()) continue;
-      const double ci = cos_incidence_of(hits[k], m.launches[b * rays + k].dir_ned);
-      const double inc = std::acos(ci);
-      m.ray_incidence_rad[b * rays + k] = inc;
-      const double bs_lin = bs_normal_lin * std::exp(-inc * inc * inv_two_w2) + bs_oblique_lin * ci * ci;
-      const double r = std::max(hits[k].path_m, 1.0);
-      const double r2 = r * r;
-      const double e = rays_[k].weight * bs_lin * std::exp(-absorption_np_per_m2 * r) / (r2 * r2);
-      m.ray_energy[b * rays + k] = e;
-      sum_e += e;
-      if (first == rays || hits[k].t_oneway_s < hits[first].t_oneway_s) first = k;
-    }
+    std::size_t first = rays;  // the first arrival among the rays that hit
+    for (std::size_t k = 0; k < rays; ++k)
+      if (hits[k].ok() && (first == rays || hits[k].t_oneway_s < hits[first].t_oneway_s)) first = k;
     if (first == rays) {
       reject(reason_of(hits[0].status));
       continue;
@@ -469,6 +450,10 @@ PingStatus Sonar::ping(model::UtcNs t_tx, const NavBuffer& nav, model::Ping& out
                  ? DetectionMode::centre_ray
                  : DetectionMode::energy_weighted;
     if (mode == DetectionMode::centre_ray && !hits[0].ok()) mode = DetectionMode::energy_weighted;
+    const auto incidence_rad_of = [&](std::size_t k, double& cos_incidence) {
+      cos_incidence = cos_incidence_of(hits[k], m.launches[b * rays + k].dir_ned);
+      return std::acos(cos_incidence);
+    };
     double t_oneway = 0.0, path_m = 0.0, inc_rad = 0.0;
     Eigen::Vector3d p_hit;
     if (mode == DetectionMode::centre_ray || mode == DetectionMode::first_arrival) {
@@ -476,18 +461,43 @@ PingStatus Sonar::ping(model::UtcNs t_tx, const NavBuffer& nav, model::Ping& out
       t_oneway = hits[k].t_oneway_s;
       path_m = hits[k].path_m;
       p_hit = hits[k].p_ned;
-      inc_rad = m.ray_incidence_rad[b * rays + k];
+      double ci = 0.0;
+      inc_rad = incidence_rad_of(k, ci);
       s.detection_method = mode == DetectionMode::centre_ray ? model::DetectionMethod::phase
                                                              : model::DetectionMethod::amplitude;
     } else {
+      // Energy-weighted mean over the rays. Per-ray energy (linear, relative): beam pattern,
+      // backscatter (the same law as backscatter_db), two-way spherical spreading r^-4 and
+      // absorption.
+      double sum_e = 0.0;
       p_hit.setZero();
       for (std::size_t k = 0; k < rays; ++k) {
-        const double w = m.ray_energy[b * rays + k] / sum_e;
-        if (w == 0.0) continue;
-        t_oneway += w * hits[k].t_oneway_s;
-        path_m += w * hits[k].path_m;
-        p_hit += w * hits[k].p_ned;
-        inc_rad += w * m.ray_incidence_rad[b * rays + k];
+        if (!hits[k].ok()) continue;
+        double ci = 0.0;
+        const double inc = incidence_rad_of(k, ci);
+        const double bs_lin = bs_normal_lin * std::exp(-inc * inc * inv_two_w2) + bs_oblique_lin * ci * ci;
+        const double r = std::max(hits[k].path_m, 1.0);
+        const double r2 = r * r;
+        const double e = rays_[k].weight * bs_lin * std::exp(-absorption_np_per_m2 * r) / (r2 * r2);
+        if (e == 0.0) continue;
+        sum_e += e;
+        t_oneway += e * hits[k].t_oneway_s;
+        path_m += e * hits[k].path_m;
+        p_hit += e * hits[k].p_ned;
+        inc_rad += e * inc;
+      }
+      if (!(sum_e > 0.0)) {  // every echo below double precision: the first arrival's
+        t_oneway = hits[first].t_oneway_s;
+        path_m = hits[first].path_m;
+        p_hit = hits[first].p_ned;
+        double ci = 0.0;
+        inc_rad = incidence_rad_of(first, ci);
+      } else {
+        const double inv_sum = 1.0 / sum_e;
+        t_oneway *= inv_sum;
+        path_m *= inv_sum;
+        p_hit *= inv_sum;
+        inc_rad *= inv_sum;
       }
       s.detection_method = model::DetectionMethod::amplitude;
     }
