@@ -49,6 +49,11 @@ class HasrmTracer final : public BundledTracer {
 
  private:
   [[nodiscard]] double cover_depth_m() const noexcept override { return deepest_m_; }
+  /// The terrain's shallowest point (the pyramid's top bound, hole tops included): above it
+  /// the walk only ever asks for the start.
+  [[nodiscard]] double query_floor_m() const noexcept override {
+    return pyramid_.bound(pyramid_.levels() - 1, 0, 0);
+  }
   Hit march(const Ray& ray, BundledScratch& scratch) const noexcept override;
 
   std::shared_ptr<const HeightField> field_;

@@ -76,6 +76,7 @@ bool Ray::start(const SvpLayers& svp, const Eigen::Vector3d& p0_ned, double sin0
   nodes_.push_back(Node{z0, c0, cos0, 0.0, 0.0, 0.0, g0});
   first_point_ = next_point_;
   hint_ = 0;
+  skipped_ = 0;
   complete_ = (next_point_ == n);
 
   // Turning depth: the first profile point below the start where p c >= 1 ends the segment in
@@ -206,6 +207,15 @@ void Ray::cover_depth(double depth_m) const noexcept {
   }
 }
 
+void Ray::unskip(double depth_m) const noexcept {
+  nodes_.resize(1);  // within the capacity reserved by start(): no reallocation
+  next_point_ = first_point_;
+  complete_ = next_point_ == svp_->depth_m().size();
+  skipped_ = 0;
+  hint_ = 0;
+  cover_depth(depth_m);
+}
+
 void Ray::point_in_segment(const Node& n, double depth_m, double cos2,
                            RayPoint& out) const noexcept {
   const double dz = depth_m - n.z_m;
@@ -235,6 +245,7 @@ bool Ray::at_path_length(double path_m, RayPoint& out) const noexcept {
   if (svp_ == nullptr || !(path_m >= 0.0) || !std::isfinite(path_m)) return false;
   while (!complete_ && nodes_.back().s_m < path_m) extend_run(4);
   if (path_m > nodes_.back().s_m && std::isfinite(turning_depth_m_)) return false;
+  if (skipped_ > 0 && path_m > 0.0 && path_m < nodes_[1].s_m) unskip(nodes_.back().z_m);
   const auto it = std::upper_bound(nodes_.begin(), nodes_.end(), path_m,
                                    [](double s, const Node& n) { return s < n.s_m; });
   const Node& n = *(it == nodes_.begin() ? it : it - 1);
@@ -262,6 +273,7 @@ bool Ray::at_time(double t_s, RayPoint& out) const noexcept {
   if (svp_ == nullptr || !(t_s >= 0.0) || !std::isfinite(t_s)) return false;
   while (!complete_ && nodes_.back().t_s < t_s) extend_run(16);
   if (t_s > nodes_.back().t_s && std::isfinite(turning_depth_m_)) return false;
+  if (skipped_ > 0 && t_s > 0.0 && t_s < nodes_[1].t_s) unskip(nodes_.back().z_m);
   const auto it = std::upper_bound(nodes_.begin(), nodes_.end(), t_s,
                                    [](double t, const Node& n) { return t < n.t_s; });
   const Node& n = *(it == nodes_.begin() ? it : it - 1);

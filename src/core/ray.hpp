@@ -72,6 +72,8 @@ class Ray {
   [[nodiscard]] double sin_azimuth() const noexcept { return sin_az_; }
   [[nodiscard]] const Eigen::Vector3d& origin_ned() const noexcept { return p0_ned_; }
   [[nodiscard]] double start_depth_m() const noexcept { return p0_ned_.z(); }
+  /// Nodes the table holds now (diagnostics and tests: it grows lazily, see RayBundle).
+  [[nodiscard]] std::size_t table_nodes() const noexcept { return nodes_.size(); }
   /// True once init succeeded.
   [[nodiscard]] bool valid() const noexcept { return svp_ != nullptr; }
 
@@ -95,21 +97,31 @@ class Ray {
   void extend_run(std::size_t count) const noexcept;
   /// Builds the table down to depth_m (or to its end).
   void cover_depth(double depth_m) const noexcept;
-  /// Index of the node starting the segment that holds depth_m (table covers depth_m).
+  /// Index of the node starting the segment that holds depth_m (table covers depth_m; depth_m
+  /// below the start). Rebuilds a table that omits boundaries above depth_m first (unskip).
   [[nodiscard]] std::size_t segment_of_depth(double depth_m) const noexcept {
-    // Queries come in runs at nearby depths: try the last answer first.
+    // Queries come in runs at nearby depths: try the last answer first (never 0 while
+    // boundaries are omitted: hint_ >= 1 then).
     const std::size_t h = hint_;
     if (nodes_[h].z_m <= depth_m && (h + 1 == nodes_.size() || depth_m < nodes_[h + 1].z_m)) {
       return h;
     }
-    // Node k >= 1 lies on profile point first_point_ + k - 1 (a constant-time lookup), except
-    // the turning node, last, which starts its own segment at the turning depth.
+    // Node k >= 1 lies on profile point first_point_ + skipped_ + k - 1 (a constant-time
+    // lookup), except the turning node, last, which starts its own segment at the turning depth.
+    const std::size_t base = first_point_ + skipped_;
     const std::size_t above = svp_->points_above(depth_m);
-    std::size_t k = above <= first_point_ ? 0 : std::min(above - first_point_, nodes_.size() - 1);
+    std::size_t k = above <= base ? 0 : std::min(above - base, nodes_.size() - 1);
+    if (k == 0 && skipped_ > 0) {
+      unskip(depth_m);
+      return segment_of_depth(depth_m);
+    }
     if (k + 1 < nodes_.size() && nodes_[k + 1].z_m <= depth_m) ++k;
     hint_ = k;
     return k;
   }
+  /// Rebuilds the table in full from the start down to depth_m: a query fell between the start
+  /// and node 1 of a table that omits the boundaries there (RayBundle::cover_depth).
+  void unskip(double depth_m) const noexcept;
   /// Fills out from a node and a depth step inside its segment.
   void point_in_segment(const Node& n, double depth_m, double cos2, RayPoint& out) const noexcept;
 
@@ -146,6 +158,9 @@ class Ray {
   mutable bool complete_ = true;        ///< no node left to add
   std::size_t first_point_ = 0;         ///< the first profile point below the start
   mutable std::size_t hint_ = 0;        ///< segment of the last depth query
+  /// Profile boundaries omitted between the start (node 0) and node 1: the tracer never
+  /// queries there (RayBundle::cover_depth's from_depth_m); 0 for a full table.
+  mutable std::size_t skipped_ = 0;
 };
 
 inline double Ray::h_at_depth(double depth_m, double* tan_theta) const noexcept {
@@ -160,7 +175,7 @@ inline double Ray::h_at_depth(double depth_m, double* tan_theta) const noexcept 
     return kInf;
   }
   if (!complete_ && nodes_.back().z_m < depth_m) cover_depth(depth_m);
-  const Node& n = nodes_[segment_of_depth(depth_m)];
+  const Node& n = nodes_[segment_of_depth(depth_m)];  // (s0 stays valid: no reallocation)
   const double dz = depth_m - n.z_m;
   const double c = n.c_m_s + n.g_per_s * dz;
   const double cos = layer::cos_theta_from(p_, n.g_per_s, dz, n.c_m_s, c, n.cos);

@@ -74,7 +74,7 @@ void table_kernel(std::size_t nb, const Segments& seg, double c0, const double* 
 
 }  // namespace
 
-void RayBundle::cover_depth(std::size_t count, double depth_m) noexcept {
+void RayBundle::cover_depth(std::size_t count, double depth_m, double from_depth_m) noexcept {
   count = std::min(count, kMaxRays);
   // Rays with more than their start node (or none) extend alone; the fresh ones go through the
   // kernel in groups of one start depth and profile, so that a ray's table never depends on
@@ -98,12 +98,12 @@ void RayBundle::cover_depth(std::size_t count, double depth_m) noexcept {
         pending[k] = false;
       }
     }
-    cover_group(group, count, depth_m);
+    cover_group(group, count, depth_m, from_depth_m);
   }
 }
 
 void RayBundle::cover_group(const std::array<bool, kMaxRays>& in_group, std::size_t count,
-                            double depth_m) noexcept {
+                            double depth_m, double from_depth_m) noexcept {
   const Ray* lead = nullptr;
   for (std::size_t k = 0; k < count && lead == nullptr; ++k)
     if (in_group[k]) lead = &rays_[k];
@@ -153,6 +153,9 @@ void RayBundle::cover_group(const std::array<bool, kMaxRays>& in_group, std::siz
   range_.resize(cells);
   table_kernel(nb, Segments{z, c, g}, start.c_m_s, p.data(), cos0.data(),
                cos_.data(), h_.data(), t_.data(), s_.data(), range_.data());
+  // Boundaries 0 .. keep_from - 1 lie above the last one at or above from_depth_m: not stored.
+  const auto keep_from = static_cast<std::size_t>(
+      std::max<std::ptrdiff_t>(0, std::upper_bound(z + 1, z + 1 + nb, from_depth_m) - (z + 1) - 1));
 
   for (std::size_t k = 0; k < count; ++k) {
     if (!in_group[k]) continue;
@@ -160,8 +163,9 @@ void RayBundle::cover_group(const std::array<bool, kMaxRays>& in_group, std::siz
     // Boundaries above the turning depth only; the turning node is left to the lazy extension.
     const auto m = static_cast<std::size_t>(
         std::lower_bound(z + 1, z + 1 + nb, ray.turning_depth_m_) - (z + 1));
-    ray.nodes_.resize(1 + m);
-    Ray::Node* out = ray.nodes_.data() + 1;
+    const std::size_t skip = keep_from < m ? keep_from : 0;
+    ray.nodes_.resize(1 + m - skip);
+    Ray::Node* out = ray.nodes_.data() + 1 - static_cast<std::ptrdiff_t>(skip);  // node of b
     // Where a series was out of range, the exact step, and the correction carried below.
     double fix_h = 0.0;
     double fix_t = 0.0;
@@ -169,28 +173,32 @@ void RayBundle::cover_group(const std::array<bool, kMaxRays>& in_group, std::siz
     double cos_top = cos0[k];
     for (std::size_t b = 0; b < m; ++b) {
       const std::size_t at = b * kMaxRays + k;
-      Ray::Node& node = out[b];
-      node.z_m = z[b + 1];
-      node.c_m_s = c[b + 1];
-      node.cos = cos_[at];
-      node.g_per_s = g[b + 1];
+      const double cos_b = cos_[at];
       if (!(range_[at] < kSeriesRange)) {
         const double series_h = h_[at] - (b > 0 ? h_[at - kMaxRays] : 0.0);
         const double series_t = t_[at] - (b > 0 ? t_[at - kMaxRays] : 0.0);
         const double series_s = s_[at] - (b > 0 ? s_[at - kMaxRays] : 0.0);
         const layer::Step st =
-            layer::step(p[k], g[b], z[b + 1] - z[b], c[b], c[b + 1], cos_top, node.cos);
+            layer::step(p[k], g[b], z[b + 1] - z[b], c[b], c[b + 1], cos_top, cos_b);
         fix_h += st.dh_m - series_h;
         fix_t += st.dt_s - series_t;
         fix_s += st.ds_m - series_s;
       }
+      cos_top = cos_b;
+      if (b < skip) continue;
+      Ray::Node& node = out[b];
+      node.z_m = z[b + 1];
+      node.c_m_s = c[b + 1];
+      node.cos = cos_b;
+      node.g_per_s = g[b + 1];
       node.h_m = h_[at] + fix_h;
       node.t_s = t_[at] + fix_t;
       node.s_m = s_[at] + fix_s;
-      cos_top = node.cos;
     }
     ray.next_point_ = j0 + m;
     ray.complete_ = ray.next_point_ == n;
+    ray.skipped_ = skip;
+    ray.hint_ = skip > 0 ? 1 : 0;
   }
 }
 
@@ -207,12 +215,13 @@ void BundledTracer::trace_many(std::span<const RayLaunch> rays, const SvpLayers&
   auto& sc = static_cast<BundledScratch&>(scratch);
   RayBundle& bundle = sc.rays;
   const double cover_m = cover_depth_m();
+  const double floor_m = query_floor_m();
   const std::size_t n = std::min(rays.size(), hits.size());
   for (std::size_t first = 0; first < n; first += RayBundle::kMaxRays) {
     const std::size_t count = std::min(RayBundle::kMaxRays, n - first);
     for (std::size_t k = 0; k < count; ++k)
       (void)bundle[k].init(svp, rays[first + k].p0_ned, rays[first + k].dir_ned);
-    bundle.cover_depth(count, cover_m);
+    bundle.cover_depth(count, cover_m, floor_m);
     for (std::size_t k = 0; k < count; ++k)
       hits[first + k] = bundle[k].valid() ? march(bundle[k], sc) : Hit{};
   }

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <array>
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 #include <span>
@@ -33,12 +34,18 @@ class RayBundle {
   /// below their start are covered one by one; the others in groups of one start depth and
   /// profile, so that each ray's table is the same whatever rays share the bundle. Queries
   /// deeper than depth_m still extend lazily.
-  void cover_depth(std::size_t count, double depth_m) noexcept;
+  /// from_depth_m: the caller will not query these rays between their start and this depth
+  /// (HASRM: the terrain's shallowest point). Their tables then keep, of the boundaries above
+  /// it, only the last one at or above it (the cumulative values there include all layers
+  /// above): less to store and to search. A query there after all is still answered exactly,
+  /// by rebuilding that ray's table in full.
+  void cover_depth(std::size_t count, double depth_m,
+                   double from_depth_m = -std::numeric_limits<double>::infinity()) noexcept;
 
  private:
   /// The kernel for the rays of one start depth and profile (in_group, among [0, count)).
   void cover_group(const std::array<bool, kMaxRays>& in_group, std::size_t count,
-                   double depth_m) noexcept;
+                   double depth_m, double from_depth_m) noexcept;
 
   std::array<Ray, kMaxRays> rays_;
   // Per boundary x lane (boundary-major): cosine, cumulative h, t, s, and the series' range.
@@ -68,6 +75,11 @@ class BundledTracer : public Tracer {
   /// No march of this tracer queries a ray below this depth (m); deeper queries still work,
   /// extending the ray's table lazily.
   [[nodiscard]] virtual double cover_depth_m() const noexcept = 0;
+  /// No march of this tracer queries a ray between its start and this depth (m) (see
+  /// RayBundle::cover_depth; queries there still work, slowly). -infinity: no such promise.
+  [[nodiscard]] virtual double query_floor_m() const noexcept {
+    return -std::numeric_limits<double>::infinity();
+  }
   /// One ray's trace; `ray` is initialised and its table built to cover_depth_m().
   virtual Hit march(const Ray& ray, BundledScratch& scratch) const noexcept = 0;
 };

@@ -123,3 +123,74 @@ TEST_CASE("Tables built together equal each ray's own table, for mixed bundles",
     }
   }
 }
+
+TEST_CASE("Tables that omit the boundaries above a floor answer every query as the full table",
+          "[core]") {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> theta(0.0, 80.0 * kPi / 180.0);
+  std::uniform_real_distribution<double> az(-kPi, kPi);
+  for (const SvpLayers& svp : {mbemu::core::munk_svp(), mbemu::core::thermocline_svp(),
+                               mbemu::core::dense_munk_svp(1.0, 1000.0), irregular_svp()}) {
+    for (const double floor_m : {30.0, 600.0, 950.0}) {
+      const double cover_m = floor_m + 200.0;
+      // What is queried first above the floor: a depth, a travel time, a path length.
+      for (const int first_query : {0, 1, 2}) {
+        RayBundle bundle;
+        std::vector<Ray> alone(RayBundle::kMaxRays);
+        for (std::size_t k = 0; k < RayBundle::kMaxRays; ++k) {
+          const Eigen::Vector3d dir = direction(theta(rng), az(rng));
+          const Eigen::Vector3d p0(0.0, 0.0, 5.0);
+          REQUIRE(bundle[k].init(svp, p0, dir));
+          REQUIRE(alone[k].init(svp, p0, dir));
+        }
+        bundle.cover_depth(RayBundle::kMaxRays, cover_m, floor_m);
+        std::size_t fewer = 0;
+        for (std::size_t k = 0; k < RayBundle::kMaxRays; ++k) {
+          const double z_end = std::min(alone[k].turning_depth_m(), cover_m);
+          if (!(z_end > floor_m + 1.0)) continue;
+          INFO("floor " << floor_m << " ray " << k << " first query " << first_query);
+          RayPoint a;
+          RayPoint b;
+          // Below the floor: the same points from the shorter table.
+          for (int q = 0; q <= 20; ++q) {
+            const double z = floor_m + (z_end - floor_m) * q / 20.0;
+            REQUIRE(alone[k].at_depth(z, a));
+            REQUIRE(bundle[k].at_depth(z, b));
+            same_point(b, a);
+          }
+          if (bundle[k].table_nodes() < alone[k].table_nodes()) ++fewer;
+          // Above it: answered exactly too (the table is rebuilt in full).
+          const double z_shallow = 5.0 + 0.37 * (floor_m - 5.0);
+          REQUIRE(alone[k].at_depth(z_shallow, a));
+          if (first_query == 1) {
+            RayPoint ta;
+            RayPoint tb;
+            REQUIRE(alone[k].at_time(a.t_s, ta));
+            REQUIRE(bundle[k].at_time(a.t_s, tb));
+            CHECK(tb.depth_m == Approx(ta.depth_m).epsilon(1e-12));
+            CHECK(tb.h_m == Approx(ta.h_m).epsilon(1e-12).margin(1e-9));
+          } else if (first_query == 2) {
+            RayPoint sa;
+            RayPoint sb;
+            REQUIRE(alone[k].at_path_length(a.path_m, sa));
+            REQUIRE(bundle[k].at_path_length(a.path_m, sb));
+            CHECK(sb.depth_m == Approx(sa.depth_m).epsilon(1e-12));
+            CHECK(sb.t_s == Approx(sa.t_s).epsilon(1e-12));
+          } else {
+            CHECK(bundle[k].h_at_depth(z_shallow) ==
+                  Approx(alone[k].h_at_depth(z_shallow)).epsilon(1e-12));
+          }
+          REQUIRE(bundle[k].at_depth(z_shallow, b));
+          same_point(b, a);
+          REQUIRE(alone[k].at_depth(z_end, a));
+          REQUIRE(bundle[k].at_depth(z_end, b));
+          same_point(b, a);
+        }
+        // The floor shortens tables where at least two boundaries lie between start and floor.
+        const auto between = std::count_if(svp.depth_m().begin(), svp.depth_m().end(),
+                                           [&](double z) { return z > 5.0 && z <= floor_m; });
+        if (between >= 2) CHECK(fewer > 0);
+      }
+    }
+  }
+}
