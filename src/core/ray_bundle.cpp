@@ -26,17 +26,18 @@ struct Segments {
 /// common start of speed c0), the ray's cosine at each boundary (from the start: exact
 /// differences c - c0) and the cumulative h, t, s there, each segment by the branch-free series
 /// forms, with the series' range for the exact recomputation afterwards. Output arrays are
-/// boundary-major (b * kLanes + lane).
+/// boundary-major (b * kLanes + lane). Returns the largest range of all (NaN counts as large).
 MBEMU_SIMD_CLONES
-void table_kernel(std::size_t nb, const Segments& seg, double c0, const double* p,
-                  const double* cos0, double* cos_out, double* h_out, double* t_out,
-                  double* s_out, double* range_out) noexcept {
+double table_kernel(std::size_t nb, const Segments& seg, double c0, const double* p,
+                    const double* cos0, double* cos_out, double* h_out, double* t_out,
+                    double* s_out, double* range_out) noexcept {
   alignas(64) double prev[kLanes];
   alignas(64) double p2[kLanes];
   alignas(64) double cos0_sq[kLanes];
   alignas(64) double h[kLanes] = {};
   alignas(64) double t[kLanes] = {};
   alignas(64) double s[kLanes] = {};
+  alignas(64) double worst[kLanes] = {};
   for (std::size_t r = 0; r < kLanes; ++r) {
     prev[r] = cos0[r];
     p2[r] = p[r] * p[r];
@@ -66,10 +67,14 @@ void table_kernel(std::size_t nb, const Segments& seg, double c0, const double* 
       t_b[r] = t[r];
       s_b[r] = s[r];
       range_b[r] = st.range;
+      worst[r] = st.range < worst[r] ? worst[r] : st.range;  // NaN propagates
       cos_b[r] = cos2;
       prev[r] = cos2;
     }
   }
+  double all = 0.0;
+  for (const double w : worst) all = w < all ? all : w;
+  return all;
 }
 
 }  // namespace
@@ -151,8 +156,46 @@ void RayBundle::cover_group(const std::array<bool, kMaxRays>& in_group, std::siz
   t_.resize(cells);
   s_.resize(cells);
   range_.resize(cells);
-  table_kernel(nb, Segments{z, c, g}, start.c_m_s, p.data(), cos0.data(),
-               cos_.data(), h_.data(), t_.data(), s_.data(), range_.data());
+  const double worst_range = table_kernel(nb, Segments{z, c, g}, start.c_m_s, p.data(),
+                                          cos0.data(), cos_.data(), h_.data(), t_.data(),
+                                          s_.data(), range_.data());
+  // Boundaries above each lane's turning depth (the turning node is left to the lazy
+  // extension); 0 for lanes outside the group.
+  std::array<std::size_t, kMaxRays> m_lane{};
+  for (std::size_t k = 0; k < count; ++k) {
+    if (in_group[k])
+      m_lane[k] = static_cast<std::size_t>(
+          std::lower_bound(z + 1, z + 1 + nb, rays_[k].turning_depth_m_) - (z + 1));
+  }
+  // Where a series was out of range (strong gradients, long layers): the exact step, and the
+  // correction carried into every cumulative value below, in place. Swept boundary by boundary
+  // (contiguous); skipped when the kernel saw no such layer, the usual case.
+  if (!(worst_range < kSeriesRange)) {
+    std::array<double, kMaxRays> fix_h{};
+    std::array<double, kMaxRays> fix_t{};
+    std::array<double, kMaxRays> fix_s{};
+    for (std::size_t b = 0; b < nb; ++b) {
+      for (std::size_t k = 0; k < count; ++k) {
+        if (b >= m_lane[k]) continue;
+        const std::size_t at = b * kMaxRays + k;
+        if (!(range_[at] < kSeriesRange)) {
+          // Series values of this layer, before this boundary's correction is added.
+          const double series_h = h_[at] - (b > 0 ? h_[at - kMaxRays] - fix_h[k] : 0.0);
+          const double series_t = t_[at] - (b > 0 ? t_[at - kMaxRays] - fix_t[k] : 0.0);
+          const double series_s = s_[at] - (b > 0 ? s_[at - kMaxRays] - fix_s[k] : 0.0);
+          const double cos_top = b > 0 ? cos_[at - kMaxRays] : cos0[k];
+          const layer::Step st =
+              layer::step(p[k], g[b], z[b + 1] - z[b], c[b], c[b + 1], cos_top, cos_[at]);
+          fix_h[k] += st.dh_m - series_h;
+          fix_t[k] += st.dt_s - series_t;
+          fix_s[k] += st.ds_m - series_s;
+        }
+        h_[at] += fix_h[k];
+        t_[at] += fix_t[k];
+        s_[at] += fix_s[k];
+      }
+    }
+  }
   // Boundaries 0 .. keep_from - 1 lie above the last one at or above from_depth_m: not stored.
   const auto keep_from = static_cast<std::size_t>(
       std::max<std::ptrdiff_t>(0, std::upper_bound(z + 1, z + 1 + nb, from_depth_m) - (z + 1) - 1));
@@ -160,40 +203,19 @@ void RayBundle::cover_group(const std::array<bool, kMaxRays>& in_group, std::siz
   for (std::size_t k = 0; k < count; ++k) {
     if (!in_group[k]) continue;
     Ray& ray = rays_[k];
-    // Boundaries above the turning depth only; the turning node is left to the lazy extension.
-    const auto m = static_cast<std::size_t>(
-        std::lower_bound(z + 1, z + 1 + nb, ray.turning_depth_m_) - (z + 1));
+    const std::size_t m = m_lane[k];
     const std::size_t skip = keep_from < m ? keep_from : 0;
     ray.nodes_.resize(1 + m - skip);
-    Ray::Node* out = ray.nodes_.data() + 1 - static_cast<std::ptrdiff_t>(skip);  // node of b
-    // Where a series was out of range, the exact step, and the correction carried below.
-    double fix_h = 0.0;
-    double fix_t = 0.0;
-    double fix_s = 0.0;
-    double cos_top = cos0[k];
-    for (std::size_t b = 0; b < m; ++b) {
+    Ray::Node* out = ray.nodes_.data() + 1;
+    for (std::size_t b = skip; b < m; ++b, ++out) {
       const std::size_t at = b * kMaxRays + k;
-      const double cos_b = cos_[at];
-      if (!(range_[at] < kSeriesRange)) {
-        const double series_h = h_[at] - (b > 0 ? h_[at - kMaxRays] : 0.0);
-        const double series_t = t_[at] - (b > 0 ? t_[at - kMaxRays] : 0.0);
-        const double series_s = s_[at] - (b > 0 ? s_[at - kMaxRays] : 0.0);
-        const layer::Step st =
-            layer::step(p[k], g[b], z[b + 1] - z[b], c[b], c[b + 1], cos_top, cos_b);
-        fix_h += st.dh_m - series_h;
-        fix_t += st.dt_s - series_t;
-        fix_s += st.ds_m - series_s;
-      }
-      cos_top = cos_b;
-      if (b < skip) continue;
-      Ray::Node& node = out[b];
-      node.z_m = z[b + 1];
-      node.c_m_s = c[b + 1];
-      node.cos = cos_b;
-      node.g_per_s = g[b + 1];
-      node.h_m = h_[at] + fix_h;
-      node.t_s = t_[at] + fix_t;
-      node.s_m = s_[at] + fix_s;
+      out->z_m = z[b + 1];
+      out->c_m_s = c[b + 1];
+      out->cos = cos_[at];
+      out->g_per_s = g[b + 1];
+      out->h_m = h_[at];
+      out->t_s = t_[at];
+      out->s_m = s_[at];
     }
     ray.next_point_ = j0 + m;
     ray.complete_ = ray.next_point_ == n;
