@@ -16,7 +16,8 @@ using model::UtcNs;
 /// Writes a .kmall recording: #IIP first (the installation given, or the first Installation
 /// record when it comes before anything else), #IOP before the first ping (from its settings),
 /// then one datagram per record. Attitude is grouped into #SKM datagrams of about one second
-/// (at most 148 samples), as a PU sends it. M datagrams are never partitioned in files.
+/// (at most 148 samples), as a PU sends it. M datagrams are never partitioned in files. The later
+/// swaths of a multi-swath ping are written re its first swath (kmall::MrzEncoder).
 class KmallFileWriter final : public RecordSink {
  public:
   KmallFileWriter(std::function<void(std::span<const std::uint8_t>)> out,
@@ -44,7 +45,7 @@ class KmallFileWriter final : public RecordSink {
         emit();
         iop_written_ = true;
       }
-      kmall::encode_mrz(*ping, buf_);
+      mrz_.encode(*ping, buf_);
     } else if (const auto* fix = std::get_if<model::PositionSample>(&record)) {
       kmall::encode_spo(*fix, id_, buf_);
     } else if (const auto* block = std::get_if<AttitudeBlock>(&record)) {
@@ -109,6 +110,7 @@ class KmallFileWriter final : public RecordSink {
   std::function<void(std::span<const std::uint8_t>)> out_;
   model::Installation installation_;
   kmall::Identity id_;
+  kmall::MrzEncoder mrz_;  // writes later swaths of a ping re its first (as a PU does)
   std::vector<std::uint8_t> buf_;
   std::vector<model::AttitudeSample> attitude_;
   UtcNs last_t_ = 0;

@@ -278,6 +278,100 @@ void encode_mrz(const model::Ping& ping, std::vector<std::uint8_t>& out) {
   end_datagram(w, start);
 }
 
+void refer_to_first_swath(const model::Ping& first, model::Ping& swath) noexcept {
+  if (first.ping_counter != swath.ping_counter || first.t_utc_ns == swath.t_utc_ns) return;
+  if (first.position_status != 0 || swath.position_status != 0) return;
+  constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+  // Sector transmit delays re the first pulse of the ping.
+  const auto dt_s = static_cast<float>(static_cast<double>(swath.t_utc_ns - first.t_utc_ns) * 1e-9);
+  for (model::TxSector& t : swath.tx_sectors) t.transmit_delay_s += dt_s;
+  // The swath's reference point re the first one: degrees, and metres north/east (WGS 84).
+  const double dlat_deg = swath.lat_deg - first.lat_deg;
+  double dlon_deg = swath.lon_deg - first.lon_deg;
+  if (dlon_deg > 180.0) dlon_deg -= 360.0;
+  if (dlon_deg < -180.0) dlon_deg += 360.0;
+  constexpr double kA_m = 6'378'137.0;
+  constexpr double kE2 = 6.69437999014e-3;
+  const double sin_lat = std::sin(first.lat_deg * kDegToRad);
+  const double w = 1.0 - kE2 * sin_lat * sin_lat;
+  const double meridian_m = kA_m * (1.0 - kE2) / (w * std::sqrt(w));
+  const double normal_m = kA_m / std::sqrt(w);
+  const double d_north_m = dlat_deg * kDegToRad * meridian_m;
+  const double d_east_m = dlon_deg * kDegToRad * normal_m * std::cos(first.lat_deg * kDegToRad);
+  const double c_own = std::cos(static_cast<double>(swath.heading_deg) * kDegToRad);
+  const double s_own = std::sin(static_cast<double>(swath.heading_deg) * kDegToRad);
+  const double c_first = std::cos(static_cast<double>(first.heading_deg) * kDegToRad);
+  const double s_first = std::sin(static_cast<double>(first.heading_deg) * kDegToRad);
+  const double dz_m = static_cast<double>(first.z_water_level_re_ref_m) -
+                      static_cast<double>(swath.z_water_level_re_ref_m);
+  for (model::Sounding& s : swath.soundings) {
+    // Invalid soundings carry zero coordinates: keep them so.
+    if (s.x_m == 0.0F && s.y_m == 0.0F && s.z_m == 0.0F) continue;
+    const double x = s.x_m;
+    const double y = s.y_m;
+    const double north_m = d_north_m + x * c_own - y * s_own;
+    const double east_m = d_east_m + x * s_own + y * c_own;
+    s.x_m = static_cast<float>(north_m * c_first + east_m * s_first);
+    s.y_m = static_cast<float>(-north_m * s_first + east_m * c_first);
+    s.z_m = static_cast<float>(static_cast<double>(s.z_m) + dz_m);
+    s.delta_lat_deg = static_cast<float>(static_cast<double>(s.delta_lat_deg) + dlat_deg);
+    s.delta_lon_deg = static_cast<float>(static_cast<double>(s.delta_lon_deg) + dlon_deg);
+  }
+  // Navigation, attitude and sonar state at the first transmit pulse of the ping.
+  swath.t_utc_ns = first.t_utc_ns;
+  swath.lat_deg = first.lat_deg;
+  swath.lon_deg = first.lon_deg;
+  swath.ellipsoid_height_m = first.ellipsoid_height_m;
+  swath.heading_deg = first.heading_deg;
+  swath.roll_deg = first.roll_deg;
+  swath.pitch_deg = first.pitch_deg;
+  swath.heave_up_m = first.heave_up_m;
+  swath.sog_m_s = first.sog_m_s;
+  swath.cog_deg = first.cog_deg;
+  swath.sound_speed_at_tx_m_s = first.sound_speed_at_tx_m_s;
+  swath.tx_transducer_depth_m = first.tx_transducer_depth_m;
+  swath.z_water_level_re_ref_m = first.z_water_level_re_ref_m;
+  swath.position_status = first.position_status;
+  swath.attitude_status = first.attitude_status;
+}
+
+void MrzEncoder::encode(const model::Ping& ping, std::vector<std::uint8_t>& out) {
+  if (ping.rx_fans_per_ping <= 1 || ping.swaths_per_ping <= 1) {
+    encode_mrz(ping, out);
+    return;
+  }
+  if (ping.rx_fan_index == 0) {
+    // Keep the scalars refer_to_first_swath reads (first_'s vectors stay empty).
+    model::Ping& f = first_;
+    f.ping_counter = ping.ping_counter;
+    f.t_utc_ns = ping.t_utc_ns;
+    f.lat_deg = ping.lat_deg;
+    f.lon_deg = ping.lon_deg;
+    f.ellipsoid_height_m = ping.ellipsoid_height_m;
+    f.heading_deg = ping.heading_deg;
+    f.roll_deg = ping.roll_deg;
+    f.pitch_deg = ping.pitch_deg;
+    f.heave_up_m = ping.heave_up_m;
+    f.sog_m_s = ping.sog_m_s;
+    f.cog_deg = ping.cog_deg;
+    f.sound_speed_at_tx_m_s = ping.sound_speed_at_tx_m_s;
+    f.tx_transducer_depth_m = ping.tx_transducer_depth_m;
+    f.z_water_level_re_ref_m = ping.z_water_level_re_ref_m;
+    f.position_status = ping.position_status;
+    f.attitude_status = ping.attitude_status;
+    have_first_ = true;
+    encode_mrz(ping, out);
+    return;
+  }
+  if (!have_first_ || first_.ping_counter != ping.ping_counter) {
+    encode_mrz(ping, out);  // its first swath was not seen: the swath stands on its own
+    return;
+  }
+  later_ = ping;  // copy-assignment keeps the scratch vectors' capacity
+  refer_to_first_swath(first_, later_);
+  encode_mrz(later_, out);
+}
+
 void encode_spo(const model::PositionSample& fix, Identity id, std::vector<std::uint8_t>& out) {
   ByteWriter w(out);
   const model::UtcNs t_header = fix.t_received_utc_ns != 0 ? fix.t_received_utc_ns : fix.t_utc_ns;

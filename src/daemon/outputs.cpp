@@ -50,7 +50,7 @@ class KmallUdpOutput final : public Output {
   }
   void ping(const model::Ping& p) override {
     buf_.clear();
-    protocols::kmall::encode_mrz(p, buf_);
+    mrz_.encode(p, buf_);
     (void)sender_.send(buf_);
   }
   void position(const model::PositionSample& f) override {
@@ -93,6 +93,7 @@ class KmallUdpOutput final : public Output {
   protocols::kmall::UdpSender sender_;
   Clock& clock_;
   protocols::kmall::Identity id_;
+  protocols::kmall::MrzEncoder mrz_;  // later swaths of a ping re its first, as a PU sends them
   std::vector<std::uint8_t> buf_;
   std::uint64_t injected_ = 0;
 };

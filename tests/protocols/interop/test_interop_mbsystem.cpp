@@ -3,6 +3,8 @@
 // counts, good beams, depths and positions MB-System prints are compared with mbemu's own decode
 // of the ORIGINAL sample (depth below the water line = z re the reference point - waterline z;
 // sounding position = ping position + the MRZ's delta latitude/longitude).
+// A simulated dual-swath line (`mbemu simulate`) is listed from .kmall and .s7k and the positions
+// of both swaths compared.
 // MB-System is looked for in $MBEMU_MBSYSTEM_BIN, else /opt/mbsystem/bin, else on PATH; where it
 // is absent (CI) every case warns and passes without checking. Docs: docs/interop.md.
 
@@ -289,4 +291,73 @@ TEST_CASE("MB-System counts the invalid beams of mbemu's .s7k as not good", "[pr
   CHECK(info.good == 393);
   CHECK(info.good + info.zero + info.flagged == 400);
   fs::remove_all(dir);
+}
+
+namespace {
+
+/// mblist -O#XYz of several records: a new record starts where the beam number does not grow.
+std::vector<std::map<int, Listed>> parse_mblist_records(const std::string& text) {
+  std::vector<std::map<int, Listed>> out;
+  std::istringstream in(text);
+  int beam = 0;
+  int last = -1;
+  Listed l;
+  while (in >> beam >> l.lon_deg >> l.lat_deg >> l.depth_m) {
+    if (out.empty() || beam <= last) out.emplace_back();
+    out.back()[beam] = l;
+    last = beam;
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("MB-System places both swaths of a simulated dual-swath ping where the .s7k puts them",
+          "[protocol][interop]") {
+  // The EM 2040 of the example config pings dual swath, the second swath 96 ms after the first.
+  // MB-System joins the two #MRZ of a ping counter into one record positioned from the first MRZ
+  // (docs/interop.md); .s7k lists each swath as its own ping. Both must put every sounding in the
+  // same place: before the #MRZ of swath 1 was written re the ping's first transmit pulse, its
+  // soundings were listed up to 0.43 m aft of their .s7k positions.
+  const fs::path bin = mbsystem_bin();
+  if (bin.empty()) {
+    WARN("MB-System (mbinfo, mblist) not found: MB-System interop checks skipped");
+    return;
+  }
+  const fs::path dir = temp_dir() / "dual_swath";
+  fs::create_directories(dir);
+  const fs::path config = fs::path(MBEMU_REPO_DATA_DIR) / ".." / "config" / "sim-example.yaml";
+  const std::string cmd = "\"" + kTool.string() + "\" simulate --config \"" + config.string() +
+                          "\" --nav 'plan:59.45,10.48;59.452,10.48' --terrain synthetic:rough:50:2" +
+                          " --out \"" + dir.string() + "\" --pings 4 --formats kmall,s7k > /dev/null 2>&1";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  int rc = 0;
+  const auto kmall = parse_mblist_records(capture(
+      mb_command(bin, "mblist", "-F261 -MA -O#XYz -I \"" + (dir / "line.kmall").string() + "\""), rc));
+  CHECK(rc == 0);
+  const auto s7k = parse_mblist_records(capture(
+      mb_command(bin, "mblist", "-F89 -MA -O#XYz -I \"" + (dir / "line.s7k").string() + "\""), rc));
+  CHECK(rc == 0);
+  REQUIRE(kmall.size() == 2);  // 2 pings of 2 swaths, joined
+  REQUIRE(s7k.size() == 4);    // one record per swath
+  const double m_per_deg_lat = 111'400.0;  // at 59.45 deg N (a 0.3 % scale error is < 1 mm here)
+  const double m_per_deg_lon = m_per_deg_lat * std::cos(59.45 * kPi / 180.0);
+  std::size_t compared[2] = {0, 0};
+  for (std::size_t r = 0; r < kmall.size(); ++r) {
+    for (const auto& [beam, k] : kmall[r]) {
+      const int swath = beam / 400;
+      REQUIRE(swath < 2);
+      INFO("ping " << r << " swath " << swath << " beam " << beam % 400);
+      const auto& other = s7k[2 * r + static_cast<std::size_t>(swath)];
+      const auto it = other.find(beam % 400);
+      REQUIRE(it != other.end());
+      CHECK((k.lat_deg - it->second.lat_deg) * m_per_deg_lat == Approx(0.0).margin(0.005));
+      CHECK((k.lon_deg - it->second.lon_deg) * m_per_deg_lon == Approx(0.0).margin(0.005));
+      CHECK(k.depth_m == Approx(it->second.depth_m).margin(1e-3));
+      ++compared[swath];
+    }
+  }
+  CHECK(compared[0] > 700);
+  CHECK(compared[1] > 700);
+  fs::remove_all(dir.parent_path());
 }
