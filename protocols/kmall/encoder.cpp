@@ -278,6 +278,28 @@ void encode_mrz(const model::Ping& ping, std::vector<std::uint8_t>& out) {
   end_datagram(w, start);
 }
 
+namespace {
+/// The ping's state at its transmit pulse that refer_to_first_swath takes from the first swath:
+/// time, navigation, attitude, sound speed and depths at transmit, sensor statuses.
+void copy_transmit_state(const model::Ping& from, model::Ping& to) noexcept {
+  to.t_utc_ns = from.t_utc_ns;
+  to.lat_deg = from.lat_deg;
+  to.lon_deg = from.lon_deg;
+  to.ellipsoid_height_m = from.ellipsoid_height_m;
+  to.heading_deg = from.heading_deg;
+  to.roll_deg = from.roll_deg;
+  to.pitch_deg = from.pitch_deg;
+  to.heave_up_m = from.heave_up_m;
+  to.sog_m_s = from.sog_m_s;
+  to.cog_deg = from.cog_deg;
+  to.sound_speed_at_tx_m_s = from.sound_speed_at_tx_m_s;
+  to.tx_transducer_depth_m = from.tx_transducer_depth_m;
+  to.z_water_level_re_ref_m = from.z_water_level_re_ref_m;
+  to.position_status = from.position_status;
+  to.attitude_status = from.attitude_status;
+}
+}  // namespace
+
 void refer_to_first_swath(const model::Ping& first, model::Ping& swath) noexcept {
   if (first.ping_counter != swath.ping_counter || first.t_utc_ns == swath.t_utc_ns) return;
   if (first.position_status != 0 || swath.position_status != 0) return;
@@ -318,21 +340,7 @@ void refer_to_first_swath(const model::Ping& first, model::Ping& swath) noexcept
     s.delta_lon_deg = static_cast<float>(static_cast<double>(s.delta_lon_deg) + dlon_deg);
   }
   // Navigation, attitude and sonar state at the first transmit pulse of the ping.
-  swath.t_utc_ns = first.t_utc_ns;
-  swath.lat_deg = first.lat_deg;
-  swath.lon_deg = first.lon_deg;
-  swath.ellipsoid_height_m = first.ellipsoid_height_m;
-  swath.heading_deg = first.heading_deg;
-  swath.roll_deg = first.roll_deg;
-  swath.pitch_deg = first.pitch_deg;
-  swath.heave_up_m = first.heave_up_m;
-  swath.sog_m_s = first.sog_m_s;
-  swath.cog_deg = first.cog_deg;
-  swath.sound_speed_at_tx_m_s = first.sound_speed_at_tx_m_s;
-  swath.tx_transducer_depth_m = first.tx_transducer_depth_m;
-  swath.z_water_level_re_ref_m = first.z_water_level_re_ref_m;
-  swath.position_status = first.position_status;
-  swath.attitude_status = first.attitude_status;
+  copy_transmit_state(first, swath);
 }
 
 void MrzEncoder::encode(const model::Ping& ping, std::vector<std::uint8_t>& out) {
@@ -342,23 +350,8 @@ void MrzEncoder::encode(const model::Ping& ping, std::vector<std::uint8_t>& out)
   }
   if (ping.rx_fan_index == 0) {
     // Keep the scalars refer_to_first_swath reads (first_'s vectors stay empty).
-    model::Ping& f = first_;
-    f.ping_counter = ping.ping_counter;
-    f.t_utc_ns = ping.t_utc_ns;
-    f.lat_deg = ping.lat_deg;
-    f.lon_deg = ping.lon_deg;
-    f.ellipsoid_height_m = ping.ellipsoid_height_m;
-    f.heading_deg = ping.heading_deg;
-    f.roll_deg = ping.roll_deg;
-    f.pitch_deg = ping.pitch_deg;
-    f.heave_up_m = ping.heave_up_m;
-    f.sog_m_s = ping.sog_m_s;
-    f.cog_deg = ping.cog_deg;
-    f.sound_speed_at_tx_m_s = ping.sound_speed_at_tx_m_s;
-    f.tx_transducer_depth_m = ping.tx_transducer_depth_m;
-    f.z_water_level_re_ref_m = ping.z_water_level_re_ref_m;
-    f.position_status = ping.position_status;
-    f.attitude_status = ping.attitude_status;
+    first_.ping_counter = ping.ping_counter;
+    copy_transmit_state(ping, first_);
     have_first_ = true;
     encode_mrz(ping, out);
     return;
