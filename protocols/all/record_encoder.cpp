@@ -79,7 +79,7 @@ void RecordEncoder::encode(const Record& record, const Emit& emit) {
         } else if constexpr (std::is_same_v<T, model::Installation>) {
           installation_ = r;  // written as 'I' if nothing was written yet, and in 'i'
         } else if constexpr (std::is_same_v<T, model::Ping>) {
-          encode_ping(r, emit);
+          encode_ping(swaths_.refer(r), emit);
         } else if constexpr (std::is_same_v<T, model::PositionSample>) {
           start(r.t_utc_ns, emit);
           have_position_ = true;
@@ -153,13 +153,15 @@ void RecordEncoder::encode_ping(const model::Ping& p, const Emit& emit) {
     encode_clock(b, c, sys, clock_counter_++);
     out(emit);
   }
-  if (!have_position_) {
+  const bool new_time = last_synthesised_utc_ns_ == 0 || p.t_utc_ns > last_synthesised_utc_ns_;
+  if (new_time && (!have_position_ || !have_attitude_)) last_synthesised_utc_ns_ = p.t_utc_ns;
+  if (!have_position_ && new_time) {
     const model::PositionSample pos = position_of(p);
     DatagramBuilder b(buf_, framing_);
     encode_position(b, pos, static_cast<double>(p.heading_deg), sys, position_counter_++);
     out(emit);
   }
-  if (!have_attitude_) {
+  if (!have_attitude_ && new_time) {
     const model::AttitudeSample a = attitude_of(p);
     DatagramBuilder b(buf_, framing_);
     (void)encode_attitude(b, std::span<const model::AttitudeSample>(&a, 1), sys, attitude_counter_++);

@@ -9,9 +9,12 @@
 //                   the depth below the water line for every reader; z re the reference point
 //                   decodes exactly where the ping's waterline equals the 'I' WLZ)
 //   Ping         -> 'R' (first ping and whenever the runtime parameters change), 'X', 'N',
-//                   'Y' (seabed image, every ping);
+//                   'Y' (seabed image, every ping); a later swath of a multi-swath ping re its
+//                   first swath, at the ping's time (protocols/swath_reference.hpp);
 //                   and, while no records of that kind were given, a 'P' and an 'A' synthesised
-//                   from the ping's own position and attitude, and a 'C' once per second
+//                   from the ping's own position and attitude (one per ping time: readers
+//                   interpolate between samples and need their times to increase), and a 'C'
+//                   once per second
 //   PositionSample 'P', AttitudeBlock 'A' (split every 65.5 s), SoundVelocityProfile 'U',
 //   SurfaceSoundSpeed 'G', ClockSample 'C'.
 // One reused buffer; steady state does not allocate. Not thread safe.
@@ -24,6 +27,7 @@
 
 #include "protocols/all/datagrams.hpp"
 #include "protocols/codec.hpp"
+#include "protocols/swath_reference.hpp"
 
 namespace mbemu::protocols::all {
 
@@ -72,6 +76,8 @@ class RecordEncoder {
   RuntimeKey runtime_{};
   model::UtcNs last_t_utc_ns_ = 0;
   model::UtcNs last_clock_utc_ns_ = 0;
+  model::UtcNs last_synthesised_utc_ns_ = 0;  ///< time of the last synthesised 'P' / 'A'
+  SwathReferencer swaths_;
   double last_heading_deg_ = std::numeric_limits<double>::quiet_NaN();  ///< NaN until known
   std::uint16_t position_counter_ = 0;
   std::uint16_t attitude_counter_ = 0;

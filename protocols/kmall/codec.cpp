@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "protocols/codec.hpp"
+#include "protocols/swath_reference.hpp"
 #include "protocols/kmall/decoder.hpp"
 #include "protocols/kmall/encoder.hpp"
 #include "protocols/kmall/format.hpp"
@@ -17,7 +18,7 @@ using model::UtcNs;
 /// record when it comes before anything else), #IOP before the first ping (from its settings),
 /// then one datagram per record. Attitude is grouped into #SKM datagrams of about one second
 /// (at most 148 samples), as a PU sends it. M datagrams are never partitioned in files. The later
-/// swaths of a multi-swath ping are written re its first swath (kmall::MrzEncoder).
+/// swaths of a multi-swath ping are written re its first swath (SwathReferencer).
 class KmallFileWriter final : public RecordSink {
  public:
   KmallFileWriter(std::function<void(std::span<const std::uint8_t>)> out,
@@ -45,7 +46,7 @@ class KmallFileWriter final : public RecordSink {
         emit();
         iop_written_ = true;
       }
-      mrz_.encode(*ping, buf_);
+      kmall::encode_mrz(swaths_.refer(*ping), buf_);
     } else if (const auto* fix = std::get_if<model::PositionSample>(&record)) {
       kmall::encode_spo(*fix, id_, buf_);
     } else if (const auto* block = std::get_if<AttitudeBlock>(&record)) {
@@ -110,7 +111,7 @@ class KmallFileWriter final : public RecordSink {
   std::function<void(std::span<const std::uint8_t>)> out_;
   model::Installation installation_;
   kmall::Identity id_;
-  kmall::MrzEncoder mrz_;  // writes later swaths of a ping re its first (as a PU does)
+  SwathReferencer swaths_;  // later swaths of a ping re its first (as a PU writes them)
   std::vector<std::uint8_t> buf_;
   std::vector<model::AttitudeSample> attitude_;
   UtcNs last_t_ = 0;

@@ -30,37 +30,6 @@ struct Identity {
 /// detection method 0 and the model's InvalidReason in rejectionInfo1.
 void encode_mrz(const model::Ping& ping, std::vector<std::uint8_t>& out);
 
-/// Re-references `swath`, a later swath of a multi-swath ping, to `first`, the ping's first swath
-/// (rx fan 0), as the format defines an #MRZ: header time, heading, position, sound speed and
-/// depths at transmit are those of the FIRST transmit pulse of the PING, and every sounding's
-/// x, y, z and delta latitude/longitude are re the reference point at that time (Kongsberg
-/// EMdgmFormat.h, "Reference points and offsets" and EMdgmMRZ_sounding_def). In place:
-///  - ping scalars (t_utc_ns, lat/lon, ellipsoid height, heading, roll, pitch, heave, SOG, COG,
-///    sound speed at tx, tx transducer depth, waterline z, statuses) := first's;
-///  - each tx sector's transmit_delay_s += swath time - first time (s), so that the sector's
-///    own transmit time is kept (TWTTs stay re their sector's transmit);
-///  - delta lat/lon += swath position - first position (exact: the sounding's own position);
-///  - x, y: the sounding's north/east re the first position (WGS 84 radii of curvature at the
-///    first latitude), rotated into the first heading's surface frame;
-///  - z += first waterline z - swath waterline z (the depth below the waterline is kept).
-/// Does nothing when the ping counters differ, the times are equal, or either position status is
-/// not valid (0). noexcept, allocates nothing.
-void refer_to_first_swath(const model::Ping& first, model::Ping& swath) noexcept;
-
-/// Encodes a stream of pings into #MRZ datagrams as a PU writes them: remembers the first swath
-/// (rx fan 0) of each ping counter and writes the later swaths of that ping re it
-/// (refer_to_first_swath). Single-swath pings are written as encode_mrz writes them.
-/// One instance per output stream; not thread safe. Steady state does not allocate.
-class MrzEncoder {
- public:
-  void encode(const model::Ping& ping, std::vector<std::uint8_t>& out);
-
- private:
-  model::Ping first_;   ///< scalars of the last rx-fan-0 swath (no soundings kept)
-  bool have_first_ = false;
-  model::Ping later_;   ///< scratch: the re-referenced later swath
-};
-
 /// #SPO: header time = time received (t_received_utc_ns, or the fix time when 0), sensor time =
 /// fix time; corrected lat/lon = the fix; raw sentence (no CRLF) as posDataFromSensor.
 void encode_spo(const model::PositionSample& fix, Identity id, std::vector<std::uint8_t>& out);

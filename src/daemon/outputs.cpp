@@ -7,6 +7,7 @@
 #include <variant>
 #include <vector>
 
+#include "protocols/swath_reference.hpp"
 #include "protocols/all/udp_sender.hpp"
 #include "protocols/kmall/encoder.hpp"
 #include "protocols/kmall/format.hpp"
@@ -50,7 +51,7 @@ class KmallUdpOutput final : public Output {
   }
   void ping(const model::Ping& p) override {
     buf_.clear();
-    mrz_.encode(p, buf_);
+    protocols::kmall::encode_mrz(swaths_.refer(p), buf_);
     (void)sender_.send(buf_);
   }
   void position(const model::PositionSample& f) override {
@@ -93,7 +94,7 @@ class KmallUdpOutput final : public Output {
   protocols::kmall::UdpSender sender_;
   Clock& clock_;
   protocols::kmall::Identity id_;
-  protocols::kmall::MrzEncoder mrz_;  // later swaths of a ping re its first, as a PU sends them
+  protocols::SwathReferencer swaths_;  // later swaths of a ping re its first, as a PU sends them
   std::vector<std::uint8_t> buf_;
   std::uint64_t injected_ = 0;
 };

@@ -329,7 +329,7 @@ TEST_CASE("MB-System places both swaths of a simulated dual-swath ping where the
   const fs::path config = fs::path(MBEMU_REPO_DATA_DIR) / ".." / "config" / "sim-example.yaml";
   const std::string cmd = "\"" + kTool.string() + "\" simulate --config \"" + config.string() +
                           "\" --nav 'plan:59.45,10.48;59.452,10.48' --terrain synthetic:rough:50:2" +
-                          " --out \"" + dir.string() + "\" --pings 4 --formats kmall,s7k > /dev/null 2>&1";
+                          " --out \"" + dir.string() + "\" --pings 4 --formats kmall,all,s7k > /dev/null 2>&1";
   REQUIRE(std::system(cmd.c_str()) == 0);
   int rc = 0;
   const auto kmall = parse_mblist_records(capture(
@@ -338,8 +338,13 @@ TEST_CASE("MB-System places both swaths of a simulated dual-swath ping where the
   const auto s7k = parse_mblist_records(capture(
       mb_command(bin, "mblist", "-F89 -MA -O#XYz -I \"" + (dir / "line.s7k").string() + "\""), rc));
   CHECK(rc == 0);
+  // .all as the third-generation PU writes it: each swath its own ping, both at the ping's time.
+  const auto all = parse_mblist_records(capture(
+      mb_command(bin, "mblist", "-F58 -MA -O#XYz -I \"" + (dir / "line.all").string() + "\""), rc));
+  CHECK(rc == 0);
   REQUIRE(kmall.size() == 2);  // 2 pings of 2 swaths, joined
   REQUIRE(s7k.size() == 4);    // one record per swath
+  REQUIRE(all.size() == 4);
   const double m_per_deg_lat = 111'400.0;  // at 59.45 deg N (a 0.3 % scale error is < 1 mm here)
   const double m_per_deg_lon = m_per_deg_lat * std::cos(59.45 * kPi / 180.0);
   std::size_t compared[2] = {0, 0};
@@ -359,5 +364,20 @@ TEST_CASE("MB-System places both swaths of a simulated dual-swath ping where the
   }
   CHECK(compared[0] > 700);
   CHECK(compared[1] > 700);
+  // .all against .s7k, record by record (both swaths): within the 1.3 cm the two formats' own
+  // resolutions leave (docs/interop.md).
+  std::size_t compared_all = 0;
+  for (std::size_t r = 0; r < all.size(); ++r) {
+    for (const auto& [beam, a] : all[r]) {
+      INFO(".all record " << r << " beam " << beam);
+      const auto it = s7k[r].find(beam);
+      REQUIRE(it != s7k[r].end());
+      CHECK((a.lat_deg - it->second.lat_deg) * m_per_deg_lat == Approx(0.0).margin(0.02));
+      CHECK((a.lon_deg - it->second.lon_deg) * m_per_deg_lon == Approx(0.0).margin(0.02));
+      CHECK(a.depth_m == Approx(it->second.depth_m).margin(1e-3));
+      ++compared_all;
+    }
+  }
+  CHECK(compared_all > 1400);
   fs::remove_all(dir.parent_path());
 }

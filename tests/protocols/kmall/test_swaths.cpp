@@ -1,7 +1,9 @@
-// Multi-swath pings in KMALL: the #MRZ of every swath of one ping carries the ping's time (the
-// midpoint of its FIRST transmit pulse), the position and heading at that time, and soundings re
-// the reference point at that time (Kongsberg EMdgmFormat.h, "Reference points and offsets" and
-// EMdgmMRZ_sounding_def); a later swath's own transmit time is its sectors' transmit delay.
+// Multi-swath pings in KMALL and .all: the #MRZ (the 'X'/'N') of every swath of one ping carries
+// the ping's time (the midpoint of its FIRST transmit pulse), the position and heading at that
+// time, and soundings re the reference point at that time (Kongsberg EMdgmFormat.h, "Reference
+// points and offsets" and EMdgmMRZ_sounding_def; third-generation .all: two pings with one
+// time); a later swath's own transmit time is its sectors' transmit delay
+// (protocols/swath_reference.hpp).
 // A reader that positions every sounding of the joined ping from the first MRZ's position and
 // heading (MB-System does, docs/interop.md) then places each sounding where the sonar saw it.
 // Geometry here: soundings are placed by north/east metres with the WGS 84 radii of curvature.
@@ -13,13 +15,12 @@
 #include <vector>
 
 #include "protocols/codec.hpp"
-#include "protocols/kmall/encoder.hpp"
+#include "protocols/swath_reference.hpp"
 #include "tests/protocols/kmall/kmall_test_util.hpp"
 
 namespace {
 
 using namespace mbemu;
-namespace km = mbemu::protocols::kmall;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
@@ -76,27 +77,35 @@ model::Ping make_swath(std::uint8_t index, model::UtcNs t, Geo ref, float headin
   return p;
 }
 
-std::vector<model::Ping> write_and_decode(const std::vector<model::Ping>& pings) {
+/// Pings written by a codec and decoded again; the attitude samples' times alongside.
+std::vector<model::Ping> write_and_decode(const protocols::Codec& codec,
+                                          const std::vector<model::Ping>& pings,
+                                          std::vector<model::UtcNs>* attitude_times = nullptr) {
   std::vector<std::uint8_t> file;
-  auto sink = protocols::kmall_codec().make_writer(
+  auto sink = codec.make_writer(
       [&](std::span<const std::uint8_t> b) { file.insert(file.end(), b.begin(), b.end()); },
       test::make_installation());
   for (const model::Ping& p : pings) sink->write(protocols::Record{p});
   sink->finish();
   std::vector<model::Ping> out;
-  protocols::kmall_codec().decode(file, [&](const protocols::Decoded& d) {
+  codec.decode(file, [&](const protocols::Decoded& d) {
     if (const auto* p = std::get_if<model::Ping>(&d.record)) out.push_back(*p);
+    if (const auto* a = std::get_if<protocols::AttitudeBlock>(&d.record); a && attitude_times)
+      for (const model::AttitudeSample& x : *a) attitude_times->push_back(x.t_utc_ns);
   });
   return out;
 }
 
 }  // namespace
 
-TEST_CASE("Both MRZ of a dual-swath ping carry the time and position of its first transmit pulse",
+TEST_CASE("Both swaths of a dual-swath ping carry the time and position of its first transmit pulse",
           "[protocol]") {
+  const bool kmall = GENERATE(true, false);
+  const protocols::Codec& codec = kmall ? protocols::kmall_codec() : protocols::all_codec();
+  INFO(protocols::format_name(codec.format));
   // Swath 1 transmits 96 ms after swath 0, 0.40 m further along a 10 deg course, heading 0.3 deg
   // more to starboard, the waterline 2 cm lower re the reference point (heave).
-  const model::UtcNs t0 = test::kT0;
+  const model::UtcNs t0 = test::kT0 / 1'000'000 * 1'000'000;  // on a millisecond (.all times)
   const model::UtcNs t1 = t0 + 96'000'000LL;
   const Geo ref0{59.45, 10.48};
   const Geo ref1 = moved(ref0, 0.40 * std::cos(10.0 * kDeg), 0.40 * std::sin(10.0 * kDeg));
@@ -104,15 +113,23 @@ TEST_CASE("Both MRZ of a dual-swath ping carry the time and position of its firs
   const model::Ping s0 = make_swath(0, t0, ref0, 10.0F, -1.20F, truth0);
   const model::Ping s1 = make_swath(1, t1, ref1, 10.3F, -1.22F, truth1);
 
-  const auto decoded = write_and_decode({s0, s1});
+  std::vector<model::UtcNs> attitude_t;
+  const auto decoded = write_and_decode(codec, {s0, s1}, &attitude_t);
   REQUIRE(decoded.size() == 2);
   const model::Ping& d0 = decoded[0];
   const model::Ping& d1 = decoded[1];
   CHECK(d0.t_utc_ns == t0);
   CHECK(d1.t_utc_ns == t0);
   CHECK(d1.ping_counter == d0.ping_counter);
-  CHECK(d1.rx_fan_index == 1);
-  CHECK(d1.swath_along_position == 1);
+  if (kmall) {
+    CHECK(d1.rx_fan_index == 1);
+    CHECK(d1.swath_along_position == 1);
+  } else {
+    // The .all writer synthesises attitude from the pings (none was given): one sample per
+    // ping time, so that readers interpolating between samples never see two at one time.
+    REQUIRE(!attitude_t.empty());
+    for (std::size_t i = 1; i < attitude_t.size(); ++i) CHECK(attitude_t[i] > attitude_t[i - 1]);
+  }
   CHECK(d1.lat_deg == d0.lat_deg);
   CHECK(d1.lon_deg == d0.lon_deg);
   CHECK(d1.heading_deg == d0.heading_deg);
@@ -134,10 +151,13 @@ TEST_CASE("Both MRZ of a dual-swath ping carry the time and position of its firs
     for (std::size_t i = 0; i < truth.size(); ++i) {
       INFO("swath " << int(sent.rx_fan_index) << " sounding " << i);
       const model::Sounding& g = got.soundings[i];
+      // .all writes no coordinates for a beam without a detection.
+      if (!kmall && sent.soundings[i].invalid_reason != model::InvalidReason::none) continue;
       const double x = g.x_m, y = g.y_m;
       const double north_m = (d0.lat_deg - truth[i].lat_deg) * k.north_m_per_deg + x * c - y * s;
       const double east_m = (d0.lon_deg - truth[i].lon_deg) * k.east_m_per_deg + x * s + y * c;
       CHECK(std::hypot(north_m, east_m) < 1e-3);
+      if (!kmall) continue;  // .all soundings carry no delta latitude/longitude
       CHECK((d0.lat_deg + static_cast<double>(g.delta_lat_deg) - truth[i].lat_deg) * k.north_m_per_deg ==
             Approx(0.0).margin(1e-3));
       CHECK((d0.lon_deg + static_cast<double>(g.delta_lon_deg) - truth[i].lon_deg) * k.east_m_per_deg ==
@@ -145,7 +165,7 @@ TEST_CASE("Both MRZ of a dual-swath ping carry the time and position of its firs
       // Depth below the waterline and travel time are the sounding's own.
       CHECK(g.z_m - got.z_water_level_re_ref_m ==
             Approx(sent.soundings[i].z_m - sent.z_water_level_re_ref_m).margin(1e-4));
-      CHECK(g.twtt_s == sent.soundings[i].twtt_s);
+      CHECK(g.twtt_s == Approx(sent.soundings[i].twtt_s).margin(1e-6));
     }
   };
   check_swath(d0, s0, truth0);
@@ -159,7 +179,7 @@ TEST_CASE("A later swath whose first swath was not written keeps its own time an
   model::Ping other_first = make_swath(0, test::kT0 - 96'000'000LL, Geo{59.4499, 10.48}, 10.0F,
                                        -1.2F, truth);
   other_first.ping_counter = s1.ping_counter - 1;  // the previous ping's first swath
-  const auto decoded = write_and_decode({other_first, s1});
+  const auto decoded = write_and_decode(protocols::kmall_codec(), {other_first, s1});
   REQUIRE(decoded.size() == 2);
   CHECK(decoded[1].t_utc_ns == s1.t_utc_ns);
   CHECK(decoded[1].lat_deg == s1.lat_deg);
@@ -175,7 +195,7 @@ TEST_CASE("Re-referring a swath to its own ping time changes nothing", "[protoco
   const model::Ping s0 = make_swath(0, test::kT0, Geo{59.45, 10.48}, 10.0F, -1.2F, truth);
   model::Ping same = s0;
   same.rx_fan_index = 1;  // a second rx fan of the same transmission (dual RX)
-  km::refer_to_first_swath(s0, same);
+  protocols::refer_to_first_swath(s0, same);
   CHECK(same.t_utc_ns == s0.t_utc_ns);
   for (std::size_t i = 0; i < s0.soundings.size(); ++i) {
     CHECK(same.soundings[i].x_m == s0.soundings[i].x_m);
