@@ -27,6 +27,19 @@ namespace mbemu::core {
   return s_ok;
 }
 
+/// The end of the next chord along the arc from path s_m: the point pb at sb_m = s_m + step_m
+/// or, where the ray turns within that step, at the last path it still reaches (turns = true).
+/// False when it cannot advance at all: the trace ends as `turned`.
+[[nodiscard]] inline bool next_chord_end(const Ray& ray, double s_m, double step_m, double& sb_m,
+                                         RayPoint& pb, bool& turns) noexcept {
+  sb_m = s_m + step_m;
+  turns = false;
+  if (ray.at_path_length(sb_m, pb)) return true;
+  turns = true;
+  sb_m = last_reachable_path_m(ray, s_m, sb_m);
+  return sb_m > s_m && ray.at_path_length(sb_m, pb);
+}
+
 /// How far (horizontal distance from the ray's start, m) a ray's projection may go before it
 /// leaves the scene (out_of_grid) or meets a no-data cell at or below the hole top (hole).
 struct MarchLimits {

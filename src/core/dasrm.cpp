@@ -105,15 +105,11 @@ Hit DasrmTracer::march(const Ray& ray, BundledScratch& scratch) const noexcept {
     }
 
     // Near phase: one chord, tested against every triangle that could meet it.
-    double sb_m = s_m + chord_m_;
+    double sb_m = 0.0;
     bool turns = false;
-    if (!ray.at_path_length(sb_m, pb)) {
-      turns = true;
-      sb_m = last_reachable_path_m(ray, s_m, sb_m);
-      if (!(sb_m > s_m) || !ray.at_path_length(sb_m, pb)) {
-        hit.status = HitStatus::turned;
-        return hit;
-      }
+    if (!next_chord_end(ray, s_m, chord_m_, sb_m, pb, turns)) {
+      hit.status = HitStatus::turned;
+      return hit;
     }
     const Eigen::Vector3d wb = ray.position(pb);
     const Eigen::Vector3d chord = wb - wa;

@@ -55,15 +55,11 @@ Hit FixedStepBvhTracer::march(const Ray& ray, BundledScratch& scratch) const noe
   while (true) {
     ++sc.steps;
     // Next position along the arc; a ray that turns within the step ends where it turns.
-    double sb_m = s_m + step_m_;
+    double sb_m = 0.0;
     bool turns = false;
-    if (!ray.at_path_length(sb_m, pb)) {
-      turns = true;
-      sb_m = last_reachable_path_m(ray, s_m, sb_m);
-      if (!(sb_m > s_m) || !ray.at_path_length(sb_m, pb)) {
-        hit.status = HitStatus::turned;
-        return hit;
-      }
+    if (!next_chord_end(ray, s_m, step_m_, sb_m, pb, turns)) {
+      hit.status = HitStatus::turned;
+      return hit;
     }
     const Eigen::Vector3d wb = ray.position(pb);
 
