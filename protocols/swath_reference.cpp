@@ -1,5 +1,6 @@
 #include "protocols/swath_reference.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace mbemu::protocols {
@@ -83,6 +84,26 @@ const model::Ping& SwathReferencer::refer(const model::Ping& ping) {
   later_ = ping;  // copy-assignment keeps the scratch vectors' capacity
   refer_to_first_swath(first_, later_);
   return later_;
+}
+
+namespace {
+/// How far a restated ping may be moved later to keep the stream's times in order (s): the 1 ms
+/// resolution of .all times, with margin. A larger lead keeps the ping's own time.
+constexpr model::UtcNs kMaxLeadNs = 2'000'000;
+}  // namespace
+
+const model::Ping& OwnTransmitTimes::restate(const model::Ping& ping, model::UtcNs not_before_utc_ns) {
+  if (ping.tx_sectors.empty()) return ping;
+  float first_s = ping.tx_sectors.front().transmit_delay_s;
+  for (const model::TxSector& t : ping.tx_sectors) first_s = std::min(first_s, t.transmit_delay_s);
+  if (!(first_s > 0.0F)) return ping;
+  scratch_ = ping;  // copy-assignment keeps the scratch vectors' capacity
+  const model::UtcNs own = ping.t_utc_ns + model::seconds_to_ns(static_cast<double>(first_s));
+  const bool behind = not_before_utc_ns > own && not_before_utc_ns - own <= kMaxLeadNs;
+  scratch_.t_utc_ns = behind ? not_before_utc_ns : own;
+  const auto restated_s = static_cast<float>(static_cast<double>(scratch_.t_utc_ns - ping.t_utc_ns) * 1e-9);
+  for (model::TxSector& t : scratch_.tx_sectors) t.transmit_delay_s -= restated_s;
+  return scratch_;
 }
 
 }  // namespace mbemu::protocols

@@ -42,4 +42,21 @@ class SwathReferencer {
   model::Ping later_;   ///< scratch: the re-referenced later swath
 };
 
+/// The other convention, for formats that stamp every ping at its own transmit (Teledyne 7k), one
+/// instance per output stream: a ping all of whose tx sectors transmit after its stated time (a
+/// later swath as the Kongsberg formats carry it) is given at its first sector's transmit, time +
+/// that delay, the sectors' delays less it, but not before `not_before_utc_ns` (the stream's
+/// last record: a recording does not go back in time, and MB-System's 7k reader merges such a
+/// ping into the one before; the source's own navigation, e.g. .all's whole milliseconds, is
+/// what can lead); its position, heading and soundings are kept (re the stated reference
+/// point). Any other ping is given as it is. Not thread safe.
+class OwnTransmitTimes {
+ public:
+  /// `ping`, or a restated copy held until the next call.
+  [[nodiscard]] const model::Ping& restate(const model::Ping& ping, model::UtcNs not_before_utc_ns);
+
+ private:
+  model::Ping scratch_;
+};
+
 }  // namespace mbemu::protocols

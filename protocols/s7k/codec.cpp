@@ -8,6 +8,7 @@
 #include <string>
 #include <type_traits>
 
+#include "protocols/swath_reference.hpp"
 #include "protocols/byte_io.hpp"
 #include "protocols/codec.hpp"
 #include "protocols/s7k/file.hpp"
@@ -82,20 +83,23 @@ void FileWriter::write(const Record& record) {
       [&](const auto& r) {
         using T = std::decay_t<decltype(r)>;
         if constexpr (std::is_same_v<T, model::Ping>) {
-          const float freq = r.tx_sectors.empty() ? 0.0F : r.tx_sectors.front().centre_frequency_hz;
+          // 7k stamps every ping at its own transmit (a later swath of a Kongsberg recording
+          // comes at its ping's first pulse, its own delay in the sectors).
+          const model::Ping& p = own_transmit_.restate(r, last_t_utc_ns_);
+          const float freq = p.tx_sectors.empty() ? 0.0F : p.tx_sectors.front().centre_frequency_hz;
           if (!started_) {
-            installation_.waterline_z_m = r.z_water_level_re_ref_m;
-            start(r.t_utc_ns, freq);
-          } else if (std::fabs(installation_.waterline_z_m - static_cast<double>(r.z_water_level_re_ref_m)) > 1e-4) {
+            installation_.waterline_z_m = p.z_water_level_re_ref_m;
+            start(p.t_utc_ns, freq);
+          } else if (std::fabs(installation_.waterline_z_m - static_cast<double>(p.z_water_level_re_ref_m)) > 1e-4) {
             // The waterline moved: a new 7030, as a sonar does when a parameter changes.
-            installation_.waterline_z_m = r.z_water_level_re_ref_m;
-            encode_installation(buf_, installation_, freq, r.t_utc_ns, source_);
+            installation_.waterline_z_m = p.z_water_level_re_ref_m;
+            encode_installation(buf_, installation_, freq, p.t_utc_ns, source_);
           }
-          encode_sonar_settings(buf_, r, source_);
-          encode_beam_geometry(buf_, r, source_);
-          encode_raw_detection(buf_, r, source_);
-          last_heading_deg_ = r.heading_deg;
-          last_t_utc_ns_ = r.t_utc_ns;
+          encode_sonar_settings(buf_, p, source_);
+          encode_beam_geometry(buf_, p, source_);
+          encode_raw_detection(buf_, p, source_);
+          last_heading_deg_ = p.heading_deg;
+          last_t_utc_ns_ = p.t_utc_ns;
         } else if constexpr (std::is_same_v<T, model::PositionSample>) {
           if (!started_) start(r.t_utc_ns, 0.0F);
           encode_position(buf_, r, source_);

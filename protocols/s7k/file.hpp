@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "protocols/codec.hpp"
+#include "protocols/swath_reference.hpp"
 #include "protocols/s7k/records.hpp"
 
 namespace mbemu::protocols::s7k {
@@ -57,6 +58,7 @@ class FileWriter final : public RecordSink {
   std::uint32_t catalog_size_ = 0;
   model::UtcNs last_t_utc_ns_ = 0;
   double last_heading_deg_ = std::numeric_limits<double>::quiet_NaN();  ///< NaN until known
+  OwnTransmitTimes own_transmit_;  ///< 7k: every ping at its own transmit
   bool started_ = false;
   bool finished_ = false;
 };

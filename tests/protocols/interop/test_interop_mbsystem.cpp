@@ -379,5 +379,28 @@ TEST_CASE("MB-System places both swaths of a simulated dual-swath ping where the
     }
   }
   CHECK(compared_all > 1400);
+  // Converted to .s7k (each swath at its own transmit again) from either Kongsberg file.
+  for (const char* source : {"line.kmall", "line.all"}) {
+    INFO("converted from " << source);
+    const fs::path converted = dir / (std::string("from_") + source + ".s7k");
+    const std::string convert = "\"" + kTool.string() + "\" convert \"" + (dir / source).string() +
+                                "\" \"" + converted.string() + "\" > /dev/null 2>&1";
+    REQUIRE(std::system(convert.c_str()) == 0);
+    const auto conv = parse_mblist_records(capture(
+        mb_command(bin, "mblist", "-F89 -MA -O#XYz -I \"" + converted.string() + "\""), rc));
+    CHECK(rc == 0);
+    REQUIRE(conv.size() == 4);  // both swaths of both pings
+    std::size_t compared_conv = 0;
+    for (std::size_t r = 0; r < conv.size(); ++r) {
+      for (const auto& [beam, c] : conv[r]) {
+        const auto it = s7k[r].find(beam);
+        REQUIRE(it != s7k[r].end());
+        CHECK((c.lat_deg - it->second.lat_deg) * m_per_deg_lat == Approx(0.0).margin(0.02));
+        CHECK((c.lon_deg - it->second.lon_deg) * m_per_deg_lon == Approx(0.0).margin(0.02));
+        ++compared_conv;
+      }
+    }
+    CHECK(compared_conv > 1400);
+  }
   fs::remove_all(dir.parent_path());
 }

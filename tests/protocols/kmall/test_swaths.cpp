@@ -11,6 +11,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdlib>
 #include <numbers>
 #include <vector>
 
@@ -201,4 +202,46 @@ TEST_CASE("Re-referring a swath to its own ping time changes nothing", "[protoco
     CHECK(same.soundings[i].x_m == s0.soundings[i].x_m);
     CHECK(same.soundings[i].y_m == s0.soundings[i].y_m);
   }
+}
+
+TEST_CASE("7k restates a later swath at its own transmit, in time order", "[protocol]") {
+  std::vector<Geo> truth;
+  const model::UtcNs t0 = test::kT0 / 1'000'000 * 1'000'000;
+  model::Ping s1 = make_swath(1, t0, Geo{59.45, 10.48}, 10.0F, -1.2F, truth);
+  REQUIRE(s1.tx_sectors.size() >= 2);
+  for (std::size_t k = 0; k < s1.tx_sectors.size(); ++k)
+    s1.tx_sectors[k].transmit_delay_s = 0.096F + 0.001F * static_cast<float>(k);
+  protocols::OwnTransmitTimes own;
+  // At its first sector's transmit, the delays re that.
+  const model::Ping& a = own.restate(s1, 0);
+  CHECK(std::llabs(a.t_utc_ns - (t0 + 96'000'000)) <= 10);  // the float delay's rounding
+  CHECK(a.tx_sectors[0].transmit_delay_s == Approx(0.0).margin(1e-7));
+  CHECK(a.tx_sectors[1].transmit_delay_s == Approx(0.001).margin(1e-7));
+  CHECK(a.lat_deg == s1.lat_deg);
+  CHECK(a.soundings[3].x_m == s1.soundings[3].x_m);
+  // Not before the stream's last record when that is at most 2 ms later; each sector keeps its
+  // own transmit time (a small negative delay).
+  const model::Ping& b = own.restate(s1, t0 + 96'300'000);
+  CHECK(b.t_utc_ns == t0 + 96'300'000);
+  CHECK(b.tx_sectors[0].transmit_delay_s == Approx(-0.0003).margin(1e-7));
+  const model::Ping& c = own.restate(s1, t0 + 99'000'000);
+  CHECK(std::llabs(c.t_utc_ns - (t0 + 96'000'000)) <= 10);
+  // A ping transmitting at its stated time is given as it is.
+  model::Ping s0 = s1;
+  s0.tx_sectors[0].transmit_delay_s = 0.0F;
+  CHECK(&own.restate(s0, t0 + 1'000'000) == &s0);
+
+  // Through the codecs: a dual-swath ping read from KMALL and written as .s7k has each swath at
+  // its own transmit time.
+  std::vector<Geo> truth0, truth1;
+  const model::Ping w0 = make_swath(0, t0, Geo{59.45, 10.48}, 10.0F, -1.20F, truth0);
+  const model::Ping w1 =
+      make_swath(1, t0 + 96'000'000, moved(Geo{59.45, 10.48}, 0.4, 0.0), 10.0F, -1.20F, truth1);
+  const auto from_kmall = write_and_decode(protocols::kmall_codec(), {w0, w1});
+  REQUIRE(from_kmall.size() == 2);
+  REQUIRE(from_kmall[1].t_utc_ns == t0);  // as KMALL carries it
+  const auto in_7k = write_and_decode(protocols::s7k_codec(), from_kmall);
+  REQUIRE(in_7k.size() == 2);
+  CHECK(std::llabs(in_7k[0].t_utc_ns - t0) <= 1'000);  // 7k times: float seconds, about 1 us
+  CHECK(std::llabs(in_7k[1].t_utc_ns - (t0 + 96'000'000)) <= 1'000);
 }
