@@ -7,34 +7,14 @@
 #include <stdexcept>
 
 #include "drivers/nav_format.hpp"
+#include "src/model/geodesy.hpp"
 
 namespace mbemu::drivers {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-constexpr double kWgs84A = 6378137.0;
-constexpr double kWgs84F = 1.0 / 298.257223563;
-constexpr double kWgs84E2 = kWgs84F * (2.0 - kWgs84F);
-
-/// Meridian radius of curvature M and prime-vertical radius N at a latitude (m).
-void radii(double lat_deg, double& m_m, double& n_m) noexcept {
-  const double s = std::sin(lat_deg * kDeg);
-  const double w = 1.0 - kWgs84E2 * s * s;
-  n_m = kWgs84A / std::sqrt(w);
-  m_m = kWgs84A * (1.0 - kWgs84E2) / (w * std::sqrt(w));
-}
-
-double wrap180(double a_deg) noexcept {
-  double r = std::fmod(a_deg + 180.0, 360.0);
-  if (r < 0.0) r += 360.0;
-  return r - 180.0;
-}
-
-double wrap360(double a_deg) noexcept {
-  double r = std::fmod(a_deg, 360.0);
-  if (r < 0.0) r += 360.0;
-  return r;
-}
+using model::wrap_180_deg;
+using model::wrap_360_deg;
 
 /// SplitMix64: a small, portable, seedable generator (the same phases on every platform).
 std::uint64_t splitmix64(std::uint64_t& state) noexcept {
@@ -76,11 +56,10 @@ NavGenerator::NavGenerator(NavGeneratorConfig config) : config_(std::move(config
       if (!(std::abs(w.lat_deg) < 90.0) || !(std::abs(w.lon_deg) <= 180.0))
         throw std::invalid_argument("navigation generator: waypoint " + std::to_string(i) +
                                     ": latitude or longitude out of range");
-    double m_m = 0.0, n_m = 0.0;
-    radii(0.5 * (a.lat_deg + b.lat_deg), m_m, n_m);
-    const double north_m = (b.lat_deg - a.lat_deg) * kDeg * m_m;
-    const double east_m =
-        wrap180(b.lon_deg - a.lon_deg) * kDeg * n_m * std::cos(0.5 * (a.lat_deg + b.lat_deg) * kDeg);
+    const model::EarthRadii r = model::wgs84_radii(0.5 * (a.lat_deg + b.lat_deg));
+    const double north_m = (b.lat_deg - a.lat_deg) * kDeg * r.meridian_m;
+    const double east_m = wrap_180_deg(b.lon_deg - a.lon_deg) * kDeg * r.prime_vertical_m *
+                          std::cos(0.5 * (a.lat_deg + b.lat_deg) * kDeg);
     const double len_m = std::hypot(north_m, east_m);
     if (len_m < 1.0)
       throw std::invalid_argument("navigation generator: waypoints " + std::to_string(i) + " and " +
@@ -90,7 +69,7 @@ NavGenerator::NavGenerator(NavGeneratorConfig config) : config_(std::move(config
     leg.to = b;
     leg.start_m = along_m;
     leg.end_m = along_m + len_m;
-    leg.course_deg = wrap360(std::atan2(east_m, north_m) / kDeg);
+    leg.course_deg = wrap_360_deg(std::atan2(east_m, north_m) / kDeg);
     legs_.push_back(leg);
     along_m = leg.end_m;
   }
@@ -146,12 +125,12 @@ model::PositionSample NavGenerator::position_at(model::UtcNs t) const noexcept {
   model::PositionSample p;
   p.t_utc_ns = t;
   p.lat_deg = leg.from.lat_deg + f * (leg.to.lat_deg - leg.from.lat_deg);
-  p.lon_deg = wrap180(leg.from.lon_deg + f * wrap180(leg.to.lon_deg - leg.from.lon_deg));
+  p.lon_deg = wrap_180_deg(leg.from.lon_deg + f * wrap_180_deg(leg.to.lon_deg - leg.from.lon_deg));
   p.ellipsoid_height_m = config_.ellipsoid_height_m;
   const bool stopped = !config_.loop && s_m >= legs_.back().end_m;
   const bool before = t_s < 0.0;
   p.sog_m_s = (stopped || before) ? 0.0F : static_cast<float>(config_.speed_m_s);
-  p.cog_deg = static_cast<float>(wrap360(leg.course_deg + (reverse ? 180.0 : 0.0)));
+  p.cog_deg = static_cast<float>(wrap_360_deg(leg.course_deg + (reverse ? 180.0 : 0.0)));
   return p;
 }
 
@@ -163,7 +142,7 @@ model::AttitudeSample NavGenerator::attitude_at(model::UtcNs t) const noexcept {
   a.roll_deg = roll_.value(t_s);
   a.pitch_deg = pitch_.value(t_s);
   a.heave_up_m = heave_.value(t_s);
-  a.heading_deg = wrap360(static_cast<double>(p.cog_deg) + yaw_.value(t_s));
+  a.heading_deg = wrap_360_deg(static_cast<double>(p.cog_deg) + yaw_.value(t_s));
   a.roll_rate_deg_s = roll_.rate(t_s);
   a.pitch_rate_deg_s = pitch_.rate(t_s);
   a.yaw_rate_deg_s = yaw_.rate(t_s);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "src/model/geodesy.hpp"
+
 namespace mbemu::protocols {
 
 namespace {
@@ -36,17 +38,10 @@ void refer_to_first_swath(const model::Ping& first, model::Ping& swath) noexcept
   for (model::TxSector& t : swath.tx_sectors) t.transmit_delay_s += dt_s;
   // The swath's reference point re the first one: degrees, and metres north/east (WGS 84).
   const double dlat_deg = swath.lat_deg - first.lat_deg;
-  double dlon_deg = swath.lon_deg - first.lon_deg;
-  if (dlon_deg > 180.0) dlon_deg -= 360.0;
-  if (dlon_deg < -180.0) dlon_deg += 360.0;
-  constexpr double kA_m = 6'378'137.0;
-  constexpr double kE2 = 6.69437999014e-3;
-  const double sin_lat = std::sin(first.lat_deg * kDegToRad);
-  const double w = 1.0 - kE2 * sin_lat * sin_lat;
-  const double meridian_m = kA_m * (1.0 - kE2) / (w * std::sqrt(w));
-  const double normal_m = kA_m / std::sqrt(w);
-  const double d_north_m = dlat_deg * kDegToRad * meridian_m;
-  const double d_east_m = dlon_deg * kDegToRad * normal_m * std::cos(first.lat_deg * kDegToRad);
+  const double dlon_deg = model::wrap_180_deg(swath.lon_deg - first.lon_deg);
+  const model::EarthRadii r = model::wgs84_radii(first.lat_deg);
+  const double d_north_m = dlat_deg * kDegToRad * r.meridian_m;
+  const double d_east_m = dlon_deg * kDegToRad * r.prime_vertical_m * std::cos(first.lat_deg * kDegToRad);
   const double c_own = std::cos(static_cast<double>(swath.heading_deg) * kDegToRad);
   const double s_own = std::sin(static_cast<double>(swath.heading_deg) * kDegToRad);
   const double c_first = std::cos(static_cast<double>(first.heading_deg) * kDegToRad);

@@ -6,17 +6,6 @@
 
 namespace mbemu::sim {
 
-double wrap_360_deg(double deg) noexcept {
-  double w = std::fmod(deg, 360.0);
-  if (w < 0.0) w += 360.0;
-  return w >= 360.0 ? 0.0 : w;
-}
-
-double wrap_180_deg(double deg) noexcept {
-  double w = wrap_360_deg(deg + 180.0) - 180.0;
-  return w;
-}
-
 Eigen::Matrix3d body_to_ned(double roll_rad, double pitch_rad, double heading_rad) noexcept {
   const double cr = std::cos(roll_rad), sr = std::sin(roll_rad);
   const double cp = std::cos(pitch_rad), sp = std::sin(pitch_rad);

@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 
+#include "src/model/geodesy.hpp"
 #include "src/model/installation.hpp"
 
 namespace mbemu::sim {
@@ -19,10 +20,8 @@ namespace mbemu::sim {
 inline constexpr double kPi = 3.14159265358979323846;
 [[nodiscard]] constexpr double deg2rad(double deg) noexcept { return deg * (kPi / 180.0); }
 [[nodiscard]] constexpr double rad2deg(double rad) noexcept { return rad * (180.0 / kPi); }
-/// An angle in degrees wrapped to [0, 360).
-[[nodiscard]] double wrap_360_deg(double deg) noexcept;
-/// An angle in degrees wrapped to [-180, 180).
-[[nodiscard]] double wrap_180_deg(double deg) noexcept;
+using model::wrap_180_deg;
+using model::wrap_360_deg;
 
 /// C_b^n: rotates body (forward-right-down) vectors into north-east-down (radians, Z-Y-X).
 [[nodiscard]] Eigen::Matrix3d body_to_ned(double roll_rad, double pitch_rad,
