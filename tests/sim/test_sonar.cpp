@@ -99,6 +99,22 @@ TEST_CASE("Footprint errors of a wide beam grow with the number of rays and the 
   CHECK(err_outer < 0.5 * 200.0 * (1.0 / std::cos(deg2rad(61.0)) - 1.0 / std::cos(deg2rad(60.0))));
 }
 
+TEST_CASE("An amplitude beam whose echoes all underflow is rejected for its SNR, not lost in NaN",
+          "[sim]") {
+  const Scene scene(200.0);
+  sim::NavBuffer nav;
+  test::fill_track(nav, *scene.terrain, kT0, 10.0, 0.0, [](double) { return 0.0; });
+  auto preset = test::test_preset(11, 60.0, 9, sim::DetectionMode::energy_weighted);
+  preset.bs_normal_db = -4000.0;  // 10^-400: every ray's echo energy is 0 in double precision
+  preset.bs_oblique_db = -4000.0;
+  sim::Sonar sonar(config_of(preset), scene.tracer, scene.terrain, core::SvpLayers::constant(1500.0));
+  model::Ping ping;
+  REQUIRE(sonar.ping(kT0 + model::kNsPerSecond, nav, ping) == sim::PingStatus::ok);
+  REQUIRE(ping.soundings.size() == 11);
+  for (const model::Sounding& snd : ping.soundings)
+    CHECK(snd.invalid_reason == model::InvalidReason::low_snr);
+}
+
 TEST_CASE("A roll bias gives the analytic across-track depth error y tan(delta)", "[sim]") {
   const Scene scene(100.0);
   const double delta_deg = GENERATE(0.1, -0.2);
