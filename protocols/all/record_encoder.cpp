@@ -153,8 +153,9 @@ void RecordEncoder::encode_ping(const model::Ping& p, const Emit& emit) {
     encode_clock(b, c, sys, clock_counter_++);
     out(emit);
   }
-  const bool new_time = last_synthesised_utc_ns_ == 0 || p.t_utc_ns > last_synthesised_utc_ns_;
-  if (new_time && (!have_position_ || !have_attitude_)) last_synthesised_utc_ns_ = p.t_utc_ns;
+  // One synthesised 'P' and 'A' per ping time: the swaths of a ping share it.
+  const bool new_time = p.t_utc_ns > last_synthesised_utc_ns_;
+  if (new_time) last_synthesised_utc_ns_ = p.t_utc_ns;
   if (!have_position_ && new_time) {
     const model::PositionSample pos = position_of(p);
     DatagramBuilder b(buf_, framing_);

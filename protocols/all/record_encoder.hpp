@@ -76,7 +76,7 @@ class RecordEncoder {
   RuntimeKey runtime_{};
   model::UtcNs last_t_utc_ns_ = 0;
   model::UtcNs last_clock_utc_ns_ = 0;
-  model::UtcNs last_synthesised_utc_ns_ = 0;  ///< time of the last synthesised 'P' / 'A'
+  model::UtcNs last_synthesised_utc_ns_ = 0;  ///< latest ping time a 'P' / 'A' was due for
   SwathReferencer swaths_;
   double last_heading_deg_ = std::numeric_limits<double>::quiet_NaN();  ///< NaN until known
   std::uint16_t position_counter_ = 0;
