@@ -23,9 +23,11 @@ function(mbemu_add_test name)
   # with new, which ASan reports in every terrain test; that is not our code.
   set(env "")
   if(MBEMU_SANITIZE)
-    set(env PROPERTIES ENVIRONMENT "ASAN_OPTIONS=alloc_dealloc_mismatch=0")
+    set(env ENVIRONMENT "ASAN_OPTIONS=alloc_dealloc_mismatch=0")
   endif()
-  catch_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_BINARY_DIR} DISCOVERY_TIMEOUT 60 ${env})
+  # A test that prints tests/skip.hpp's marker is reported SKIPPED.
+  catch_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_BINARY_DIR} DISCOVERY_TIMEOUT 60
+    PROPERTIES SKIP_REGULAR_EXPRESSION "MBEMU-SKIPPED:" ${env})
 endfunction()
 
 # Each area's tests live in a folder mirroring the source tree.

@@ -7,6 +7,8 @@
 #include <optional>
 #include <string>
 
+#include "tests/skip.hpp"
+
 namespace mbemu::test {
 
 /// The path of a data file relative to data/ (e.g. "vendor/em2040_MRZ_versionH.kmall"), looked up
@@ -21,12 +23,11 @@ inline std::optional<std::filesystem::path> find_data(const std::string& relativ
 
 }  // namespace mbemu::test
 
-/// Declares `var` as the path of data file `rel`, or skips the test case (with a warning) where
+/// Declares `var` as the path of data file `rel`, or skips the test case (CTest: SKIPPED) where
 /// the file is absent.
 #define MBEMU_REQUIRE_DATA(var, rel)                                                  \
   const auto var##_opt = ::mbemu::test::find_data(rel);                               \
   if (!var##_opt) {                                                                   \
-    WARN("skipped: data file " << (rel) << " is in neither data/ nor ../shared/data"); \
-    return;                                                                           \
+    MBEMU_SKIP("data file " << (rel) << " is in neither data/ nor ../shared/data");   \
   }                                                                                   \
   const std::filesystem::path var = *var##_opt
