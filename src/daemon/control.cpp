@@ -26,12 +26,31 @@ void put_u32(std::span<std::uint16_t> r, int at, std::uint64_t v) noexcept {
   r[static_cast<std::size_t>(at) + 1] = static_cast<std::uint16_t>(x & 0xFFFFU);
 }
 
-WriteCheck check_registers(int first, std::span<const std::uint8_t> values, int count) noexcept {
-  if (first < 0 || count < 1 || first + count > reg::kHoldCount) return WriteCheck::bad_address;
+// Quantity limits of the Modbus application protocol (V1.1b3), per function.
+constexpr int kMaxReadBits = 2000;        // FC 1, 2
+constexpr int kMaxReadRegisters = 125;    // FC 3, 4; the read half of FC 23
+constexpr int kMaxWriteBits = 1968;       // FC 15
+constexpr int kMaxWriteRegisters = 123;   // FC 16
+constexpr int kMaxRwWriteRegisters = 121; // the write half of FC 23
+
+/// A read of `qty` items from `first`, in a table of `size` items with at most `max_qty` per read.
+RequestCheck check_span(int first, int qty, int size, int max_qty) noexcept {
+  if (qty < 1 || qty > max_qty) return RequestCheck::bad_quantity;
+  return first + qty <= size ? RequestCheck::read : RequestCheck::bad_address;
+}
+
+/// A block of holding register values (big-endian, `count` of them) written from `first`.
+RequestCheck check_registers(int first, std::span<const std::uint8_t> values, int count) noexcept {
+  if (first + count > reg::kHoldCount) return RequestCheck::bad_address;
   for (int i = 0; i < count; ++i)
     if (!holding_in_range(first + i, be16(values, static_cast<std::size_t>(2 * i))))
-      return WriteCheck::bad_value;
-  return WriteCheck::ok;
+      return RequestCheck::bad_value;
+  return RequestCheck::write;
+}
+
+/// FC 15/16/23: the byte count at `count_at` is `nbytes` and exactly that many bytes follow it.
+bool counts_fit(std::span<const std::uint8_t> pdu, std::size_t count_at, std::size_t nbytes) noexcept {
+  return pdu[count_at] == nbytes && pdu.size() == count_at + 1 + nbytes;
 }
 
 }  // namespace
@@ -51,56 +70,84 @@ bool holding_in_range(int address, std::uint16_t value) noexcept {
   }
 }
 
-WriteCheck check_write(std::span<const std::uint8_t> pdu) noexcept {
-  if (pdu.empty()) return WriteCheck::malformed;
+RequestCheck check_request(std::span<const std::uint8_t> pdu) noexcept {
+  if (pdu.empty()) return RequestCheck::malformed;
   const std::uint8_t fc = pdu[0];
   switch (fc) {
+    case 0x01:    // read coils: address, quantity
+    case 0x02:    // read discrete inputs (the map has none)
+    case 0x03:    // read holding registers
+    case 0x04: {  // read input registers
+      if (pdu.size() != 5) return RequestCheck::malformed;
+      const int size = fc == 0x01 ? reg::kCoilCount
+                       : fc == 0x02 ? 0
+                       : fc == 0x03 ? reg::kHoldCount
+                                    : reg::kInCount;
+      const int max_qty = fc <= 0x02 ? kMaxReadBits : kMaxReadRegisters;
+      return check_span(be16(pdu, 1), be16(pdu, 3), size, max_qty);
+    }
     case 0x05: {  // write single coil: address, 0xFF00 or 0x0000
-      if (pdu.size() != 5) return WriteCheck::malformed;
-      const int addr = be16(pdu, 1);
+      if (pdu.size() != 5) return RequestCheck::malformed;
       const std::uint16_t v = be16(pdu, 3);
-      if (addr >= reg::kCoilCount) return WriteCheck::bad_address;
-      return v == 0xFF00 || v == 0x0000 ? WriteCheck::ok : WriteCheck::bad_value;
+      if (v != 0xFF00 && v != 0x0000) return RequestCheck::bad_value;
+      return be16(pdu, 1) < reg::kCoilCount ? RequestCheck::write : RequestCheck::bad_address;
     }
-    case 0x06: {  // write single register: address, value
-      if (pdu.size() != 5) return WriteCheck::malformed;
+    case 0x06:  // write single register: address, value
+      if (pdu.size() != 5) return RequestCheck::malformed;
       return check_registers(be16(pdu, 1), pdu.subspan(3, 2), 1);
-    }
     case 0x0F: {  // write multiple coils: address, quantity, byte count, packed bits
-      if (pdu.size() < 6) return WriteCheck::malformed;
-      const int addr = be16(pdu, 1);
+      if (pdu.size() < 6) return RequestCheck::malformed;
       const int qty = be16(pdu, 3);
-      const std::size_t nbytes = pdu[5];
-      if (qty < 1 || nbytes != static_cast<std::size_t>((qty + 7) / 8) || pdu.size() != 6 + nbytes)
-        return WriteCheck::malformed;
-      return addr + qty <= reg::kCoilCount ? WriteCheck::ok : WriteCheck::bad_address;
+      if (qty < 1 || qty > kMaxWriteBits) return RequestCheck::bad_quantity;
+      if (!counts_fit(pdu, 5, static_cast<std::size_t>((qty + 7) / 8))) return RequestCheck::malformed;
+      return be16(pdu, 1) + qty <= reg::kCoilCount ? RequestCheck::write : RequestCheck::bad_address;
     }
     case 0x10: {  // write multiple registers: address, quantity, byte count, values
-      if (pdu.size() < 6) return WriteCheck::malformed;
-      const int addr = be16(pdu, 1);
+      if (pdu.size() < 6) return RequestCheck::malformed;
       const int qty = be16(pdu, 3);
-      const std::size_t nbytes = pdu[5];
-      if (qty < 1 || nbytes != static_cast<std::size_t>(2 * qty) || pdu.size() != 6 + nbytes)
-        return WriteCheck::malformed;
-      return check_registers(addr, pdu.subspan(6), qty);
+      if (qty < 1 || qty > kMaxWriteRegisters) return RequestCheck::bad_quantity;
+      if (!counts_fit(pdu, 5, static_cast<std::size_t>(2 * qty))) return RequestCheck::malformed;
+      return check_registers(be16(pdu, 1), pdu.subspan(6), qty);
     }
-    case 0x17: {  // read/write multiple registers: read addr, qty, write addr, qty, count, values
-      if (pdu.size() < 10) return WriteCheck::malformed;
-      const int addr = be16(pdu, 5);
-      const int qty = be16(pdu, 7);
-      const std::size_t nbytes = pdu[9];
-      if (qty < 1 || nbytes != static_cast<std::size_t>(2 * qty) || pdu.size() != 10 + nbytes)
-        return WriteCheck::malformed;
-      return check_registers(addr, pdu.subspan(10), qty);
+    case 0x17: {  // read/write registers: read addr, qty, write addr, qty, byte count, values
+      if (pdu.size() < 10) return RequestCheck::malformed;
+      const int read_qty = be16(pdu, 3);
+      const int write_qty = be16(pdu, 7);
+      if (read_qty < 1 || read_qty > kMaxReadRegisters || write_qty < 1 ||
+          write_qty > kMaxRwWriteRegisters)
+        return RequestCheck::bad_quantity;
+      if (!counts_fit(pdu, 9, static_cast<std::size_t>(2 * write_qty))) return RequestCheck::malformed;
+      // Refused whole when either half is illegal: nothing is written for a bad read.
+      const RequestCheck read = check_span(be16(pdu, 1), read_qty, reg::kHoldCount, kMaxReadRegisters);
+      if (read != RequestCheck::read) return read;
+      return check_registers(be16(pdu, 5), pdu.subspan(10), write_qty);
     }
     default:
-      return WriteCheck::not_a_write;
+      return RequestCheck::unknown_function;
   }
+}
+
+std::uint8_t exception_code(RequestCheck check) noexcept {
+  switch (check) {
+    case RequestCheck::read:
+    case RequestCheck::write: return 0;
+    case RequestCheck::unknown_function: return 1;
+    case RequestCheck::bad_address: return 2;
+    case RequestCheck::bad_quantity:
+    case RequestCheck::bad_value:
+    case RequestCheck::malformed: return 3;
+  }
+  return 3;
+}
+
+bool is_write_function(std::uint8_t function_code) noexcept {
+  return function_code == 0x05 || function_code == 0x06 || function_code == 0x0F ||
+         function_code == 0x10 || function_code == 0x17;
 }
 
 void apply_write(std::span<const std::uint8_t> pdu, std::span<std::uint8_t> coils,
                  std::span<std::uint16_t> holding) noexcept {
-  if (check_write(pdu) != WriteCheck::ok) return;
+  if (check_request(pdu) != RequestCheck::write) return;
   const auto put_registers = [&](std::size_t addr, std::size_t qty, std::size_t at) {
     for (std::size_t i = 0; i < qty; ++i) holding[addr + i] = be16(pdu, at + 2 * i);
   };

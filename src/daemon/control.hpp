@@ -74,19 +74,27 @@ constexpr int kInSvpLoads = 18;        ///< u16 (wraps)
 constexpr int kInCount = 19;
 }  // namespace reg
 
-/// Result of checking a Modbus request before it is applied.
-enum class WriteCheck : std::uint8_t {
-  not_a_write,    ///< a read or another function: let the server answer it
-  ok,             ///< a write whose every value is in range
-  bad_value,      ///< a value out of its register's range (exception 3)
-  bad_address,    ///< outside the map (exception 2)
-  malformed,      ///< a write PDU whose counts do not add up (exception 3)
+/// Result of checking a Modbus request PDU against the map before anything of it is applied or
+/// answered. Every result but `read` and `write` is refused with exception_code(result).
+enum class RequestCheck : std::uint8_t {
+  read,              ///< a read (FC 1, 2, 3, 4) within the map
+  write,             ///< a write (FC 5, 6, 15, 16; FC 23 with both halves legal), all values in range
+  unknown_function,  ///< a function this server does not serve (exception 1)
+  bad_quantity,      ///< a count outside 1..the function's limit (exception 3)
+  bad_address,       ///< an address range outside the map (exception 2)
+  bad_value,         ///< a value out of its register's range, a coil value not 0/0xFF00 (exception 3)
+  malformed,         ///< a PDU length or byte count that does not fit its function (exception 3)
 };
 
-/// Checks a Modbus PDU (function code first, no MBAP header) against the map. Never throws.
-[[nodiscard]] WriteCheck check_write(std::span<const std::uint8_t> pdu) noexcept;
-/// Writes the values of a checked write request (check_write == ok) into the register arrays,
-/// as the Modbus server would, so that the daemon applies them before the reply goes out.
+/// Checks a Modbus PDU (function code first, no MBAP header) against the map, in the order of
+/// the Modbus application protocol (function, length, quantity, address, values). Never throws.
+[[nodiscard]] RequestCheck check_request(std::span<const std::uint8_t> pdu) noexcept;
+/// The Modbus exception code a refused request is answered with (1, 2 or 3); 0 for read/write.
+[[nodiscard]] std::uint8_t exception_code(RequestCheck check) noexcept;
+/// True for the write functions (5, 6, 15, 16, 23), whatever the rest of the PDU holds.
+[[nodiscard]] bool is_write_function(std::uint8_t function_code) noexcept;
+/// Writes the values of a checked write request (check_request == write) into the register
+/// arrays, as the Modbus server would, so that the daemon applies them before the reply goes out.
 void apply_write(std::span<const std::uint8_t> pdu, std::span<std::uint8_t> coils,
                  std::span<std::uint16_t> holding) noexcept;
 /// True when a holding register value is within its range.

@@ -1,5 +1,6 @@
 #include "src/daemon/modbus_server.hpp"
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <span>
@@ -101,7 +102,7 @@ class ModbusServer::Session : public std::enable_shared_from_this<Session> {
 
 ModbusServer::ModbusServer(asio::io_context& io, const ModbusConfig& config, Hooks hooks,
                            const std::string& config_file)
-    : io_(io), acceptor_(io), hooks_(std::move(hooks)), max_clients_(config.max_clients),
+    : io_(io), acceptor_(io), accept_timer_(io), hooks_(std::move(hooks)), max_clients_(config.max_clients),
       lib_(std::make_unique<Lib>()) {
   boost::system::error_code ec;
   const auto address = asio::ip::make_address(config.bind.address, ec);
@@ -133,6 +134,7 @@ std::size_t ModbusServer::clients() const noexcept { return sessions_.size(); }
 void ModbusServer::close() noexcept {
   boost::system::error_code ignored;
   acceptor_.close(ignored);
+  accept_timer_.cancel();
   for (auto& s : sessions_) s->close();
   sessions_.clear();
 }
@@ -140,49 +142,86 @@ void ModbusServer::close() noexcept {
 void ModbusServer::accept() {
   acceptor_.async_accept([this](const boost::system::error_code& ec, tcp::socket socket) {
     if (ec == asio::error::operation_aborted || !acceptor_.is_open()) return;
-    if (!ec) {
-      if (static_cast<int>(sessions_.size()) >= max_clients_) {
-        ++counters_.clients_refused;
-        boost::system::error_code ignored;
-        socket.close(ignored);
-      } else {
-        ++counters_.clients_accepted;
-        boost::system::error_code ignored;
-        socket.set_option(tcp::no_delay(true), ignored);
-        auto s = std::make_shared<Session>(*this, std::move(socket));
-        sessions_.push_back(s);
-        s->start();
-      }
+    if (ec) return retry_accept_later(ec);
+    if (accept_backoff_s_ > 0.0) {
+      MBEMU_LOG(LogLevel::info, "modbus: accepting again after " << counters_.accept_errors
+                                    << " accept errors in all");
+      accept_backoff_s_ = 0.0;
+    }
+    if (static_cast<int>(sessions_.size()) >= max_clients_) {
+      ++counters_.clients_refused;
+      boost::system::error_code ignored;
+      socket.close(ignored);
+    } else {
+      ++counters_.clients_accepted;
+      boost::system::error_code ignored;
+      socket.set_option(tcp::no_delay(true), ignored);
+      auto s = std::make_shared<Session>(*this, std::move(socket));
+      sessions_.push_back(s);
+      s->start();
     }
     accept();
   });
 }
 
+void ModbusServer::retry_accept_later(const boost::system::error_code& ec) {
+  // Out of descriptors (EMFILE, ENFILE) or buffers: accepting again at once would fail again at
+  // once and spin the io thread, so wait, longer each time, while other work goes on.
+  ++counters_.accept_errors;
+  if (accept_backoff_s_ <= 0.0) {
+    accept_backoff_s_ = accept_backoff_first_s_;
+    MBEMU_LOG(LogLevel::warning, "modbus: accept failed (" << ec.message() << "); retrying every "
+                                     << accept_backoff_first_s_ << " .. " << accept_backoff_max_s_
+                                     << " s until it succeeds");
+  } else {
+    accept_backoff_s_ = std::min(2.0 * accept_backoff_s_, accept_backoff_max_s_);
+  }
+  accept_timer_.expires_after(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(accept_backoff_s_)));
+  accept_timer_.async_wait([this](const boost::system::error_code& e) {
+    if (e || !acceptor_.is_open()) return;
+    accept();
+  });
+}
+
+int ModbusServer::refuse(const std::uint8_t* adu, RequestCheck check) {
+  const std::uint8_t fc = adu[kMbapBytes];
+  ++counters_.exceptions;
+  ++(is_write_function(fc) ? counters_.writes_refused : counters_.reads_refused);
+  switch (check) {
+    case RequestCheck::unknown_function: ++counters_.refused_function; break;
+    case RequestCheck::bad_address: ++counters_.refused_address; break;
+    case RequestCheck::bad_quantity: ++counters_.refused_quantity; break;
+    case RequestCheck::bad_value: ++counters_.refused_value; break;
+    case RequestCheck::malformed: ++counters_.refused_malformed; break;
+    case RequestCheck::read:
+    case RequestCheck::write: break;  // never refused (see handle)
+  }
+  const unsigned code = exception_code(check);
+  MBEMU_LOG(LogLevel::debug, "modbus: request refused (function " << int{fc} << ", exception "
+                                                                   << code << ")");
+  // Frames the exception from the MBAP header and function code only and sends it: unlike
+  // modbus_reply's exception paths, no sleep for the response timeout and no flush.
+  return modbus_reply_exception(lib_->ctx, adu, code);
+}
+
 bool ModbusServer::handle(Session& session, const std::uint8_t* adu, std::size_t size) {
   ++counters_.requests;
-  modbus_mapping_t* m = lib_->map;
-  const std::span<std::uint8_t> coils(m->tab_bits, reg::kCoilCount);
-  const std::span<std::uint16_t> holding(m->tab_registers, reg::kHoldCount);
-  const std::span<std::uint16_t> input(m->tab_input_registers, reg::kInCount);
-  const ControlState before = hooks_.controls ? hooks_.controls() : ControlState{};
-  encode_controls(before, coils, holding);
-  if (hooks_.status) encode_status(hooks_.status(), input);
-
-  modbus_set_socket(lib_->ctx, session.native_handle());
   const std::span<const std::uint8_t> pdu(adu + kMbapBytes, size - kMbapBytes);
-  const WriteCheck check = check_write(pdu);
+  const RequestCheck check = check_request(pdu);
+  modbus_set_socket(lib_->ctx, session.native_handle());
   int sent = 0;
-  if (check == WriteCheck::bad_value || check == WriteCheck::malformed ||
-      check == WriteCheck::bad_address) {
-    ++counters_.writes_refused;
-    ++counters_.exceptions;
-    const unsigned code = check == WriteCheck::bad_address ? MODBUS_EXCEPTION_ILLEGAL_DATA_ADDRESS
-                                                           : MODBUS_EXCEPTION_ILLEGAL_DATA_VALUE;
-    MBEMU_LOG(LogLevel::debug, "modbus: write refused (function " << int{pdu[0]} << ", exception "
-                                                                  << code << ")");
-    sent = modbus_reply_exception(lib_->ctx, adu, code);
+  if (check != RequestCheck::read && check != RequestCheck::write) {
+    sent = refuse(adu, check);
   } else {
-    if (check == WriteCheck::ok) {
+    modbus_mapping_t* m = lib_->map;
+    const std::span<std::uint8_t> coils(m->tab_bits, reg::kCoilCount);
+    const std::span<std::uint16_t> holding(m->tab_registers, reg::kHoldCount);
+    const std::span<std::uint16_t> input(m->tab_input_registers, reg::kInCount);
+    const ControlState before = hooks_.controls ? hooks_.controls() : ControlState{};
+    encode_controls(before, coils, holding);
+    if (hooks_.status) encode_status(hooks_.status(), input);
+    if (check == RequestCheck::write) {
       // Applied before the reply, so a client that has its acknowledgement sees it in force.
       apply_write(pdu, coils, holding);
       ++counters_.writes_applied;
@@ -191,12 +230,9 @@ bool ModbusServer::handle(Session& session, const std::uint8_t* adu, std::size_t
       decode_controls(coils, holding, after);
       if (hooks_.apply) hooks_.apply(after);
     }
+    // A checked request: libmodbus answers it from the mapping without an exception path.
     sent = modbus_reply(lib_->ctx, adu, static_cast<int>(size), m);
     coils[reg::kCoilResetCounters] = 0;
-    // libmodbus answers unknown functions and unmapped reads with an exception (function | 0x80).
-    const bool known = pdu[0] == 0x01 || pdu[0] == 0x03 || pdu[0] == 0x04 || pdu[0] == 0x05 ||
-                       pdu[0] == 0x06 || pdu[0] == 0x0F || pdu[0] == 0x10 || pdu[0] == 0x17;
-    if (!known) ++counters_.exceptions;
   }
   modbus_set_socket(lib_->ctx, -1);
   if (sent < 0) {
