@@ -6,26 +6,25 @@
 
 #include "protocols/all/udp_sender.hpp"
 
-#include <boost/asio/ip/address.hpp>
-
-#include "src/model/config_error.hpp"
-
 namespace mbemu::protocols::all {
+
+namespace {
+UdpDestination any_ip(UdpDestination d) {
+  d.ipv4_only = false;
+  return d;
+}
+}  // namespace
+
+UdpSender::UdpSender(boost::asio::io_context& io, const UdpDestination& destination,
+                     const model::Installation& installation)
+    : socket_(io), encoder_(Framing::udp, installation) {
+  destination_ = open_udp_destination(socket_, any_ip(destination), "all UDP output");
+  emit_ = [this](std::span<const std::uint8_t> d) { (void)send_datagram(d); };
+}
 
 UdpSender::UdpSender(boost::asio::io_context& io, const std::string& host, std::uint16_t port,
                      const model::Installation& installation)
-    : socket_(io), encoder_(Framing::udp, installation) {
-  boost::system::error_code ec;
-  const boost::asio::ip::address address = boost::asio::ip::make_address(host, ec);
-  if (ec) {
-    throw model::ConfigError("all UDP output", 0, "host",
-                             "'" + host + "' is not a numeric IP address");
-  }
-  destination_ = boost::asio::ip::udp::endpoint(address, port);
-  socket_.open(destination_.protocol());
-  socket_.non_blocking(true);
-  emit_ = [this](std::span<const std::uint8_t> d) { (void)send_datagram(d); };
-}
+    : UdpSender(io, UdpDestination{host, port, 1, "", true, false}, installation) {}
 
 bool UdpSender::send_datagram(std::span<const std::uint8_t> d) noexcept {
   boost::system::error_code ec;

@@ -1,6 +1,7 @@
 #pragma once
 // .all over UDP as a SIS 4 processing unit / datagram distribution sends it: one datagram per
-// packet, starting at STX (no length field). Unicast to one host:port (127.0.0.1 by default).
+// packet, starting at STX (no length field). To one host:port (127.0.0.1 by default) or a
+// multicast group with TTL, outgoing interface and loopback (udp_destination.hpp, as for KMALL).
 // Sends are non-blocking: a datagram the socket cannot take at once (would block, no buffer,
 // ICMP refusal reported by the kernel) is dropped and counted, never queued, so a slow or absent
 // listener cannot stall the ping loop. No allocation per send once the encoder buffer has grown.
@@ -15,6 +16,7 @@
 
 #include "protocols/all/record_encoder.hpp"
 #include "protocols/codec.hpp"
+#include "protocols/udp_destination.hpp"
 
 namespace mbemu::protocols::all {
 
@@ -29,8 +31,11 @@ struct UdpSenderStats {
 
 class UdpSender {
  public:
-  /// host: a numeric IPv4/IPv6 address. Throws model::ConfigError for a bad address and
-  /// boost::system::system_error when the socket cannot be opened.
+  /// destination: a numeric IPv4/IPv6 address (ipv4_only is ignored), multicast settings for a
+  /// group. Throws model::ConfigError naming the key for a bad setting (open_udp_destination).
+  UdpSender(boost::asio::io_context& io, const UdpDestination& destination,
+            const model::Installation& installation = model::Installation{});
+  /// Unicast (or a multicast group with TTL 1 and the default interface) to host:port.
   UdpSender(boost::asio::io_context& io, const std::string& host = "127.0.0.1",
             std::uint16_t port = kDefaultUdpPort,
             const model::Installation& installation = model::Installation{});

@@ -6,50 +6,32 @@
 
 #include "protocols/kmall/udp_sender.hpp"
 
-#include <boost/asio/ip/multicast.hpp>
 #include <boost/asio/socket_base.hpp>
 
 #include "protocols/kmall/partition.hpp"
+#include "protocols/udp_destination.hpp"
 #include "src/model/config_error.hpp"
 
 namespace mbemu::protocols::kmall {
 namespace {
 
-namespace ip = boost::asio::ip;
 constexpr const char* kWhere = "kmall udp output";
 
 }  // namespace
 
 UdpSender::UdpSender(boost::asio::io_context& io, const UdpSenderConfig& config)
     : socket_(io), max_bytes_(config.max_datagram_bytes) {
-  boost::system::error_code ec;
-  const ip::address addr = ip::make_address(config.address, ec);
-  if (ec || !addr.is_v4())
-    throw model::ConfigError(kWhere, 0, "address", "'" + config.address + "' is not an IPv4 address");
-  if (config.port == 0) throw model::ConfigError(kWhere, 0, "port", "port 0 is not a destination");
   if (max_bytes_ < 1024 || max_bytes_ > 65507)
     throw model::ConfigError(kWhere, 0, "max_datagram_bytes", "must be within 1024..65507");
-  remote_ = ip::udp::endpoint(addr, config.port);
-  socket_.open(ip::udp::v4(), ec);
-  if (ec) throw model::ConfigError(kWhere, 0, "address", "cannot open a UDP socket: " + ec.message());
+  UdpDestination d;
+  d.address = config.address;
+  d.port = config.port;
+  d.multicast_ttl = config.multicast_ttl;
+  d.multicast_interface = config.multicast_interface;
+  d.multicast_loopback = config.multicast_loopback;
+  remote_ = open_udp_destination(socket_, d, kWhere);
+  boost::system::error_code ec;
   socket_.set_option(boost::asio::socket_base::send_buffer_size(config.send_buffer_bytes), ec);
-  if (addr.is_multicast()) {
-    if (config.multicast_ttl < 0 || config.multicast_ttl > 255)
-      throw model::ConfigError(kWhere, 0, "multicast_ttl", "must be within 0..255");
-    socket_.set_option(ip::multicast::hops(config.multicast_ttl), ec);
-    socket_.set_option(ip::multicast::enable_loopback(config.multicast_loopback), ec);
-    if (!config.multicast_interface.empty()) {
-      const ip::address itf = ip::make_address(config.multicast_interface, ec);
-      if (ec || !itf.is_v4())
-        throw model::ConfigError(kWhere, 0, "multicast_interface",
-                                 "'" + config.multicast_interface + "' is not an IPv4 address");
-      socket_.set_option(ip::multicast::outbound_interface(itf.to_v4()), ec);
-      if (ec)
-        throw model::ConfigError(kWhere, 0, "multicast_interface",
-                                 "cannot send from " + config.multicast_interface + ": " + ec.message());
-    }
-  }
-  socket_.non_blocking(true, ec);
   part_.reserve(max_bytes_);
 }
 

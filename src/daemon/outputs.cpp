@@ -102,9 +102,9 @@ class KmallUdpOutput final : public Output {
 // ---- .all over UDP --------------------------------------------------------------------------
 class AllUdpOutput final : public Output {
  public:
-  AllUdpOutput(boost::asio::io_context& io, const std::string& host, std::uint16_t port,
+  AllUdpOutput(boost::asio::io_context& io, const protocols::UdpDestination& destination,
                const model::Installation& inst)
-      : sender_(io, host, port, inst) {}
+      : sender_(io, destination, inst) {}
   [[nodiscard]] const std::string& name() const noexcept override { return name_; }
   void installation(const model::Installation& inst) override { send_as(inst); }
   void ping(const model::Ping& p) override { send_as(p); }
@@ -449,10 +449,13 @@ std::unique_ptr<Output> make_all_udp_output(boost::asio::io_context& io,
                                             const UdpOutputConfig& config,
                                             const model::Installation& installation,
                                             const std::string& config_file) {
-  return with_key(config_file, "outputs.all_udp", [&] {
-    return std::make_unique<AllUdpOutput>(io, config.destination.address, config.destination.port,
-                                          installation);
-  });
+  protocols::UdpDestination d;
+  d.address = config.destination.address;
+  d.port = config.destination.port;
+  d.multicast_ttl = config.multicast_ttl;
+  d.multicast_interface = config.multicast_interface_address;
+  return with_key(config_file, "outputs.all_udp",
+                  [&] { return std::make_unique<AllUdpOutput>(io, d, installation); });
 }
 
 std::unique_ptr<Output> make_s7k_server_output(boost::asio::io_context& io,

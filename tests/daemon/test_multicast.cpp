@@ -1,7 +1,8 @@
 // KMALL over multicast, as K-Controller sends it (group 225.1.20.40, port 6020), received by a
 // listener that joined the group. Runs only inside a network namespace the test makes itself
 // (unshare(CLONE_NEWNET) in a child process, loopback up, a multicast route on lo), never on the
-// host's network; skipped where namespaces are not allowed.
+// host's network; skipped where namespaces are not allowed. .all and KMALL both follow their
+// multicast_ttl and multicast_interface_address (one helper, protocols/udp_destination.hpp).
 
 #include "src/daemon/asio.hpp"  // first: see its comment
 
@@ -13,11 +14,14 @@
 
 #include <boost/asio/ip/multicast.hpp>
 
+#include <netinet/in.h>
 #include <sched.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
+#include <cstring>
 #include <memory>
 
 #include "protocols/codec.hpp"
@@ -27,6 +31,7 @@
 #include "src/daemon/outputs.hpp"
 #include "tests/daemon/doubles.hpp"
 #include "tests/daemon/e2e_support.hpp"
+#include "tests/skip.hpp"
 
 namespace {
 
@@ -88,6 +93,93 @@ int multicast_child() {
   return mrz == 19 && spo == 21 ? 0 : 10 + std::min(mrz, 50);
 }
 
+/// Datagrams waiting on `fd` (non-blocking) and how many of them arrived with IP TTL `ttl`.
+struct TtlCount {
+  int datagrams = 0;
+  int with_ttl = 0;
+};
+TtlCount receive_with_ttl(int fd, int ttl) {
+  TtlCount c;
+  std::array<std::uint8_t, 65536> buf{};
+  alignas(cmsghdr) std::array<char, 256> control{};
+  for (int k = 0; k < 1000; ++k) {  // bounded: far more than any output sends here
+    iovec iov{buf.data(), buf.size()};
+    msghdr msg{};
+    msg.msg_iov = &iov;
+    msg.msg_iovlen = 1;
+    msg.msg_control = control.data();
+    msg.msg_controllen = control.size();
+    if (::recvmsg(fd, &msg, MSG_DONTWAIT) < 0) break;
+    ++c.datagrams;
+    for (cmsghdr* h = CMSG_FIRSTHDR(&msg); h != nullptr; h = CMSG_NXTHDR(&msg, h)) {
+      int got = -1;
+      if (h->cmsg_level == IPPROTO_IP && h->cmsg_type == IP_TTL) std::memcpy(&got, CMSG_DATA(h), sizeof got);
+      if (got == ttl) ++c.with_ttl;
+    }
+  }
+  return c;
+}
+
+/// In the child, inside its own network namespace with no multicast route: a group is reachable
+/// only through the configured outgoing interface (127.0.0.1), and the listener sees the
+/// configured TTL on every datagram. 0 when both the .all and the KMALL output did that.
+int ttl_and_interface_child() {
+  if (::unshare(CLONE_NEWNET) != 0) return kSkip;
+  if (std::system("ip link set lo up") != 0) return kSkip;
+  namespace asio = boost::asio;
+  mbemu::daemon::set_log_level(mbemu::daemon::LogLevel::off);
+  asio::io_context io;
+  constexpr int kTtl = 5;
+  const auto listen = [&](const char* group, std::uint16_t port) {
+    auto rx = std::make_unique<asio::ip::udp::socket>(io, asio::ip::udp::v4());
+    rx->set_option(asio::ip::udp::socket::reuse_address(true));
+    rx->bind({asio::ip::address_v4::any(), port});
+    rx->set_option(asio::ip::multicast::join_group(asio::ip::make_address_v4(group),
+                                                   asio::ip::make_address_v4("127.0.0.1")));
+    const int on = 1;
+    ::setsockopt(rx->native_handle(), IPPROTO_IP, IP_RECVTTL, &on, sizeof on);
+    return rx;
+  };
+  auto rx_all = listen("225.1.20.41", 16103);
+  auto rx_kmall = listen("225.1.20.40", 6020);
+  mbemu::daemon::UdpOutputConfig cfg;
+  cfg.enabled = true;
+  cfg.multicast_ttl = kTtl;
+  cfg.multicast_interface_address = "127.0.0.1";
+  constexpr mbemu::model::UtcNs kT0 = 1'700'000'000LL * 1'000'000'000LL;
+  mbemu::daemon::SimulatedClock clock(kT0);
+  cfg.destination = {"225.1.20.41", 16103};
+  auto all = mbemu::daemon::make_all_udp_output(io, cfg, mbemu::model::Installation{}, "mc.yaml");
+  cfg.destination = {"225.1.20.40", 6020};
+  auto kmall = mbemu::daemon::make_kmall_udp_output(io, cfg, clock, "mc.yaml");
+  mbemu::model::PositionSample fix;  // a timed record: .all sends 'I' before the first one
+  fix.t_utc_ns = kT0;
+  fix.lat_deg = 60.0;
+  fix.lon_deg = 5.0;
+  fix.raw_sentence = "$GPGGA,1";
+  for (auto* out : {all.get(), kmall.get()}) {
+    out->installation(mbemu::model::Installation{});
+    out->position(fix);
+    out->close();
+  }
+  const TtlCount a = receive_with_ttl(rx_all->native_handle(), kTtl);
+  const TtlCount k = receive_with_ttl(rx_kmall->native_handle(), kTtl);
+  if (a.datagrams == 0) return 20;          // .all did not leave through the interface
+  if (a.with_ttl != a.datagrams) return 21;  // .all ignored its TTL
+  if (k.datagrams == 0 || k.with_ttl != k.datagrams) return 22;
+  return 0;
+}
+
+/// Runs `child` in a forked process: its exit status, or kSkip.
+int run_child(int (*child)()) {
+  const pid_t pid = ::fork();
+  if (pid < 0) return -1;
+  if (pid == 0) ::_exit(child());
+  int status = 0;
+  if (::waitpid(pid, &status, 0) != pid || !WIFEXITED(status)) return -1;
+  return WEXITSTATUS(status);
+}
+
 }  // namespace
 
 TEST_CASE("KMALL reaches a multicast group listener, inside a private network namespace",
@@ -103,4 +195,10 @@ TEST_CASE("KMALL reaches a multicast group listener, inside a private network na
     return;
   }
   CHECK(WEXITSTATUS(status) == 0);
+}
+
+TEST_CASE(".all and KMALL multicast follow their TTL and outgoing interface", "[daemon]") {
+  const int status = run_child(ttl_and_interface_child);
+  if (status == kSkip) MBEMU_SKIP("network namespaces are not available here");
+  CHECK(status == 0);
 }
