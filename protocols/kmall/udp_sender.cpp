@@ -23,13 +23,7 @@ UdpSender::UdpSender(boost::asio::io_context& io, const UdpSenderConfig& config)
     : socket_(io), max_bytes_(config.max_datagram_bytes) {
   if (max_bytes_ < 1024 || max_bytes_ > 65507)
     throw model::ConfigError(kWhere, 0, "max_datagram_bytes", "must be within 1024..65507");
-  UdpDestination d;
-  d.address = config.address;
-  d.port = config.port;
-  d.multicast_ttl = config.multicast_ttl;
-  d.multicast_interface = config.multicast_interface;
-  d.multicast_loopback = config.multicast_loopback;
-  remote_ = open_udp_destination(socket_, d, kWhere);
+  remote_ = open_udp_destination(socket_, config, kWhere);
   boost::system::error_code ec;
   socket_.set_option(boost::asio::socket_base::send_buffer_size(config.send_buffer_bytes), ec);
   part_.reserve(max_bytes_);

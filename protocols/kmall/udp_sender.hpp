@@ -19,15 +19,13 @@
 #include <boost/asio/ip/udp.hpp>
 
 #include "protocols/kmall/format.hpp"
+#include "protocols/udp_destination.hpp"
 
 namespace mbemu::protocols::kmall {
 
-struct UdpSenderConfig {
-  std::string address = "127.0.0.1";  ///< IPv4 unicast host or multicast group (224.0.0.0/4)
-  std::uint16_t port = 6020;
-  int multicast_ttl = 1;               ///< hops, 0..255 (multicast only)
-  std::string multicast_interface;     ///< IPv4 address of the outgoing interface; empty = default
-  bool multicast_loopback = true;      ///< deliver to listeners on this host too
+/// Where to send (address, port, multicast TTL/interface/loopback: udp_destination.hpp) and how.
+struct UdpSenderConfig : UdpDestination {
+  UdpSenderConfig() { port = 6020; }  ///< 127.0.0.1:6020, IPv4 only
   std::size_t max_datagram_bytes = kMaxUdpDatagramBytes;  ///< partition above this (1024..65507)
   int send_buffer_bytes = 1 << 20;     ///< SO_SNDBUF request (the kernel may cap it)
 };

@@ -433,14 +433,21 @@ std::string recording_file_name(int line_number, model::UtcNs t_utc_ns,
   return std::string(buf) + ship_name + std::string(extension);
 }
 
+namespace {
+/// The destination and multicast settings of a UDP output's configuration.
+void set_destination(const UdpOutputConfig& config, protocols::UdpDestination& d) {
+  d.address = config.destination.address;
+  d.port = config.destination.port;
+  d.multicast_ttl = config.multicast_ttl;
+  d.multicast_interface = config.multicast_interface_address;
+}
+}  // namespace
+
 std::unique_ptr<Output> make_kmall_udp_output(boost::asio::io_context& io,
                                               const UdpOutputConfig& config, Clock& clock,
                                               const std::string& config_file) {
   protocols::kmall::UdpSenderConfig c;
-  c.address = config.destination.address;
-  c.port = config.destination.port;
-  c.multicast_ttl = config.multicast_ttl;
-  c.multicast_interface = config.multicast_interface_address;
+  set_destination(config, c);
   return with_key(config_file, "outputs.kmall_udp",
                   [&] { return std::make_unique<KmallUdpOutput>(io, c, clock); });
 }
@@ -450,10 +457,7 @@ std::unique_ptr<Output> make_all_udp_output(boost::asio::io_context& io,
                                             const model::Installation& installation,
                                             const std::string& config_file) {
   protocols::UdpDestination d;
-  d.address = config.destination.address;
-  d.port = config.destination.port;
-  d.multicast_ttl = config.multicast_ttl;
-  d.multicast_interface = config.multicast_interface_address;
+  set_destination(config, d);
   return with_key(config_file, "outputs.all_udp",
                   [&] { return std::make_unique<AllUdpOutput>(io, d, installation); });
 }
