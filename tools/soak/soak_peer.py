@@ -98,6 +98,8 @@ class ModbusPoller(threading.Thread):
                       "control_rejected,s7k_clients,latency_s\n")
             while time.monotonic() < self.deadline:
                 time.sleep(self.period_s)
+                if time.monotonic() >= self.deadline:  # mbemud may be stopping by now
+                    break
                 tid += 1
                 try:
                     if sock is None:
