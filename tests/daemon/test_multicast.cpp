@@ -36,19 +36,35 @@
 namespace {
 
 constexpr int kSkip = 77;
+namespace asio = boost::asio;
+
+/// Moves this (child) process into a new network namespace and runs `ip_setup` there; false
+/// when that is not allowed here. Logging is switched off.
+bool enter_private_network(const char* ip_setup) {
+  if (::unshare(CLONE_NEWNET) != 0 || std::system(ip_setup) != 0) return false;
+  mbemu::daemon::set_log_level(mbemu::daemon::LogLevel::off);
+  return true;
+}
+
+/// A UDP socket on `port` that joined `group` on 127.0.0.1 and reports each datagram's TTL.
+std::unique_ptr<asio::ip::udp::socket> joined_listener(asio::io_context& io, const char* group,
+                                                       std::uint16_t port) {
+  auto rx = std::make_unique<asio::ip::udp::socket>(io, asio::ip::udp::v4());
+  rx->set_option(asio::ip::udp::socket::reuse_address(true));
+  rx->bind({asio::ip::address_v4::any(), port});
+  rx->set_option(asio::ip::multicast::join_group(asio::ip::make_address_v4(group),
+                                                 asio::ip::make_address_v4("127.0.0.1")));
+  const int on = 1;
+  ::setsockopt(rx->native_handle(), IPPROTO_IP, IP_RECVTTL, &on, sizeof on);
+  return rx;
+}
 
 /// Runs in the child, inside its own network namespace: 0 when the multicast datagrams arrived.
 int multicast_child() {
-  if (::unshare(CLONE_NEWNET) != 0) return kSkip;
-  if (std::system("ip link set lo up && ip route add 224.0.0.0/4 dev lo") != 0) return kSkip;
-  namespace asio = boost::asio;
-  mbemu::daemon::set_log_level(mbemu::daemon::LogLevel::off);
+  if (!enter_private_network("ip link set lo up && ip route add 224.0.0.0/4 dev lo")) return kSkip;
   asio::io_context io;
-  asio::ip::udp::socket rx(io, asio::ip::udp::v4());
-  rx.set_option(asio::ip::udp::socket::reuse_address(true));
-  rx.bind({asio::ip::address_v4::any(), 6020});
-  rx.set_option(asio::ip::multicast::join_group(asio::ip::make_address_v4("225.1.20.40"),
-                                                asio::ip::make_address_v4("127.0.0.1")));
+  const auto rx_socket = joined_listener(io, "225.1.20.40", 6020);
+  asio::ip::udp::socket& rx = *rx_socket;
 
   constexpr mbemu::model::UtcNs kT0 = 1'700'000'000LL * 1'000'000'000LL;
   mbemu::daemon::SimulatedClock clock(kT0);
@@ -124,24 +140,11 @@ TtlCount receive_with_ttl(int fd, int ttl) {
 /// only through the configured outgoing interface (127.0.0.1), and the listener sees the
 /// configured TTL on every datagram. 0 when both the .all and the KMALL output did that.
 int ttl_and_interface_child() {
-  if (::unshare(CLONE_NEWNET) != 0) return kSkip;
-  if (std::system("ip link set lo up") != 0) return kSkip;
-  namespace asio = boost::asio;
-  mbemu::daemon::set_log_level(mbemu::daemon::LogLevel::off);
+  if (!enter_private_network("ip link set lo up")) return kSkip;  // no multicast route
   asio::io_context io;
   constexpr int kTtl = 5;
-  const auto listen = [&](const char* group, std::uint16_t port) {
-    auto rx = std::make_unique<asio::ip::udp::socket>(io, asio::ip::udp::v4());
-    rx->set_option(asio::ip::udp::socket::reuse_address(true));
-    rx->bind({asio::ip::address_v4::any(), port});
-    rx->set_option(asio::ip::multicast::join_group(asio::ip::make_address_v4(group),
-                                                   asio::ip::make_address_v4("127.0.0.1")));
-    const int on = 1;
-    ::setsockopt(rx->native_handle(), IPPROTO_IP, IP_RECVTTL, &on, sizeof on);
-    return rx;
-  };
-  auto rx_all = listen("225.1.20.41", 16103);
-  auto rx_kmall = listen("225.1.20.40", 6020);
+  auto rx_all = joined_listener(io, "225.1.20.41", 16103);
+  auto rx_kmall = joined_listener(io, "225.1.20.40", 6020);
   mbemu::daemon::UdpOutputConfig cfg;
   cfg.enabled = true;
   cfg.multicast_ttl = kTtl;
