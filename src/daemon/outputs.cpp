@@ -102,9 +102,9 @@ class KmallUdpOutput final : public Output {
 // ---- .all over UDP --------------------------------------------------------------------------
 class AllUdpOutput final : public Output {
  public:
-  AllUdpOutput(boost::asio::io_context& io, const std::string& host, std::uint16_t port,
+  AllUdpOutput(boost::asio::io_context& io, const protocols::UdpDestination& destination,
                const model::Installation& inst)
-      : sender_(io, host, port, inst) {}
+      : sender_(io, destination, inst) {}
   [[nodiscard]] const std::string& name() const noexcept override { return name_; }
   void installation(const model::Installation& inst) override { send_as(inst); }
   void ping(const model::Ping& p) override { send_as(p); }
@@ -433,14 +433,21 @@ std::string recording_file_name(int line_number, model::UtcNs t_utc_ns,
   return std::string(buf) + ship_name + std::string(extension);
 }
 
+namespace {
+/// The destination and multicast settings of a UDP output's configuration.
+void set_destination(const UdpOutputConfig& config, protocols::UdpDestination& d) {
+  d.address = config.destination.address;
+  d.port = config.destination.port;
+  d.multicast_ttl = config.multicast_ttl;
+  d.multicast_interface = config.multicast_interface_address;
+}
+}  // namespace
+
 std::unique_ptr<Output> make_kmall_udp_output(boost::asio::io_context& io,
                                               const UdpOutputConfig& config, Clock& clock,
                                               const std::string& config_file) {
   protocols::kmall::UdpSenderConfig c;
-  c.address = config.destination.address;
-  c.port = config.destination.port;
-  c.multicast_ttl = config.multicast_ttl;
-  c.multicast_interface = config.multicast_interface_address;
+  set_destination(config, c);
   return with_key(config_file, "outputs.kmall_udp",
                   [&] { return std::make_unique<KmallUdpOutput>(io, c, clock); });
 }
@@ -449,10 +456,10 @@ std::unique_ptr<Output> make_all_udp_output(boost::asio::io_context& io,
                                             const UdpOutputConfig& config,
                                             const model::Installation& installation,
                                             const std::string& config_file) {
-  return with_key(config_file, "outputs.all_udp", [&] {
-    return std::make_unique<AllUdpOutput>(io, config.destination.address, config.destination.port,
-                                          installation);
-  });
+  protocols::UdpDestination d;
+  set_destination(config, d);
+  return with_key(config_file, "outputs.all_udp",
+                  [&] { return std::make_unique<AllUdpOutput>(io, d, installation); });
 }
 
 std::unique_ptr<Output> make_s7k_server_output(boost::asio::io_context& io,
