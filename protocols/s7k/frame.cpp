@@ -109,7 +109,7 @@ std::uint32_t RecordBuilder::end() {
 }
 
 DecodeStatus parse_record(std::span<const std::uint8_t> bytes, std::size_t at,
-                          RecordView& out) noexcept {
+                          RecordView& out, RthAt rth_at) noexcept {
   out = RecordView{};
   if (at > bytes.size() || bytes.size() - at < kDrfSize + kChecksumSize) {
     // Enough for the size field? Report it, so the caller can say how long it claims to be.
@@ -138,7 +138,9 @@ DecodeStatus parse_record(std::span<const std::uint8_t> bytes, std::size_t at,
   if (sync != kSyncPattern || f.protocol_version < 1 || f.protocol_version > kProtocolVersion) {
     return DecodeStatus::bad_sync;
   }
-  const std::size_t rth_start = 4U + rth_offset;
+  const bool offset_known = rth_offset == kDrfRthOffset || rth_offset == kDrfRthOffsetMbSystem;
+  if (rth_at == RthAt::after_drf && !offset_known) return DecodeStatus::bad_length;
+  const std::size_t rth_start = rth_at == RthAt::after_drf ? kDrfSize : 4U + rth_offset;
   if (f.size < kDrfSize + kChecksumSize || f.size > kMaxRecordBytes || rth_start < kDrfSize ||
       rth_start > f.size - kChecksumSize) {
     return DecodeStatus::bad_length;

@@ -20,6 +20,9 @@ inline constexpr std::uint16_t kProtocolVersion = 5;   ///< DRF and network fram
 inline constexpr std::uint32_t kSyncPattern = 0x0000FFFF;
 inline constexpr std::size_t kDrfSize = 64;            ///< bytes of the DRF before the RTH
 inline constexpr std::uint16_t kDrfRthOffset = 60;     ///< DRF "offset": sync pattern to RTH
+/// The DRF "offset" MB-System's 7k client (r7kc) writes: the DRF size, counted from the record
+/// start. A Teledyne sonar source accepts it in a 7500 (see RthAt::after_drf).
+inline constexpr std::uint16_t kDrfRthOffsetMbSystem = 64;
 inline constexpr std::size_t kChecksumSize = 4;
 inline constexpr std::size_t kNetworkFrameSize = 36;
 inline constexpr std::size_t kMaxPacketBytes = 60'000;  ///< network packet size limit incl. frame
@@ -89,11 +92,21 @@ struct RecordView {
   bool checksum_checked = false;         ///< flags bit 0 was set and the sum matched
 };
 
+/// Where parse_record() finds the record type header (RTH).
+enum class RthAt : std::uint8_t {
+  /// At 4 + the DRF offset field (the DFD: offset from the sync pattern, 60 for a 64-byte DRF).
+  offset_field,
+  /// Right after the 64-byte DRF, as a Teledyne 7k sonar source reads a 7500 it receives (and
+  /// MB-System's emu7k does). The offset field must be 60 (the DFD's value) or 64 (what
+  /// MB-System's r7kc writes: the DRF size); anything else is bad_length.
+  after_drf,
+};
+
 /// Parses the record starting at `at`. ok: `out` is filled. On failure `out.frame.size` holds the
 /// size field when it could be read (0 otherwise). Checks: sync, version 1..5, size bounds,
 /// RTH and OD offsets inside the record, checksum when flags bit 0 says it is valid.
 [[nodiscard]] DecodeStatus parse_record(std::span<const std::uint8_t> bytes, std::size_t at,
-                                        RecordView& out) noexcept;
+                                        RecordView& out, RthAt rth_at = RthAt::offset_field) noexcept;
 
 /// The offset of the next plausible record start after `from` (a sync pattern preceded by a
 /// protocol version 1..5), or bytes.size() when there is none. Always > from.

@@ -763,7 +763,7 @@ void encode_surface_sound_speed(std::vector<std::uint8_t>& out, const model::Sur
   b.begin(frame_for(kSurfaceSoundVelocity, s.t_utc_ns, src));
   ByteWriter w(out);
   w.put(static_cast<float>(s.speed_m_s));
-  w.put(static_cast<float>(s.temperature_c + kKelvinOffset));
+  w.put(std::isfinite(s.temperature_c) ? static_cast<float>(s.temperature_c + kKelvinOffset) : 0.0F);
   w.put(static_cast<float>(s.pressure_pa));
   b.end();
 }
@@ -781,6 +781,130 @@ DecodeStatus decode_surface_sound_speed(const RecordView& v, model::SurfaceSound
     out.pressure_pa = pressure;
   }
   return DecodeStatus::ok;
+}
+
+// ---- 1006 Altitude, 1008 Depth, 1010 CTD -------------------------------------------------------
+
+void encode_altitude(std::vector<std::uint8_t>& out, const Altitude& a, const Source& src) {
+  RecordBuilder b(out);
+  b.begin(frame_for(kAltitude, a.t_utc_ns, src));
+  ByteWriter w(out);
+  w.put(static_cast<float>(a.altitude_m));
+  b.end();
+}
+
+DecodeStatus decode_altitude(const RecordView& v, Altitude& out) noexcept {
+  ByteReader r(v.body);
+  const float altitude_m = r.get<float>();
+  if (!r.ok()) return DecodeStatus::bad_length;
+  out.t_utc_ns = v.frame.t_utc_ns;
+  out.altitude_m = altitude_m;
+  return DecodeStatus::ok;
+}
+
+void encode_depth(std::vector<std::uint8_t>& out, const Depth& d, const Source& src) {
+  RecordBuilder b(out);
+  b.begin(frame_for(kDepth, d.t_utc_ns, src));
+  ByteWriter w(out);
+  w.put(static_cast<std::uint8_t>(d.water_depth ? 1 : 0));
+  w.put(static_cast<std::uint8_t>(d.corrected ? 1 : 0));
+  w.put(std::uint16_t{0});
+  w.put(static_cast<float>(d.depth_m));
+  b.end();
+}
+
+DecodeStatus decode_depth(const RecordView& v, Depth& out) noexcept {
+  ByteReader r(v.body);
+  const auto descriptor = r.get<std::uint8_t>();
+  const auto correction = r.get<std::uint8_t>();
+  r.skip(2);
+  const float depth_m = r.get<float>();
+  if (!r.ok()) return DecodeStatus::bad_length;
+  if (descriptor > 1 || correction > 1) return DecodeStatus::bad_field;
+  out.t_utc_ns = v.frame.t_utc_ns;
+  out.water_depth = descriptor == 1;
+  out.corrected = correction == 1;
+  out.depth_m = depth_m;
+  return DecodeStatus::ok;
+}
+
+namespace {
+// 1010 sample content validity bits (Table 25).
+constexpr std::uint8_t kCtdSalinityValid = 0x01;
+constexpr std::uint8_t kCtdTemperatureValid = 0x02;
+constexpr std::uint8_t kCtdDepthValid = 0x04;
+constexpr std::uint8_t kCtdSoundVelocityValid = 0x08;
+constexpr std::size_t kCtdSampleBytes = 5 * 4;
+}  // namespace
+
+void encode_ctd(std::vector<std::uint8_t>& out, const model::SoundVelocityProfile& svp,
+                model::UtcNs t_utc_ns, const Source& src) {
+  RecordBuilder b(out);
+  b.begin(frame_for(kCtd, t_utc_ns, src));
+  ByteWriter w(out);
+  const bool has_position = svp.lat_deg != 0.0 || svp.lon_deg != 0.0;
+  const bool all_temperature = !svp.points.empty() &&
+      std::all_of(svp.points.begin(), svp.points.end(),
+                  [](const model::SvpPoint& p) { return p.temperature_c != 0.0; });
+  const bool all_salinity = !svp.points.empty() &&
+      std::all_of(svp.points.begin(), svp.points.end(),
+                  [](const model::SvpPoint& p) { return p.salinity_psu != 0.0; });
+  std::uint8_t validity = kCtdDepthValid | kCtdSoundVelocityValid;
+  if (all_temperature) validity |= kCtdTemperatureValid;
+  if (all_salinity) validity |= kCtdSalinityValid;
+  w.put(0.0F);                 // frequency: not a measured series
+  w.put(std::uint8_t{0});      // sound velocity source: not computed (used as given)
+  w.put(std::uint8_t{0});      // sound velocity algorithm: not computed
+  w.put(std::uint8_t{1});      // conductivity flag: salinity
+  w.put(std::uint8_t{1});      // pressure flag: depth
+  w.put(static_cast<std::uint8_t>(has_position ? 1 : 0));
+  w.put(validity);
+  w.put(std::uint16_t{0});
+  w.put(svp.lat_deg * kDegToRad);
+  w.put(svp.lon_deg * kDegToRad);
+  w.put(0.0F);                 // sample rate: a profile, not a time series
+  w.put(static_cast<std::uint32_t>(svp.points.size()));
+  for (const model::SvpPoint& p : svp.points) {
+    w.put(all_salinity ? static_cast<float>(p.salinity_psu) : 0.0F);
+    w.put(all_temperature ? static_cast<float>(p.temperature_c) : 0.0F);
+    w.put(static_cast<float>(p.depth_m));
+    w.put(static_cast<float>(p.speed_m_s));
+    w.put(0.0F);               // absorption: not given (validity bit 4 clear)
+  }
+  b.end();
+}
+
+DecodeStatus decode_ctd(const RecordView& v, model::SoundVelocityProfile& out) {
+  ByteReader r(v.body);
+  r.skip(4 + 2);  // frequency, sound velocity source and algorithm
+  const auto conductivity_flag = r.get<std::uint8_t>();
+  const auto pressure_flag = r.get<std::uint8_t>();
+  const auto position_valid = r.get<std::uint8_t>();
+  const auto validity = r.get<std::uint8_t>();
+  r.skip(2);
+  const double lat = r.get<double>();
+  const double lon = r.get<double>();
+  r.skip(4);  // sample rate
+  const auto n = r.get<std::uint32_t>();
+  if (!r.ok()) return DecodeStatus::bad_length;
+  if (static_cast<std::uint64_t>(n) * kCtdSampleBytes > r.remaining()) return DecodeStatus::bad_field;
+  if ((validity & kCtdDepthValid) != 0 && pressure_flag != 1) return DecodeStatus::bad_field;
+  if ((validity & kCtdSalinityValid) != 0 && conductivity_flag != 1) return DecodeStatus::bad_field;
+  out.t_utc_ns = v.frame.t_utc_ns;
+  out.lat_deg = position_valid != 0 ? lat * kRadToDeg : 0.0;
+  out.lon_deg = position_valid != 0 ? lon * kRadToDeg : 0.0;
+  out.points.resize(n);
+  for (model::SvpPoint& p : out.points) {
+    p = model::SvpPoint{};
+    const float salinity = r.get<float>();
+    const float temperature = r.get<float>();
+    p.depth_m = r.get<float>();
+    p.speed_m_s = r.get<float>();
+    r.skip(4);  // absorption
+    p.salinity_psu = (validity & kCtdSalinityValid) != 0 ? static_cast<double>(salinity) : 0.0;
+    p.temperature_c = (validity & kCtdTemperatureValid) != 0 ? static_cast<double>(temperature) : 0.0;
+  }
+  return r.ok() ? DecodeStatus::ok : DecodeStatus::bad_length;
 }
 
 // ---- 7200 File Header, 7300 File Catalog --------------------------------------------------------

@@ -39,7 +39,10 @@ namespace mbemu::protocols::s7k {
 
 // Record type identifiers we write or read.
 inline constexpr std::uint32_t kPosition = 1003;
+inline constexpr std::uint32_t kAltitude = 1006;
+inline constexpr std::uint32_t kDepth = 1008;
 inline constexpr std::uint32_t kSoundVelocityProfile = 1009;
+inline constexpr std::uint32_t kCtd = 1010;
 inline constexpr std::uint32_t kRollPitchHeave = 1012;
 inline constexpr std::uint32_t kHeading = 1013;
 inline constexpr std::uint32_t kNavigation = 1015;
@@ -95,8 +98,37 @@ void encode_attitude(std::vector<std::uint8_t>& out, std::span<const model::Atti
 [[nodiscard]] std::size_t max_attitude_samples(std::span<const model::AttitudeSample> samples) noexcept;
 void encode_sound_velocity_profile(std::vector<std::uint8_t>& out,
                                    const model::SoundVelocityProfile& svp, const Source& src);
+/// 7610; a NaN temperature (unknown) is written as 0 K, the DFD's "not valid".
 void encode_surface_sound_speed(std::vector<std::uint8_t>& out, const model::SurfaceSoundSpeed& s,
                                 const Source& src);
+
+/// 1006 Altitude: the sensor's height above the seafloor (m, positive up, 0 on the bottom).
+struct Altitude {
+  model::UtcNs t_utc_ns = 0;
+  double altitude_m = 0.0;
+};
+void encode_altitude(std::vector<std::uint8_t>& out, const Altitude& a, const Source& src);
+[[nodiscard]] DecodeStatus decode_altitude(const RecordView& v, Altitude& out) noexcept;
+
+/// 1008 Depth: a depth below the water surface (m, positive down).
+struct Depth {
+  model::UtcNs t_utc_ns = 0;
+  bool water_depth = false;  ///< descriptor: false 0 "depth to sensor", true 1 "water depth"
+  bool corrected = false;    ///< correction flag: false 0 raw, true 1 re mean sea level
+  double depth_m = 0.0;
+};
+void encode_depth(std::vector<std::uint8_t>& out, const Depth& d, const Source& src);
+[[nodiscard]] DecodeStatus decode_depth(const RecordView& v, Depth& out) noexcept;
+
+/// 1010 CTD from a sound velocity profile: per sample salinity (ppt), temperature (deg C),
+/// depth (m) and sound velocity (m/s); no absorption. Depth and sound velocity are always marked
+/// valid; temperature and salinity only when every point has one (the model's 0 = unset).
+/// The sound velocity source is "not computed" (the profile's speeds are used as given).
+void encode_ctd(std::vector<std::uint8_t>& out, const model::SoundVelocityProfile& svp,
+                model::UtcNs t_utc_ns, const Source& src);
+/// 1010 into a profile (invalid temperature/salinity read as 0). bad_field: pressure instead of
+/// depth, conductivity instead of salinity with valid values, or a count exceeding the data.
+[[nodiscard]] DecodeStatus decode_ctd(const RecordView& v, model::SoundVelocityProfile& out);
 
 /// 7200 File Header. The optional data (catalogue size and offset) is written with zeros; a
 /// writer that can seek patches it with patch_file_header() once the 7300 is written.

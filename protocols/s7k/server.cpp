@@ -10,9 +10,10 @@
 #include <chrono>
 #include <cstring>
 #include <stdexcept>
+#include <unordered_map>
 
 #include <boost/asio/ip/tcp.hpp>
-#include <boost/asio/write.hpp>
+#include <boost/asio/steady_timer.hpp>
 
 #include "protocols/s7k/frame.hpp"
 
@@ -32,10 +33,15 @@ constexpr std::uint32_t kErrInvalidDeviceId = 0x7009;
 constexpr std::size_t kReadChunk = 8192;
 constexpr std::size_t kMaxCommandBytes = 1U << 20U;  // a 7500 is small; larger is nonsense
 
-model::UtcNs now_utc_ns() noexcept {
+model::UtcNs system_utc_ns() noexcept {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
              std::chrono::system_clock::now().time_since_epoch())
       .count();
+}
+
+std::chrono::steady_clock::duration seconds(double s) {
+  return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(s));
 }
 
 class Session;
@@ -44,13 +50,19 @@ class Session;
 
 struct SonarServer::Core {
   Core(asio::io_context& io_context, ServerOptions o, RecordProvider p)
-      : io(io_context), acceptor(io_context), options(std::move(o)), provider(std::move(p)) {}
+      : io(io_context), acceptor(io_context), accept_timer(io_context), options(std::move(o)),
+        provider(std::move(p)) {}
 
   asio::io_context& io;
   tcp::acceptor acceptor;
+  asio::steady_timer accept_timer;  ///< the pause after a failed accept
+  bool accept_failing = false;      ///< an accept error episode was reported
   ServerOptions options;
   RecordProvider provider;
   std::vector<std::shared_ptr<Session>> sessions;
+  /// Subscribers by record type (the publish index); entries point into `sessions`.
+  std::unordered_map<std::uint32_t, std::vector<std::shared_ptr<Session>>> subscribers;
+  std::vector<std::shared_ptr<Session>> publish_to;  ///< reused snapshot for one publish()
   Counters counters;
   std::uint16_t next_transmission_id = 1;
   bool running = false;
@@ -72,7 +84,17 @@ struct SonarServer::Core {
     if (next_transmission_id == 0) next_transmission_id = 1;
     return id;
   }
+  [[nodiscard]] model::UtcNs now_utc_ns() const {
+    return options.now_utc_ns ? options.now_utc_ns() : system_utc_ns();
+  }
+  void warn(const std::string& message) const {
+    if (options.on_warning) options.on_warning(message);
+  }
   void accept_next(const std::shared_ptr<Core>& self);
+  void on_accept_error(const std::shared_ptr<Core>& self, const boost::system::error_code& ec);
+  /// Replaces the index entries of `s`: from the types in `old_types` to those in `new_types`.
+  void reindex(const std::shared_ptr<Session>& s, std::span<const std::uint32_t> old_types,
+               std::span<const std::uint32_t> new_types);
   void remove(const Session* s);
 };
 
@@ -84,6 +106,7 @@ class Session : public std::enable_shared_from_this<Session> {
   Session(std::shared_ptr<SonarServer::Core> core, tcp::socket socket)
       : core_(std::move(core)),
         socket_(std::move(socket)),
+        idle_timer_(core_->io),
         reassembler_([this](const NetworkFrame& nf, std::span<const std::uint8_t> rec) {
           on_record(nf, rec);
         }, kMaxCommandBytes) {
@@ -92,18 +115,24 @@ class Session : public std::enable_shared_from_this<Session> {
     reply_.reserve(256);
   }
 
-  void start() { read_next(); }
+  void start() {
+    last_activity_ = std::chrono::steady_clock::now();
+    arm_idle_timer();
+    read_next();
+  }
 
   void close() {
     if (closed_) return;
     closed_ = true;
     boost::system::error_code ignored;
+    idle_timer_.cancel();
     socket_.shutdown(tcp::socket::shutdown_both, ignored);
     socket_.close(ignored);
   }
 
-  [[nodiscard]] bool subscribed(std::uint32_t type) const noexcept {
-    return std::find(subscriptions_.begin(), subscriptions_.end(), type) != subscriptions_.end();
+  [[nodiscard]] bool closed() const noexcept { return closed_; }
+  [[nodiscard]] const std::vector<std::uint32_t>& subscriptions() const noexcept {
+    return subscriptions_;
   }
 
   /// Queues one record (fragmented). False when it was dropped for a full queue.
@@ -112,12 +141,11 @@ class Session : public std::enable_shared_from_this<Session> {
     const std::size_t packets =
         (record.size() + (kMaxPacketBytes - kNetworkFrameSize) - 1) / (kMaxPacketBytes - kNetworkFrameSize);
     const std::size_t bytes = record.size() + std::max<std::size_t>(packets, 1) * kNetworkFrameSize;
-    if (pending_.size() + writing_.size() + bytes > core_->options.max_queue_bytes) {
+    if (pending_.size() + (writing_.size() - written_) + bytes > core_->options.max_queue_bytes) {
       ++core_->counters.records_dropped;
       if (++consecutive_drops_ >= core_->options.max_consecutive_drops) {
         ++core_->counters.clients_dropped_slow;
-        close();
-        core_->remove(this);
+        leave();
       }
       return false;
     }
@@ -136,6 +164,13 @@ class Session : public std::enable_shared_from_this<Session> {
   }
 
  private:
+  /// Closes the connection and forgets it (index and session list).
+  void leave() {
+    close();
+    core_->reindex(shared_from_this(), subscriptions_, {});
+    core_->remove(this);
+  }
+
   void read_next() {
     socket_.async_read_some(asio::buffer(read_buf_),
                             [self = shared_from_this()](const boost::system::error_code& ec, std::size_t n) {
@@ -147,8 +182,7 @@ class Session : public std::enable_shared_from_this<Session> {
     if (closed_) return;
     if (ec) {
       // Peer closed (possibly mid-frame) or a socket error: forget the partial data and leave.
-      close();
-      core_->remove(this);
+      leave();
       return;
     }
     const auto before = reassembler_.counters().bad_frames + reassembler_.counters().sequence_errors +
@@ -160,6 +194,30 @@ class Session : public std::enable_shared_from_this<Session> {
     if (!closed_) read_next();
   }
 
+  // ---- idle timeout ----
+  void arm_idle_timer() {
+    if (core_->options.idle_timeout_s <= 0.0 || closed_) return;
+    idle_timer_.expires_at(last_activity_ + seconds(core_->options.idle_timeout_s));
+    idle_timer_.async_wait([self = shared_from_this()](const boost::system::error_code& ec) {
+      if (!ec) self->on_idle_timer();
+    });
+  }
+
+  void on_idle_timer() {
+    if (closed_) return;
+    const auto now = std::chrono::steady_clock::now();
+    const bool idle = now - last_activity_ >= seconds(core_->options.idle_timeout_s);
+    const bool stalled = writing_active_ || !pending_.empty();  // data waits, none taken
+    if (idle && (subscriptions_.empty() || stalled)) {
+      ++core_->counters.clients_timed_out;
+      leave();
+      return;
+    }
+    // A subscribed client with nothing waiting is fine however quiet it is: look again later.
+    if (idle) last_activity_ = now;
+    arm_idle_timer();
+  }
+
   void reply(const RemoteControl& rc, bool ack, std::uint32_t error_code) {
     reply_.clear();
     RemoteReply r;
@@ -168,19 +226,32 @@ class Session : public std::enable_shared_from_this<Session> {
     r.tracking = rc.tracking;
     r.error_code = error_code;
     Source src{core_->options.device_id, core_->options.enumerator, false};
-    encode_remote_reply(reply_, r, now_utc_ns(), src);
+    encode_remote_reply(reply_, r, core_->now_utc_ns(), src);
     if (ack) ++core_->counters.commands_acked; else ++core_->counters.commands_naked;
     send_record(reply_);
+  }
+
+  /// The distinct types of a 1051 into `requested_` (sorted); false when there are too many.
+  bool collect_subscriptions(const std::vector<std::uint32_t>& types) {
+    requested_.clear();
+    for (const std::uint32_t t : types) {
+      const auto it = std::lower_bound(requested_.begin(), requested_.end(), t);
+      if (it != requested_.end() && *it == t) continue;  // a duplicate counts once
+      if (requested_.size() >= core_->options.max_subscriptions) return false;
+      requested_.insert(it, t);
+    }
+    return true;
   }
 
   void on_record(const NetworkFrame& nf, std::span<const std::uint8_t> bytes) {
     RecordView v;
     RemoteControl rc;
-    if (parse_record(bytes, 0, v) != DecodeStatus::ok || v.frame.record_type != kRemoteControl ||
-        v.record.size() != bytes.size()) {
+    if (parse_record(bytes, 0, v, RthAt::after_drf) != DecodeStatus::ok ||
+        v.frame.record_type != kRemoteControl || v.record.size() != bytes.size()) {
       ++core_->counters.bad_records;
       return;
     }
+    last_activity_ = std::chrono::steady_clock::now();
     client_device_ = nf.source_device;
     client_enumerator_ = nf.source_enumerator;
     const DecodeStatus s = decode_remote_control(v, rc);
@@ -210,10 +281,17 @@ class Session : public std::enable_shared_from_this<Session> {
         break;
       }
       case kRcSubscribe:
-        subscriptions_ = rc.record_types;
+        if (!collect_subscriptions(rc.record_types)) {
+          ++core_->counters.subscriptions_refused;
+          reply(rc, false, kErrInvalidParameter);
+          break;
+        }
+        core_->reindex(shared_from_this(), subscriptions_, requested_);
+        subscriptions_.swap(requested_);
         reply(rc, true, 0);
         break;
       case kRcUnsubscribeAll:
+        core_->reindex(shared_from_this(), subscriptions_, {});
         subscriptions_.clear();
         reply(rc, true, 0);
         break;
@@ -227,35 +305,50 @@ class Session : public std::enable_shared_from_this<Session> {
     if (writing_active_ || pending_.empty() || closed_) return;
     writing_.swap(pending_);
     pending_.clear();
+    written_ = 0;
+    write_next();
+  }
+
+  void write_next() {
     writing_active_ = true;
-    asio::async_write(socket_, asio::buffer(writing_),
-                      [self = shared_from_this()](const boost::system::error_code& ec, std::size_t n) {
-                        self->on_written(ec, n);
-                      });
+    socket_.async_write_some(asio::buffer(writing_.data() + written_, writing_.size() - written_),
+                             [self = shared_from_this()](const boost::system::error_code& ec, std::size_t n) {
+                               self->on_written(ec, n);
+                             });
   }
 
   void on_written(const boost::system::error_code& ec, std::size_t n) {
     writing_active_ = false;
-    writing_.clear();
     if (closed_) return;
     if (ec) {
-      close();
-      core_->remove(this);
+      leave();
       return;
     }
     core_->counters.bytes_sent += n;
+    if (n > 0) last_activity_ = std::chrono::steady_clock::now();  // the client reads
+    written_ += n;
+    if (written_ < writing_.size()) {
+      write_next();
+      return;
+    }
+    writing_.clear();
+    written_ = 0;
     kick();
   }
 
   std::shared_ptr<SonarServer::Core> core_;
   tcp::socket socket_;
+  asio::steady_timer idle_timer_;
+  std::chrono::steady_clock::time_point last_activity_{};
   Reassembler reassembler_;
   std::array<std::uint8_t, kReadChunk> read_buf_{};
   std::vector<std::uint8_t> pending_;   // packets queued while a write is in flight
   std::vector<std::uint8_t> writing_;   // packets being written
+  std::size_t written_ = 0;             // bytes of writing_ already sent
   std::vector<std::uint8_t> reply_;
   std::vector<std::uint8_t> record_;
-  std::vector<std::uint32_t> subscriptions_;
+  std::vector<std::uint32_t> subscriptions_;  // sorted, distinct
+  std::vector<std::uint32_t> requested_;      // a 1051's set being checked
   std::uint32_t client_device_ = 0;
   std::uint16_t client_enumerator_ = 0;
   std::size_t consecutive_drops_ = 0;
@@ -268,22 +361,56 @@ class Session : public std::enable_shared_from_this<Session> {
 void SonarServer::Core::accept_next(const std::shared_ptr<Core>& self) {
   acceptor.async_accept([self](const boost::system::error_code& ec, tcp::socket socket) {
     if (!self->running) return;
-    if (!ec) {
-      if (self->sessions.size() >= self->options.max_clients) {
-        ++self->counters.clients_rejected;
-        boost::system::error_code ignored;
-        socket.close(ignored);
-      } else {
-        boost::system::error_code ignored;
-        socket.set_option(tcp::no_delay(true), ignored);  // DFD section 3: no Nagle
-        auto s = std::make_shared<Session>(self, std::move(socket));
-        self->sessions.push_back(s);
-        ++self->counters.clients_accepted;
-        s->start();
-      }
+    if (ec) {
+      self->on_accept_error(self, ec);
+      return;
+    }
+    if (self->accept_failing) {
+      self->accept_failing = false;
+      self->warn("7k server: accepting clients again");
+    }
+    if (self->sessions.size() >= self->options.max_clients) {
+      ++self->counters.clients_rejected;
+      boost::system::error_code ignored;
+      socket.close(ignored);
+    } else {
+      boost::system::error_code ignored;
+      socket.set_option(tcp::no_delay(true), ignored);  // DFD section 3: no Nagle
+      auto s = std::make_shared<Session>(self, std::move(socket));
+      self->sessions.push_back(s);
+      ++self->counters.clients_accepted;
+      s->start();
     }
     if (self->running) self->accept_next(self);
   });
+}
+
+void SonarServer::Core::on_accept_error(const std::shared_ptr<Core>& self,
+                                        const boost::system::error_code& ec) {
+  // EMFILE and friends persist until a descriptor is freed: retrying at once would spin.
+  ++counters.accept_errors;
+  if (!accept_failing) {
+    accept_failing = true;
+    warn("7k server: accept failed (" + ec.message() + "); retrying every " +
+         std::to_string(options.accept_retry_s) + " s");
+  }
+  accept_timer.expires_after(seconds(options.accept_retry_s));
+  accept_timer.async_wait([self](const boost::system::error_code& timer_ec) {
+    if (!timer_ec && self->running) self->accept_next(self);
+  });
+}
+
+void SonarServer::Core::reindex(const std::shared_ptr<Session>& s,
+                                std::span<const std::uint32_t> old_types,
+                                std::span<const std::uint32_t> new_types) {
+  for (const std::uint32_t t : old_types) {
+    const auto it = subscribers.find(t);
+    if (it == subscribers.end()) continue;
+    auto& list = it->second;
+    list.erase(std::remove(list.begin(), list.end(), s), list.end());
+    if (list.empty()) subscribers.erase(it);
+  }
+  for (const std::uint32_t t : new_types) subscribers[t].push_back(s);
 }
 
 void SonarServer::Core::remove(const Session* s) {
@@ -323,6 +450,8 @@ void SonarServer::stop() {
   c.running = false;
   boost::system::error_code ignored;
   c.acceptor.close(ignored);
+  c.accept_timer.cancel();
+  c.subscribers.clear();
   // Close every connection; pending handlers finish with errors and find the core still alive.
   std::vector<std::shared_ptr<Session>> sessions;
   sessions.swap(c.sessions);
@@ -344,16 +473,23 @@ std::size_t SonarServer::publish(std::uint32_t record_type, std::span<const std:
     std::memcpy(&device, record.data() + 36, sizeof device);
     c.note_device(device);
   }
-  // Iterate over a snapshot by index: a send may disconnect (and remove) a slow client.
-  for (std::size_t i = 0; i < c.sessions.size();) {
-    const std::shared_ptr<Session> s = c.sessions[i];
-    if (s->subscribed(record_type) && s->send_record(record)) {
+  const auto it = c.subscribers.find(record_type);
+  if (it == c.subscribers.end()) return 0;
+  // Send from a snapshot: a send may disconnect (and unindex) a slow client.
+  c.publish_to.assign(it->second.begin(), it->second.end());
+  for (const std::shared_ptr<Session>& s : c.publish_to) {
+    if (!s->closed() && s->send_record(record)) {
       ++n;
       ++c.counters.records_published;
     }
-    if (i < c.sessions.size() && c.sessions[i] == s) ++i;
   }
+  c.publish_to.clear();
   return n;
+}
+
+void SonarServer::set_source(std::uint32_t device_id, std::uint16_t enumerator) noexcept {
+  core_->options.device_id = device_id;
+  core_->options.enumerator = enumerator;
 }
 
 std::size_t SonarServer::publish(std::span<const std::uint8_t> record) {

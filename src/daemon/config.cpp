@@ -333,6 +333,8 @@ DaemonConfig read_root(const YAML::Node& root, const std::string& name, const st
       c.outputs.s7k_server.enabled = s.scalar<bool>("enabled", false);
       c.outputs.s7k_server.bind = read_endpoint(s, "bind_address", "port", c.outputs.s7k_server.bind);
       c.outputs.s7k_server.max_clients = static_cast<int>(s.integer("max_clients", 8, 1, 64));
+      c.outputs.s7k_server.idle_timeout_s = s.number("idle_timeout_s", 30.0, 0.0, 86'400.0);
+      c.outputs.s7k_server.altitude = s.scalar<bool>("altitude", false);
       s.finish();
     }
     {

@@ -133,6 +133,8 @@ struct S7kServerConfig {
   bool enabled = false;
   Endpoint bind{"127.0.0.1", 7000};
   int max_clients = 8;
+  double idle_timeout_s = 30.0;  ///< close clients idle this long (see protocols/s7k/server.hpp); 0 = never
+  bool altitude = false;         ///< serve 1006 (a vehicle-mounted sonar: the installation cannot say)
   bool operator==(const S7kServerConfig&) const = default;
 };
 

@@ -82,7 +82,10 @@ Mbemud::Mbemud(boost::asio::io_context& io, Clock& clock, DaemonConfig config) {
   if (out.kmall_udp.enabled) daemon_->add_output(make_kmall_udp_output(io, out.kmall_udp, sonar, file));
   if (out.all_udp.enabled)
     daemon_->add_output(make_all_udp_output(io, out.all_udp, env_.sonar.installation, file));
-  if (out.s7k_server.enabled) daemon_->add_output(make_s7k_server_output(io, out.s7k_server, sonar, file));
+  if (out.s7k_server.enabled) {
+    const S7kSonarFacts facts{env_.sonar.preset.frequency_hz, env_.sonar.water.temperature_c};
+    daemon_->add_output(make_s7k_server_output(io, out.s7k_server, facts, sonar, file));
+  }
   if (out.recording.enabled) {
     const std::string& ship = cfg.sonar.ship_name;
     if (out.recording.kmall)

@@ -154,8 +154,11 @@ class AllUdpOutput final : public Output {
 class S7kServerOutput final : public Output {
  public:
   S7kServerOutput(boost::asio::io_context& io, protocols::s7k::ServerOptions options,
-                  Clock& clock)
-      : server_(io, std::move(options), latest_.provider()), clock_(clock) {
+                  const S7kSonarFacts& sonar, bool altitude, Clock& clock)
+      : server_(io, with_clock(std::move(options), clock), latest_.provider()),
+        clock_(clock),
+        sonar_(sonar),
+        altitude_(altitude) {
     server_.start();
     buf_.reserve(1 << 16);
   }
@@ -164,12 +167,13 @@ class S7kServerOutput final : public Output {
   void installation(const model::Installation& inst) override {
     inst_ = inst;
     src_.device_id = protocols::s7k::device_id_for_model(inst.model_number);
+    server_.set_source(src_.device_id, src_.enumerator);
     const model::UtcNs t = clock_.now_utc_ns();
     buf_.clear();
     protocols::s7k::encode_configuration(buf_, inst_, t, src_);
     out();
     buf_.clear();
-    protocols::s7k::encode_installation(buf_, inst_, 300'000.0F, t, src_);
+    protocols::s7k::encode_installation(buf_, inst_, static_cast<float>(sonar_.frequency_hz), t, src_);
     out();
   }
   void ping(const model::Ping& p) override {
@@ -182,13 +186,23 @@ class S7kServerOutput final : public Output {
     buf_.clear();
     protocols::s7k::encode_raw_detection(buf_, p, src_);
     out();
-    // 7610: the sound speed at the transducer the ping was steered with.
+    // 7610: the sound speed at the transducer the ping was steered with, and the water
+    // temperature there (the profile's, else the configured water's).
     model::SurfaceSoundSpeed ss;
     ss.t_utc_ns = p.t_utc_ns;
     ss.speed_m_s = static_cast<double>(p.sound_speed_at_tx_m_s);
+    ss.temperature_c = temperature_at_c(p.tx_transducer_depth_m);
     buf_.clear();
     protocols::s7k::encode_surface_sound_speed(buf_, ss, src_);
     out();
+    // 1008: the transducer's depth below the water surface, as measured (not corrected).
+    protocols::s7k::Depth d;
+    d.t_utc_ns = p.t_utc_ns;
+    d.depth_m = p.tx_transducer_depth_m;
+    buf_.clear();
+    protocols::s7k::encode_depth(buf_, d, src_);
+    out();
+    if (altitude_) publish_altitude(p);
   }
   void position(const model::PositionSample& f) override {
     buf_.clear();
@@ -222,8 +236,12 @@ class S7kServerOutput final : public Output {
     }
   }
   void svp(const model::SoundVelocityProfile& p) override {
+    svp_ = p;
     buf_.clear();
     protocols::s7k::encode_sound_velocity_profile(buf_, p, src_);
+    out();
+    buf_.clear();
+    protocols::s7k::encode_ctd(buf_, p, p.t_utc_ns != 0 ? p.t_utc_ns : clock_.now_utc_ns(), src_);
     out();
   }
   void count_injected_loss() noexcept override { ++injected_; }
@@ -234,9 +252,11 @@ class S7kServerOutput final : public Output {
     c.dropped = s.records_dropped + injected_;
     c.bytes = s.bytes_sent;
     c.clients = static_cast<std::uint32_t>(server_.client_count());
-    if (s.bad_frames + s.bad_records + s.commands_naked > 0)
+    if (s.bad_frames + s.bad_records + s.commands_naked + s.clients_timed_out + s.accept_errors > 0)
       c.detail = "bad frames " + std::to_string(s.bad_frames) + ", bad records " +
-                 std::to_string(s.bad_records) + ", NAKs " + std::to_string(s.commands_naked);
+                 std::to_string(s.bad_records) + ", NAKs " + std::to_string(s.commands_naked) +
+                 ", idle clients closed " + std::to_string(s.clients_timed_out) +
+                 ", accept errors " + std::to_string(s.accept_errors);
     return c;
   }
   void close() noexcept override {
@@ -247,6 +267,46 @@ class S7kServerOutput final : public Output {
   }
 
  private:
+  static protocols::s7k::ServerOptions with_clock(protocols::s7k::ServerOptions o, Clock& clock) {
+    o.now_utc_ns = [&clock] { return clock.now_utc_ns(); };
+    o.on_warning = [](const std::string& m) { MBEMU_LOG(LogLevel::warning, m); };
+    return o;
+  }
+  /// The profile's temperature at `depth_m` (its nearest point that has one), else the
+  /// configured water temperature (NaN when neither is known).
+  [[nodiscard]] double temperature_at_c(double depth_m) const noexcept {
+    double best_c = sonar_.water_temperature_c;
+    double best_dz_m = std::numeric_limits<double>::infinity();
+    for (const model::SvpPoint& pt : svp_.points) {
+      if (pt.temperature_c == 0.0) continue;  // the model's "unset"
+      const double dz_m = std::abs(pt.depth_m - depth_m);
+      if (dz_m < best_dz_m) {
+        best_dz_m = dz_m;
+        best_c = pt.temperature_c;
+      }
+    }
+    return best_c;
+  }
+  /// 1006: the transducer's height above the seafloor under it (the valid sounding nearest the
+  /// vertical); nothing when the ping has no valid sounding.
+  void publish_altitude(const model::Ping& p) {
+    const model::Sounding* nadir = nullptr;
+    for (const model::Sounding& s : p.soundings) {
+      if (!s.valid()) continue;
+      if (nadir == nullptr ||
+          std::abs(s.beam_angle_re_vertical_deg) < std::abs(nadir->beam_angle_re_vertical_deg)) {
+        nadir = &s;
+      }
+    }
+    if (nadir == nullptr) return;
+    protocols::s7k::Altitude a;
+    a.t_utc_ns = p.t_utc_ns;
+    a.altitude_m = static_cast<double>(nadir->z_m) - static_cast<double>(p.z_water_level_re_ref_m) -
+                   static_cast<double>(p.tx_transducer_depth_m);
+    buf_.clear();
+    protocols::s7k::encode_altitude(buf_, a, src_);
+    out();
+  }
   void out() {
     latest_.keep(buf_);
     (void)server_.publish(buf_);
@@ -255,8 +315,11 @@ class S7kServerOutput final : public Output {
   protocols::s7k::LatestRecords latest_;  // before server_: the server's provider reads it
   protocols::s7k::SonarServer server_;
   Clock& clock_;
+  S7kSonarFacts sonar_;
+  bool altitude_ = false;
   protocols::s7k::Source src_;
   model::Installation inst_;
+  model::SoundVelocityProfile svp_;
   double last_heading_deg_ = std::numeric_limits<double>::quiet_NaN();  ///< NaN until known
   std::vector<std::uint8_t> buf_;
   std::uint64_t injected_ = 0;
@@ -456,14 +519,17 @@ std::unique_ptr<Output> make_all_udp_output(boost::asio::io_context& io,
 }
 
 std::unique_ptr<Output> make_s7k_server_output(boost::asio::io_context& io,
-                                               const S7kServerConfig& config, Clock& clock,
+                                               const S7kServerConfig& config,
+                                               const S7kSonarFacts& sonar, Clock& clock,
                                                const std::string& config_file) {
   protocols::s7k::ServerOptions o;
   o.bind_address = config.bind.address;
   o.port = config.bind.port;
   o.max_clients = static_cast<std::size_t>(config.max_clients);
-  return with_key(config_file, "outputs.s7k_server",
-                  [&] { return std::make_unique<S7kServerOutput>(io, o, clock); });
+  o.idle_timeout_s = config.idle_timeout_s;
+  return with_key(config_file, "outputs.s7k_server", [&] {
+    return std::make_unique<S7kServerOutput>(io, o, sonar, config.altitude, clock);
+  });
 }
 
 std::uint16_t s7k_server_port(const Output& output) noexcept {

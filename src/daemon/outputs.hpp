@@ -7,6 +7,7 @@
 // (the codec's finish: closing records, catalogue) on rotation and on close.
 // Thread safety: io thread only.
 
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -29,11 +30,21 @@ namespace mbemu::daemon {
                                                           const UdpOutputConfig& config,
                                                           const model::Installation& installation,
                                                           const std::string& config_file);
-/// The 7k server: 7000/7004/7027 per ping, 1003 per position, 1016 per attitude batch, 1010
-/// per profile, 7001/7030 at start; the latest of each answers 1050 requests.
+/// What the 7k server says about the sonar beyond its installation (from the preset and the
+/// simulation's water).
+struct S7kSonarFacts {
+  double frequency_hz = 300'000.0;  ///< 7030 frequency: the preset's centre frequency (Hz)
+  /// 7610 temperature where the current profile has none at the transducer (deg C; NaN: none)
+  double water_temperature_c = std::numeric_limits<double>::quiet_NaN();
+};
+/// The 7k server: 7000/7004/7027, 7610 and 1008 (1006 when `config.altitude`) per ping, 1003/1015
+/// per position, 1016 (1012/1013) per attitude batch, 1009 and 1010 per profile, 7001/7030 at
+/// start; the latest of each answers 1050 requests. Replies and records carry the sonar's 7k
+/// device id and `clock`'s time (the sonar clock).
 /// Throws model::ConfigError (outputs.s7k_server.*) when it cannot listen.
 [[nodiscard]] std::unique_ptr<Output> make_s7k_server_output(boost::asio::io_context& io,
                                                              const S7kServerConfig& config,
+                                                             const S7kSonarFacts& sonar,
                                                              Clock& clock,
                                                              const std::string& config_file);
 /// The 7k server's bound port (for tests with port 0); 0 when `output` is not a 7k server.

@@ -233,3 +233,32 @@ TEST_CASE("Random bytes and mutated packets never crash or stall the reassembler
   r.feed_stream(packets);
   CHECK(delivered >= 1);
 }
+
+TEST_CASE("A 7500's header is read after the DRF whether its offset says 60 (DFD) or 64 (MB-System)",
+          "[protocol]") {
+  // MB-System's r7kc writes the DRF size (64) into the offset field; the DFD's value is 60 (from
+  // the sync pattern). A Teledyne sonar source reads the RTH at byte 64 either way.
+  std::vector<std::uint8_t> rec = record_of_size(24, 7);
+  const auto with_offset = [&](std::uint16_t offset) {
+    std::vector<std::uint8_t> r = rec;
+    std::memcpy(r.data() + 2, &offset, 2);
+    const std::uint32_t sum = byte_sum(std::span<const std::uint8_t>(r).first(r.size() - 4));
+    std::memcpy(r.data() + r.size() - 4, &sum, 4);
+    return r;
+  };
+  for (const std::uint16_t offset : {kDrfRthOffset, kDrfRthOffsetMbSystem}) {
+    const std::vector<std::uint8_t> r = with_offset(offset);
+    RecordView v;
+    REQUIRE(parse_record(r, 0, v, RthAt::after_drf) == DecodeStatus::ok);
+    CHECK(v.body.data() == r.data() + kDrfSize);
+    CHECK(v.body.size() == 24);
+  }
+  // Read by the offset field (files), 64 puts the RTH 4 bytes later.
+  const std::vector<std::uint8_t> mbsystem = with_offset(kDrfRthOffsetMbSystem);
+  RecordView by_field;
+  REQUIRE(parse_record(mbsystem, 0, by_field) == DecodeStatus::ok);
+  CHECK(by_field.body.size() == 20);
+  // Any other offset is not a record the sonar source understands.
+  RecordView v;
+  CHECK(parse_record(with_offset(62), 0, v, RthAt::after_drf) == DecodeStatus::bad_length);
+}

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "protocols/s7k/frame.hpp"
 #include "protocols/s7k/records.hpp"
@@ -321,4 +322,110 @@ TEST_CASE("Remote control records encode and decode", "[protocol]") {
       CHECK(got.error_code == reply.error_code);
     }
   }
+}
+
+TEST_CASE("1006 altitude, 1008 depth and 1010 CTD round-trip with their DFD layouts", "[protocol]") {
+  SECTION("1006 altitude: one f32, metres above the seafloor") {
+    const Altitude a{test7k::kT0, 42.25};
+    std::vector<std::uint8_t> b;
+    encode_altitude(b, a, kSrc);
+    const RecordView v = view_of(b);
+    CHECK(v.frame.record_type == 1006);
+    CHECK(v.body.size() == 4);
+    CHECK(at<float>(v.body, 0) == 42.25F);
+    Altitude q;
+    REQUIRE(decode_altitude(v, q) == DecodeStatus::ok);
+    CHECK(q.altitude_m == 42.25);
+    CHECK(std::llabs(q.t_utc_ns - a.t_utc_ns) <= 4'000);
+  }
+  SECTION("1008 depth: descriptor, correction flag, reserved, f32 depth") {
+    Depth d;
+    d.t_utc_ns = test7k::kT0;
+    d.depth_m = 3.5;
+    std::vector<std::uint8_t> b;
+    encode_depth(b, d, kSrc);
+    const RecordView v = view_of(b);
+    CHECK(v.frame.record_type == 1008);
+    REQUIRE(v.body.size() == 8);
+    CHECK(v.body[0] == 0);  // depth to sensor
+    CHECK(v.body[1] == 0);  // raw
+    CHECK(at<float>(v.body, 4) == 3.5F);
+    Depth q;
+    q.water_depth = true;
+    REQUIRE(decode_depth(v, q) == DecodeStatus::ok);
+    CHECK_FALSE(q.water_depth);
+    CHECK_FALSE(q.corrected);
+    CHECK(q.depth_m == 3.5);
+  }
+  SECTION("1010 CTD from a profile with temperature and salinity") {
+    model::SoundVelocityProfile svp;
+    svp.t_utc_ns = test7k::kT0;
+    svp.lat_deg = 59.5;
+    svp.lon_deg = 10.25;
+    svp.points = {{0.0, 1490.5, 12.0, 34.5}, {50.0, 1485.25, 8.0, 35.0}, {400.0, 1480.0, 4.5, 35.5}};
+    std::vector<std::uint8_t> b;
+    encode_ctd(b, svp, svp.t_utc_ns, kSrc);
+    const RecordView v = view_of(b);
+    CHECK(v.frame.record_type == 1010);
+    REQUIRE(v.body.size() == 36 + 3 * 20);   // RTH (Table 25) + 3 samples of 5 f32
+    CHECK(v.body[6] == 1);                    // conductivity flag: salinity
+    CHECK(v.body[7] == 1);                    // pressure flag: depth
+    CHECK(v.body[8] == 1);                    // position valid
+    CHECK(v.body[9] == 0x0F);                 // salinity, temperature, depth, sound velocity
+    CHECK(at<double>(v.body, 12) == Approx(59.5 * kPi / 180.0).epsilon(1e-15));
+    CHECK(at<std::uint32_t>(v.body, 32) == 3);
+    CHECK(at<float>(v.body, 36 + 20 + 4) == 8.0F);       // sample 1 temperature
+    CHECK(at<float>(v.body, 36 + 20 + 12) == 1485.25F);  // sample 1 sound velocity
+    model::SoundVelocityProfile q;
+    REQUIRE(decode_ctd(v, q) == DecodeStatus::ok);
+    REQUIRE(q.points.size() == 3);
+    CHECK(q.lat_deg == Approx(59.5).epsilon(1e-14));
+    CHECK(q.points[2].depth_m == 400.0);
+    CHECK(q.points[2].speed_m_s == 1480.0);
+    CHECK(q.points[2].temperature_c == 4.5);
+    CHECK(q.points[2].salinity_psu == 35.5);
+  }
+  SECTION("1010 CTD from a depth/speed-only profile marks temperature and salinity invalid") {
+    model::SoundVelocityProfile svp;
+    svp.points = {{0.0, 1500.0, 0.0, 0.0}, {100.0, 1490.0, 0.0, 0.0}};
+    std::vector<std::uint8_t> b;
+    encode_ctd(b, svp, test7k::kT0, kSrc);
+    const RecordView v = view_of(b);
+    CHECK(v.body[8] == 0);     // no position
+    CHECK(v.body[9] == 0x0C);  // depth and sound velocity only
+    model::SoundVelocityProfile q;
+    REQUIRE(decode_ctd(v, q) == DecodeStatus::ok);
+    REQUIRE(q.points.size() == 2);
+    CHECK(q.points[1].speed_m_s == 1490.0);
+    CHECK(q.points[1].temperature_c == 0.0);
+  }
+  SECTION("a 1010 claiming more samples than it carries is bad_field") {
+    model::SoundVelocityProfile svp;
+    svp.points = {{0.0, 1500.0, 0.0, 0.0}};
+    std::vector<std::uint8_t> b;
+    encode_ctd(b, svp, test7k::kT0, kSrc);
+    const std::uint32_t claimed = 1000;
+    std::memcpy(b.data() + kDrfSize + 32, &claimed, 4);
+    const std::uint32_t sum = byte_sum(std::span<const std::uint8_t>(b).first(b.size() - 4));
+    std::memcpy(b.data() + b.size() - 4, &sum, 4);
+    model::SoundVelocityProfile q;
+    CHECK(decode_ctd(view_of(b), q) == DecodeStatus::bad_field);
+  }
+}
+
+TEST_CASE("7610 writes the water temperature in kelvin, and 0 (not valid) when unknown", "[protocol]") {
+  model::SurfaceSoundSpeed ss;
+  ss.t_utc_ns = test7k::kT0;
+  ss.speed_m_s = 1502.0;
+  ss.temperature_c = 4.0;
+  std::vector<std::uint8_t> b;
+  encode_surface_sound_speed(b, ss, kSrc);
+  CHECK(at<float>(view_of(b).body, 4) == Approx(277.15F));
+  ss.temperature_c = std::numeric_limits<double>::quiet_NaN();
+  b.clear();
+  encode_surface_sound_speed(b, ss, kSrc);
+  CHECK(at<float>(view_of(b).body, 4) == 0.0F);
+  model::SurfaceSoundSpeed q;
+  REQUIRE(decode_surface_sound_speed(view_of(b), q) == DecodeStatus::ok);
+  CHECK(q.speed_m_s == 1502.0);
 }

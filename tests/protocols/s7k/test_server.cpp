@@ -8,6 +8,14 @@
 #include <chrono>
 #include <cstring>
 #include <functional>
+#include <memory>
+#include <string>
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/resource.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/write.hpp>
@@ -329,4 +337,199 @@ TEST_CASE("Connections beyond max_clients are closed and counted", "[protocol]")
   a.send(command(kRcUnsubscribeAll, 1));
   REQUIRE(run_until(io, {&a, &b}, [&] { return a.records.size() == 1; }));
   CHECK(a.type(0) == kRemoteAck);
+}
+
+namespace {
+
+/// A 7500 as MB-System's r7kc sends it: the DRF offset field holds 64 (the DRF size).
+std::vector<std::uint8_t> mbsystem_7500(const RemoteControl& rc, std::uint32_t device) {
+  std::vector<std::uint8_t> rec, packets;
+  encode_remote_control(rec, rc, {device, 0, false});
+  const std::uint16_t offset = kDrfRthOffsetMbSystem;
+  std::memcpy(rec.data() + 2, &offset, 2);
+  const std::uint32_t sum = byte_sum(std::span<const std::uint8_t>(rec).first(rec.size() - 4));
+  std::memcpy(rec.data() + rec.size() - 4, &sum, 4);
+  fragment(rec, 9, {}, packets);
+  return packets;
+}
+
+std::uint32_t device_of(const std::vector<std::uint8_t>& rec) {
+  std::uint32_t d = 0;
+  std::memcpy(&d, rec.data() + 36, 4);
+  return d;
+}
+
+}  // namespace
+
+TEST_CASE("A subscription from MB-System's 7k client (DRF offset 64) is acknowledged", "[protocol]") {
+  asio::io_context io;
+  SonarServer server(io, options(), nullptr);
+  server.start();
+  Client c(server.port());
+  c.send_bytes(mbsystem_7500(command(kRcSubscribe, 31, {kSonarSettings, kRawDetection}), kDevice));
+  REQUIRE(run_until(io, {&c}, [&] { return c.records.size() == 1; }));
+  CHECK(c.type(0) == kRemoteAck);
+  CHECK(reply_of(c.records[0]).ticket == 31);
+  std::vector<std::uint8_t> r7027;
+  encode_raw_detection(r7027, test7k::make_ping(1, 64), kSrc);
+  CHECK(server.publish(kRawDetection, r7027) == 1);
+  REQUIRE(run_until(io, {&c}, [&] { return c.records.size() == 2; }));
+  CHECK(c.records[1] == r7027);
+  // One packet per record that fits: what mbtrnpp requires (packet = record + 36-byte frame).
+  CHECK(c.frames[1].total_packets == 1);
+  CHECK(c.frames[1].packet_size == c.frames[1].total_size + kNetworkFrameSize);
+  CHECK(server.counters().bad_records == 0);
+}
+
+TEST_CASE("7501 and 7502 carry the sonar's device id and the sonar clock's time", "[protocol]") {
+  asio::io_context io;
+  ServerOptions o = options();
+  o.device_id = kGenericMbesDevice;  // until the installation says otherwise
+  const model::UtcNs sonar_t = model::from_civil(2031, 2, 3, 4, 5, 6, 0);
+  o.now_utc_ns = [&] { return sonar_t; };
+  SonarServer server(io, o, nullptr);
+  server.set_source(50, 0);  // a SeaBat T50
+  server.start();
+  Client c(server.port());
+  c.send_bytes(mbsystem_7500(command(kRcSubscribe, 41, {kRawDetection}), 50));  // mbtrnpp's T50
+  REQUIRE(run_until(io, {&c}, [&] { return c.records.size() == 1; }));
+  CHECK(c.type(0) == kRemoteAck);
+  CHECK(device_of(c.records[0]) == 50);
+  RecordView v;
+  REQUIRE(parse_record(c.records[0], 0, v) == DecodeStatus::ok);
+  CHECK(std::llabs(v.frame.t_utc_ns - sonar_t) <= 4'000);  // 7KTIME resolution
+  // Addressed to a T20 (20): not this sonar.
+  c.send_bytes(mbsystem_7500(command(kRcSubscribe, 42, {kRawDetection}), 20));
+  REQUIRE(run_until(io, {&c}, [&] { return c.records.size() == 2; }));
+  CHECK(c.type(1) == kRemoteNak);
+  CHECK(reply_of(c.records[1]).error_code == 0x7009);
+  CHECK(device_of(c.records[1]) == 50);
+  // The 7k sonar source id (stream7k's 7125 request) is always served.
+  c.send_bytes(mbsystem_7500(command(kRcSubscribe, 43, {kRawDetection}), kSonarSourceDevice));
+  REQUIRE(run_until(io, {&c}, [&] { return c.records.size() == 3; }));
+  CHECK(c.type(2) == kRemoteAck);
+}
+
+TEST_CASE("Subscriptions are a bounded set per client: duplicates count once, too many are refused",
+          "[protocol]") {
+  asio::io_context io;
+  ServerOptions o = options();
+  o.max_subscriptions = 3;
+  SonarServer server(io, o, nullptr);
+  server.start();
+  Client c(server.port());
+  // Five entries, two distinct types: fits the bound of three.
+  c.send(command(kRcSubscribe, 1, {kRawDetection, kRawDetection, kPosition, kRawDetection, kPosition}));
+  REQUIRE(run_until(io, {&c}, [&] { return c.records.size() == 1; }));
+  CHECK(c.type(0) == kRemoteAck);
+  std::vector<std::uint8_t> r1003;
+  encode_position(r1003, test7k::make_position(test7k::kT0), kSrc);
+  CHECK(server.publish(kPosition, r1003) == 1);  // once, not twice
+  REQUIRE(run_until(io, {&c}, [&] { return c.records.size() == 2; }));
+  // Four distinct types: refused, and the previous set stays.
+  c.send(command(kRcSubscribe, 2, {kRawDetection, kPosition, kHeading, kAttitude}));
+  REQUIRE(run_until(io, {&c}, [&] { return c.records.size() == 3; }));
+  CHECK(c.type(2) == kRemoteNak);
+  CHECK(reply_of(c.records[2]).error_code == 0x7008);
+  CHECK(server.counters().subscriptions_refused == 1);
+  CHECK(server.publish(kPosition, r1003) == 1);
+  CHECK(server.publish(kHeading, r1003) == 0);
+  // A long list of one repeated type is one subscription (no per-publish scan of the list).
+  std::vector<std::uint32_t> many(200'000, kHeading);
+  c.send(command(kRcSubscribe, 3, many));
+  REQUIRE(run_until(io, {&c}, [&] { return c.records.size() == 5; }));
+  CHECK(c.type(4) == kRemoteAck);
+  CHECK(server.publish(kHeading, r1003) == 1);
+  CHECK(server.publish(kPosition, r1003) == 0);  // the new set replaced the old
+}
+
+TEST_CASE("A client that never subscribes is closed after the idle timeout", "[protocol]") {
+  asio::io_context io;
+  ServerOptions o = options();
+  o.idle_timeout_s = 0.2;
+  SonarServer server(io, o, nullptr);
+  server.start();
+  Client silent(server.port());
+  REQUIRE(run_until(io, {&silent}, [&] { return server.counters().clients_accepted == 1; }));
+  REQUIRE(run_until(io, {&silent}, [&] { return server.client_count() == 0; },
+                    std::chrono::milliseconds(5000)));
+  CHECK(server.counters().clients_timed_out == 1);
+}
+
+TEST_CASE("A subscribed client that reads is never timed out; one that stops reading is", "[protocol]") {
+  asio::io_context io;
+  ServerOptions o = options();
+  o.idle_timeout_s = 0.2;
+  o.max_consecutive_drops = 1'000'000;  // only the idle timeout may close the sleeper
+  o.max_queue_bytes = 1U << 20U;
+  SonarServer server(io, o, nullptr);
+  server.start();
+  Client reader(server.port());
+  Client sleeper(server.port());
+  reader.send(command(kRcSubscribe, 1, {kRawDetection}));
+  sleeper.send(command(kRcSubscribe, 2, {kRawDetection}));
+  REQUIRE(run_until(io, {&reader}, [&] {
+    return reader.records.size() == 1 && server.counters().commands_acked == 2;
+  }));
+  std::vector<std::uint8_t> r7027;
+  encode_raw_detection(r7027, test7k::make_ping(2, 1500), kSrc);  // ~81 kB
+  // Publish for at least ten idle timeouts (bounded by a record count too): the sleeper's socket
+  // and queue fill, it takes nothing and is closed; the reader keeps reading and stays.
+  const auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < 200'000 && std::chrono::steady_clock::now() - start < std::chrono::seconds(2); ++i) {
+    server.publish(kRawDetection, r7027);
+    io.run_for(std::chrono::milliseconds(1));
+    reader.pump();
+  }
+  CHECK(server.counters().clients_timed_out == 1);
+  CHECK(server.client_count() == 1);
+  const std::size_t before = reader.records.size();
+  CHECK(server.publish(kRawDetection, r7027) == 1);
+  REQUIRE(run_until(io, {&reader}, [&] { return reader.records.size() > before; }));
+}
+
+TEST_CASE("Accept errors (out of descriptors) pause accepting, are counted and reported once",
+          "[protocol]") {
+  asio::io_context io;
+  ServerOptions o = options();
+  o.accept_retry_s = 0.1;
+  std::vector<std::string> warnings;
+  o.on_warning = [&](const std::string& m) { warnings.push_back(m); };
+  SonarServer server(io, o, nullptr);
+  server.start();
+  // Lower this process's descriptor limit so that the client's socket still fits but the
+  // server's accept does not (EMFILE), then restore it.
+  rlimit saved{};
+  REQUIRE(::getrlimit(RLIMIT_NOFILE, &saved) == 0);
+  const int probe = ::dup(0);
+  REQUIRE(probe >= 0);
+  ::close(probe);
+  rlimit tight = saved;
+  tight.rlim_cur = static_cast<rlim_t>(probe) + 1;  // room for exactly one more descriptor
+  REQUIRE(::setrlimit(RLIMIT_NOFILE, &tight) == 0);
+  // A plain socket: an io_context would need descriptors of its own.
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(server.port());
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  const int connected =
+      fd >= 0 ? ::connect(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) : -1;
+  const auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < 50; ++i) io.run_for(std::chrono::milliseconds(10));
+  const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const SonarServer::Counters during = server.counters();
+  REQUIRE(::setrlimit(RLIMIT_NOFILE, &saved) == 0);
+  REQUIRE(fd >= 0);
+  REQUIRE(connected == 0);
+  CHECK(during.accept_errors >= 1);
+  // Paced by the retry pause, not a busy loop (which would fail thousands of times).
+  CHECK(static_cast<double>(during.accept_errors) <= 2.0 + elapsed_s / o.accept_retry_s);
+  CHECK(during.clients_accepted == 0);
+  // With descriptors available again the waiting client is accepted.
+  const bool accepted = run_until(io, {}, [&] { return server.client_count() == 1; });
+  ::close(fd);
+  REQUIRE(accepted);
+  REQUIRE(warnings.size() == 2);  // one for the failing episode, one when it ends
+  CHECK(warnings[0].find("accept failed") != std::string::npos);
 }
