@@ -757,15 +757,26 @@ DecodeStatus decode_sound_velocity_profile(const RecordView& v, model::SoundVelo
   return r.ok() ? DecodeStatus::ok : DecodeStatus::bad_length;
 }
 
+namespace {
+/// Appends one record of `type`: its DRF, what `write_body` puts (RTH and RD), the checksum.
+template <typename WriteBody>
+void append_record(std::vector<std::uint8_t>& out, std::uint32_t type, model::UtcNs t_utc_ns,
+                   const Source& src, WriteBody&& write_body) {
+  RecordBuilder b(out);
+  b.begin(frame_for(type, t_utc_ns, src));
+  ByteWriter w(out);
+  write_body(w);
+  b.end();
+}
+}  // namespace
+
 void encode_surface_sound_speed(std::vector<std::uint8_t>& out, const model::SurfaceSoundSpeed& s,
                                 const Source& src) {
-  RecordBuilder b(out);
-  b.begin(frame_for(kSurfaceSoundVelocity, s.t_utc_ns, src));
-  ByteWriter w(out);
-  w.put(static_cast<float>(s.speed_m_s));
-  w.put(std::isfinite(s.temperature_c) ? static_cast<float>(s.temperature_c + kKelvinOffset) : 0.0F);
-  w.put(static_cast<float>(s.pressure_pa));
-  b.end();
+  append_record(out, kSurfaceSoundVelocity, s.t_utc_ns, src, [&](ByteWriter& w) {
+    w.put(static_cast<float>(s.speed_m_s));
+    w.put(std::isfinite(s.temperature_c) ? static_cast<float>(s.temperature_c + kKelvinOffset) : 0.0F);
+    w.put(static_cast<float>(s.pressure_pa));
+  });
 }
 
 DecodeStatus decode_surface_sound_speed(const RecordView& v, model::SurfaceSoundSpeed& out) noexcept {
@@ -786,11 +797,8 @@ DecodeStatus decode_surface_sound_speed(const RecordView& v, model::SurfaceSound
 // ---- 1006 Altitude, 1008 Depth, 1010 CTD -------------------------------------------------------
 
 void encode_altitude(std::vector<std::uint8_t>& out, const Altitude& a, const Source& src) {
-  RecordBuilder b(out);
-  b.begin(frame_for(kAltitude, a.t_utc_ns, src));
-  ByteWriter w(out);
-  w.put(static_cast<float>(a.altitude_m));
-  b.end();
+  append_record(out, kAltitude, a.t_utc_ns, src,
+                [&](ByteWriter& w) { w.put(static_cast<float>(a.altitude_m)); });
 }
 
 DecodeStatus decode_altitude(const RecordView& v, Altitude& out) noexcept {
@@ -803,14 +811,12 @@ DecodeStatus decode_altitude(const RecordView& v, Altitude& out) noexcept {
 }
 
 void encode_depth(std::vector<std::uint8_t>& out, const Depth& d, const Source& src) {
-  RecordBuilder b(out);
-  b.begin(frame_for(kDepth, d.t_utc_ns, src));
-  ByteWriter w(out);
-  w.put(static_cast<std::uint8_t>(d.water_depth ? 1 : 0));
-  w.put(static_cast<std::uint8_t>(d.corrected ? 1 : 0));
-  w.put(std::uint16_t{0});
-  w.put(static_cast<float>(d.depth_m));
-  b.end();
+  append_record(out, kDepth, d.t_utc_ns, src, [&](ByteWriter& w) {
+    w.put(static_cast<std::uint8_t>(d.water_depth ? 1 : 0));
+    w.put(static_cast<std::uint8_t>(d.corrected ? 1 : 0));
+    w.put(std::uint16_t{0});
+    w.put(static_cast<float>(d.depth_m));
+  });
 }
 
 DecodeStatus decode_depth(const RecordView& v, Depth& out) noexcept {
@@ -835,13 +841,8 @@ constexpr std::uint8_t kCtdTemperatureValid = 0x02;
 constexpr std::uint8_t kCtdDepthValid = 0x04;
 constexpr std::uint8_t kCtdSoundVelocityValid = 0x08;
 constexpr std::size_t kCtdSampleBytes = 5 * 4;
-}  // namespace
 
-void encode_ctd(std::vector<std::uint8_t>& out, const model::SoundVelocityProfile& svp,
-                model::UtcNs t_utc_ns, const Source& src) {
-  RecordBuilder b(out);
-  b.begin(frame_for(kCtd, t_utc_ns, src));
-  ByteWriter w(out);
+void put_ctd(ByteWriter& w, const model::SoundVelocityProfile& svp) {
   const bool has_position = svp.lat_deg != 0.0 || svp.lon_deg != 0.0;
   const bool all_temperature = !svp.points.empty() &&
       std::all_of(svp.points.begin(), svp.points.end(),
@@ -871,7 +872,12 @@ void encode_ctd(std::vector<std::uint8_t>& out, const model::SoundVelocityProfil
     w.put(static_cast<float>(p.speed_m_s));
     w.put(0.0F);               // absorption: not given (validity bit 4 clear)
   }
-  b.end();
+}
+}  // namespace
+
+void encode_ctd(std::vector<std::uint8_t>& out, const model::SoundVelocityProfile& svp,
+                model::UtcNs t_utc_ns, const Source& src) {
+  append_record(out, kCtd, t_utc_ns, src, [&](ByteWriter& w) { put_ctd(w, svp); });
 }
 
 DecodeStatus decode_ctd(const RecordView& v, model::SoundVelocityProfile& out) {

@@ -158,3 +158,18 @@ TEST_CASE("A missing configuration file is an error naming the file", "[daemon]"
     CHECK(e.file() == "/nonexistent/mbemud.yaml");
   }
 }
+
+TEST_CASE("The 7k server's idle timeout and altitude keys parse, with their defaults and range",
+          "[daemon]") {
+  const DaemonConfig d = parse_config(kGood, "good.yaml", "/etc/mbemu");
+  CHECK(d.outputs.s7k_server.idle_timeout_s == 30.0);
+  CHECK_FALSE(d.outputs.s7k_server.altitude);
+  const DaemonConfig c = parse_config(
+      good_with("outputs:\n", "outputs:\n  s7k_server: {enabled: true, idle_timeout_s: 5, altitude: true}\n"),
+      "good.yaml", "/etc/mbemu");
+  CHECK(c.outputs.s7k_server.enabled);
+  CHECK(c.outputs.s7k_server.idle_timeout_s == 5.0);
+  CHECK(c.outputs.s7k_server.altitude);
+  const auto e = reject(good_with("outputs:\n", "outputs:\n  s7k_server: {idle_timeout_s: -1}\n"));
+  CHECK(e.key() == "outputs.s7k_server.idle_timeout_s");
+}
