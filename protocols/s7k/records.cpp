@@ -736,6 +736,18 @@ void encode_sound_velocity_profile(std::vector<std::uint8_t>& out,
   b.end();
 }
 
+namespace {
+/// What 1009 and 1010 share after their headers: the record time, the cast position (radians in
+/// the record; zero when not valid) and `n` fresh points to fill.
+void begin_profile(const RecordView& v, bool position_valid, double lat_rad, double lon_rad,
+                   std::uint32_t n, model::SoundVelocityProfile& out) {
+  out.t_utc_ns = v.frame.t_utc_ns;
+  out.lat_deg = position_valid ? lat_rad * kRadToDeg : 0.0;
+  out.lon_deg = position_valid ? lon_rad * kRadToDeg : 0.0;
+  out.points.assign(n, model::SvpPoint{});
+}
+}  // namespace
+
 DecodeStatus decode_sound_velocity_profile(const RecordView& v, model::SoundVelocityProfile& out) {
   ByteReader r(v.body);
   const auto position_valid = r.get<std::uint8_t>();
@@ -745,12 +757,8 @@ DecodeStatus decode_sound_velocity_profile(const RecordView& v, model::SoundVelo
   const auto n = r.get<std::uint32_t>();
   if (!r.ok()) return DecodeStatus::bad_length;
   if (static_cast<std::uint64_t>(n) * 8U > r.remaining()) return DecodeStatus::bad_field;
-  out.t_utc_ns = v.frame.t_utc_ns;
-  out.lat_deg = position_valid != 0 ? lat * kRadToDeg : 0.0;
-  out.lon_deg = position_valid != 0 ? lon * kRadToDeg : 0.0;
-  out.points.resize(n);
+  begin_profile(v, position_valid != 0, lat, lon, n, out);
   for (model::SvpPoint& p : out.points) {
-    p = model::SvpPoint{};
     p.depth_m = r.get<float>();
     p.speed_m_s = r.get<float>();
   }
@@ -896,12 +904,8 @@ DecodeStatus decode_ctd(const RecordView& v, model::SoundVelocityProfile& out) {
   if (static_cast<std::uint64_t>(n) * kCtdSampleBytes > r.remaining()) return DecodeStatus::bad_field;
   if ((validity & kCtdDepthValid) != 0 && pressure_flag != 1) return DecodeStatus::bad_field;
   if ((validity & kCtdSalinityValid) != 0 && conductivity_flag != 1) return DecodeStatus::bad_field;
-  out.t_utc_ns = v.frame.t_utc_ns;
-  out.lat_deg = position_valid != 0 ? lat * kRadToDeg : 0.0;
-  out.lon_deg = position_valid != 0 ? lon * kRadToDeg : 0.0;
-  out.points.resize(n);
+  begin_profile(v, position_valid != 0, lat, lon, n, out);
   for (model::SvpPoint& p : out.points) {
-    p = model::SvpPoint{};
     const float salinity = r.get<float>();
     const float temperature = r.get<float>();
     p.depth_m = r.get<float>();

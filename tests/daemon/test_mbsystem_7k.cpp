@@ -60,6 +60,13 @@ using mbemu::protocols::DecodeStatus;
 const std::vector<std::uint32_t> kMbSystemSubscription = {1003, 1006, 1008, 1010, 1012, 1013,
                                                           1015, 1016, 7000, 7004, 7027};
 
+/// A blocking loopback connection to `port`.
+asio::ip::tcp::socket connect_to(asio::io_context& io, std::uint16_t port) {
+  asio::ip::tcp::socket sock(io);
+  sock.connect({asio::ip::make_address("127.0.0.1"), port});
+  return sock;
+}
+
 /// MB-System's bin directory when its 7k clients can run here, else empty.
 fs::path mbsystem_bin() {
   fs::path dir;
@@ -343,8 +350,7 @@ TEST_CASE("frames7k reads mbemud's 7k stream, as r7kc subscribes to it, frame by
   // Subscribe as r7kc does for frames7k's default device (7125_400: DRF id 7000, enumerator 1)
   // with the DRF offset field holding 64.
   asio::io_context io;
-  asio::ip::tcp::socket sock(io);
-  sock.connect({asio::ip::make_address("127.0.0.1"), d.port});
+  asio::ip::tcp::socket sock = connect_to(io, d.port);
   {
     s7k::RemoteControl rc;
     rc.command_id = s7k::kRcSubscribe;
@@ -461,8 +467,7 @@ TEST_CASE("mbemud's 7k server speaks as the sonar: device id, sonar clock, frequ
   Daemon d(bag, "speaks-7k", "{simulation_file: " + (sim_dir / "t50.yaml").string() + "}");
   REQUIRE(d.wait_listening());
   asio::io_context io;
-  asio::ip::tcp::socket sock(io);
-  sock.connect({asio::ip::make_address("127.0.0.1"), d.port});
+  asio::ip::tcp::socket sock = connect_to(io, d.port);
   s7k::RemoteControl rc;
   rc.command_id = s7k::kRcSingleRecord;
   rc.ticket = 1;
