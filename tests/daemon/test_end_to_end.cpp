@@ -392,8 +392,7 @@ TEST_CASE("NMEA over a serial line (a socat pty pair) drives pings at the input 
   const auto dir = test::temp_dir("mbemud-pty");
   const test::SocatPair pty(dir);
   if (!pty.installed()) {
-    WARN("skipped: socat is not installed");
-    return;
+    MBEMU_SKIP("socat is not installed");
   }
   REQUIRE(pty.ok());
   const std::string& a = pty.a();

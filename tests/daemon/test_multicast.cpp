@@ -27,6 +27,7 @@
 #include "src/daemon/outputs.hpp"
 #include "tests/daemon/doubles.hpp"
 #include "tests/daemon/e2e_support.hpp"
+#include "tests/skip.hpp"
 
 namespace {
 
@@ -99,8 +100,7 @@ TEST_CASE("KMALL reaches a multicast group listener, inside a private network na
   REQUIRE(::waitpid(pid, &status, 0) == pid);
   REQUIRE(WIFEXITED(status));
   if (WEXITSTATUS(status) == kSkip) {
-    WARN("skipped: network namespaces are not available here");
-    return;
+    MBEMU_SKIP("network namespaces are not available here");
   }
   CHECK(WEXITSTATUS(status) == 0);
 }

@@ -39,6 +39,7 @@
 #include "src/model/config_error.hpp"
 #include "tests/daemon/doubles.hpp"
 #include "tests/daemon/e2e_support.hpp"
+#include "tests/skip.hpp"
 
 using mbemu::daemon::ClockSource;
 using mbemu::daemon::Daemon;
@@ -446,8 +447,7 @@ TEST_CASE("pps: dcd on a pty (no modem lines) is logged as unavailable and the l
   const auto dir = test::temp_dir("mbemud-pps-pty");
   const test::SocatPair pty(dir);
   if (!pty.installed()) {
-    WARN("skipped: socat is not installed");
-    return;
+    MBEMU_SKIP("socat is not installed");
   }
   REQUIRE(pty.ok());
   const std::string& a = pty.a();
@@ -503,8 +503,7 @@ TEST_CASE("A DCD watch blocked on a real serial port stops when asked", "[daemon
   const bool usable = probe >= 0 && ::ioctl(probe, TIOCMGET, &bits) == 0;
   if (probe >= 0) ::close(probe);
   if (!usable) {
-    WARN("skipped: " << device << " cannot be opened or has no modem lines");
-    return;
+    MBEMU_SKIP(device << " cannot be opened or has no modem lines");
   }
   boost::asio::io_context io;
   int edges = 0;

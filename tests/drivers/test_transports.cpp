@@ -171,8 +171,7 @@ TEST_CASE("A serial port through a socat pty pair carries NMEA and EM3000 binary
   std::filesystem::create_directories(dir);
   const mbemu::test::SocatPair pty(dir);
   if (!pty.installed()) {
-    WARN("skipped: /usr/bin/socat is not installed");
-    return;
+    MBEMU_SKIP("/usr/bin/socat is not installed");
   }
   const std::string& a = pty.a();
   const std::string& b = pty.b();
@@ -262,8 +261,7 @@ namespace {
 TEST_CASE("A multicast UDP input receives its group (inside a private network namespace)",
           "[driver]") {
   if (access("/usr/sbin/ip", X_OK) != 0) {
-    WARN("skipped: /usr/sbin/ip is not installed");
-    return;
+    MBEMU_SKIP("/usr/sbin/ip is not installed");
   }
   const pid_t pid = fork();
   REQUIRE(pid >= 0);
@@ -272,8 +270,7 @@ TEST_CASE("A multicast UDP input receives its group (inside a private network na
   REQUIRE(waitpid(pid, &status, 0) == pid);
   REQUIRE(WIFEXITED(status));
   if (WEXITSTATUS(status) == 77) {
-    WARN("skipped: no permission to create a network namespace");
-    return;
+    MBEMU_SKIP("no permission to create a network namespace");
   }
   CHECK(WEXITSTATUS(status) == 0);
 }

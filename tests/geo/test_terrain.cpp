@@ -165,8 +165,7 @@ TEST_CASE("A geographic grid is resampled to metres about its centre, preserving
 TEST_CASE("A netCDF grid loads where GDAL has the netCDF driver", "[geo]") {
   GDALAllRegister();
   if (GetGDALDriverManager()->GetDriverByName("netCDF") == nullptr) {
-    WARN("skipped: this GDAL has no netCDF driver");
-    return;
+    MBEMU_SKIP("this GDAL has no netCDF driver");
   }
   const double gt[6] = {300000.0, 20.0, 0.0, 4000060.0, 0.0, -20.0};
   std::vector<float> elev = {-50, -51, -52, -53, -54, -55};

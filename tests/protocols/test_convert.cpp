@@ -62,8 +62,7 @@ TEST_CASE("Converting the real EM 2040 sample through .all and .s7k keeps every 
           "[tools][protocol]") {
   MBEMU_REQUIRE_DATA(sample, "vendor/em2040_MRZ_versionH.kmall");
   if (!fs::exists(kTool)) {
-    WARN("skipped: " << kTool << " not built");
-    return;
+    MBEMU_SKIP(kTool << " not built");
   }
   const fs::path dir = temp_dir();
   const auto original = pings_of(sample);
@@ -113,8 +112,7 @@ TEST_CASE("Converting the real EM 2040 sample through .all and .s7k keeps every 
 TEST_CASE("decode --json prints one object per datagram with the documented keys", "[tools]") {
   MBEMU_REQUIRE_DATA(sample, "vendor/em2040_MRZ_versionH.kmall");
   if (!fs::exists(kTool)) {
-    WARN("skipped: " << kTool << " not built");
-    return;
+    MBEMU_SKIP(kTool << " not built");
   }
   const fs::path dir = temp_dir();
   // A file with a corrupt middle: the sample, 13 junk bytes, the sample again.

@@ -6,7 +6,8 @@
 // A simulated dual-swath line (`mbemu simulate`) is listed from .kmall and .s7k and the positions
 // of both swaths compared.
 // MB-System is looked for in $MBEMU_MBSYSTEM_BIN, else /opt/mbsystem/bin, else on PATH; where it
-// is absent (CI) every case warns and passes without checking. Docs: docs/interop.md.
+// is absent every case is reported SKIPPED (tests/skip.hpp). tools/test.sh (CI) puts
+// ../shared/tools/mb-system on PATH where it exists, so there they run. Docs: docs/interop.md.
 
 #include <catch2/catch.hpp>
 
@@ -186,17 +187,15 @@ struct Fixture {
   model::Ping ref;  ///< mbemu's decode of the original sample
 };
 
-bool setup(Fixture& f) {
-  if (f.bin.empty()) {
-    WARN("MB-System (mbinfo, mblist) not found in /opt/mbsystem/bin or on PATH: "
-         "MB-System interop checks skipped");
-    return false;
-  }
+constexpr const char* kNoMbSystem =
+    "MB-System (mbinfo, mblist) is in neither $MBEMU_MBSYSTEM_BIN, /opt/mbsystem/bin nor PATH "
+    "(tools/test.sh puts ../shared/tools/mb-system on PATH where it exists)";
+
+/// Fills the fixture; returns why the case cannot run here (empty: it can).
+std::string setup(Fixture& f) {
+  if (f.bin.empty()) return kNoMbSystem;
   const auto sample = mbemu::test::find_data("vendor/em2040_MRZ_versionH.kmall");
-  if (!sample) {
-    WARN("skipped: data file vendor/em2040_MRZ_versionH.kmall is in neither data/ nor ../shared/data");
-    return false;
-  }
+  if (!sample) return "data file vendor/em2040_MRZ_versionH.kmall is in neither data/ nor ../shared/data";
   f.sample = *sample;
   const auto pings = pings_of(read_bytes(f.sample));
   REQUIRE(pings.size() == 1);
@@ -206,14 +205,14 @@ bool setup(Fixture& f) {
   REQUIRE(f.ref.soundings.size() == 400);
   REQUIRE(f.ref.valid_soundings() == 393);
   REQUIRE(f.ref.z_water_level_re_ref_m == Approx(-1.2).margin(1e-3));
-  return true;
+  return {};
 }
 
 }  // namespace
 
 TEST_CASE("MB-System reads mbemu's .kmall with the sample's beams, depths and positions", "[protocol][interop]") {
   Fixture f;
-  if (!setup(f)) return;
+  if (const std::string why = setup(f); !why.empty()) MBEMU_SKIP(why);
   const fs::path dir = temp_dir();
   const fs::path file = convert(f.sample, dir, "kmall");
   int rc = 0;
@@ -232,7 +231,7 @@ TEST_CASE("MB-System reads mbemu's .kmall with the sample's beams, depths and po
 
 TEST_CASE("MB-System reads mbemu's .all pings, with depths and positions of the sample", "[protocol][interop]") {
   Fixture f;
-  if (!setup(f)) return;
+  if (const std::string why = setup(f); !why.empty()) MBEMU_SKIP(why);
   const fs::path dir = temp_dir();
   const fs::path file = convert(f.sample, dir, "all");
   // mbemu reads its own .all back to the same valid beams.
@@ -256,7 +255,7 @@ TEST_CASE("MB-System reads mbemu's .all pings, with depths and positions of the 
 
 TEST_CASE("MB-System reads mbemu's .s7k depths and positions of the sample", "[protocol][interop]") {
   Fixture f;
-  if (!setup(f)) return;
+  if (const std::string why = setup(f); !why.empty()) MBEMU_SKIP(why);
   const fs::path dir = temp_dir();
   const fs::path file = convert(f.sample, dir, "s7k");
   int rc = 0;
@@ -283,7 +282,7 @@ TEST_CASE("MB-System reads mbemu's .s7k depths and positions of the sample", "[p
 // in the DFD), where mbemu writes MB-System's null / sonar-flag values for invalid detections.
 TEST_CASE("MB-System counts the invalid beams of mbemu's .s7k as not good", "[protocol][interop]") {
   Fixture f;
-  if (!setup(f)) return;
+  if (const std::string why = setup(f); !why.empty()) MBEMU_SKIP(why);
   const fs::path dir = temp_dir();
   const fs::path file = convert(f.sample, dir, "s7k");
   int rc = 0;
@@ -320,10 +319,7 @@ TEST_CASE("MB-System places both swaths of a simulated dual-swath ping where the
   // same place: before the #MRZ of swath 1 was written re the ping's first transmit pulse, its
   // soundings were listed up to 0.43 m aft of their .s7k positions.
   const fs::path bin = mbsystem_bin();
-  if (bin.empty()) {
-    WARN("MB-System (mbinfo, mblist) not found: MB-System interop checks skipped");
-    return;
-  }
+  if (bin.empty()) MBEMU_SKIP(kNoMbSystem);
   const fs::path dir = temp_dir() / "dual_swath";
   fs::create_directories(dir);
   const fs::path config = fs::path(MBEMU_REPO_DATA_DIR) / ".." / "config" / "sim-example.yaml";
