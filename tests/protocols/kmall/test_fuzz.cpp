@@ -1,9 +1,11 @@
 // Corrupt and truncated input: seeded random mutations of a recording mbemu wrote and of the real
-// samples. The decoder must not crash, must terminate (every report advances), and must find the
-// intact datagrams after a corrupt one.
+// samples. The decoder must not crash, must terminate (every report advances), must account for
+// every input byte in exactly one report, and must find every datagram a mutation left intact.
+// The coverage-guided fuzz target is fuzz/targets/kmall.cpp (docs/reliability.md).
 
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -48,21 +50,55 @@ std::vector<std::uint8_t> small_recording() {
   return file;
 }
 
-// Decodes and checks the invariants every input must keep; returns the number of ok datagrams.
-std::size_t decode_checked(const std::vector<std::uint8_t>& bytes) {
-  std::size_t reports = 0, ok = 0, covered = 0;
+// What decoding one input found.
+struct Found {
+  std::size_t ok = 0;          ///< reports with status ok
+  std::size_t bad = 0;         ///< reports with any other status
+  bool partitioned = false;    ///< a partition report (part k/n, re-joined, bad_partition)
+  bool tiled = true;           ///< reports in order, each input byte in exactly one report
+  std::vector<protocols::DatagramInfo> reports;
+};
+
+Found decode_found(const std::vector<std::uint8_t>& bytes) {
+  Found f;
+  std::size_t next = 0;
   km::decode_stream(bytes, [&](const protocols::Decoded& d) {
-    ++reports;
-    covered += d.info.size;
-    ok += d.info.status == protocols::DecodeStatus::ok ? 1 : 0;
+    (d.info.status == protocols::DecodeStatus::ok ? f.ok : f.bad) += 1;
+    f.reports.push_back(d.info);
+    if (d.info.status == protocols::DecodeStatus::bad_partition ||
+        d.info.detail.rfind("part ", 0) == 0 || d.info.detail.find("re-joined") != std::string::npos) {
+      f.partitioned = true;
+      return;
+    }
+    f.tiled = f.tiled && d.info.offset == next && d.info.size > 0;
+    next = d.info.offset + d.info.size;
   });
-  CHECK(reports <= bytes.size() + 1);
-  return ok;
+  f.tiled = f.tiled && (f.partitioned || next == bytes.size());
+  return f;
+}
+
+/// A byte range [begin, end) of a seed.
+struct Extent {
+  std::size_t begin = 0, end = 0;
+};
+
+/// The seed's datagrams that a mutation leaves whole: no position in `touched` lies in them, no
+/// insertion falls strictly inside, and a truncation to `kept_bytes` keeps them entire.
+std::size_t intact(const std::vector<Extent>& datagrams, const std::vector<std::size_t>& touched,
+                   std::size_t inserted_at, std::size_t kept_bytes) {
+  std::size_t n = 0;
+  for (const Extent& e : datagrams) {
+    bool whole = e.end <= kept_bytes && !(e.begin < inserted_at && inserted_at < e.end);
+    for (const std::size_t p : touched) whole = whole && !(e.begin <= p && p < e.end);
+    n += whole ? 1 : 0;
+  }
+  return n;
 }
 
 }  // namespace
 
-TEST_CASE("Random mutations of KMALL input never crash or hang the decoder", "[protocol]") {
+TEST_CASE("Random mutations of KMALL input never crash or hang the decoder, lose no byte and "
+          "keep every intact datagram", "[protocol]") {
   std::vector<std::vector<std::uint8_t>> seeds{small_recording()};
   for (const char* rel : {"vendor/em2040_MRZ_versionH.kmall", "vendor/em2040_MRZ_versionF.kmall"}) {
     if (auto p = test::find_data(rel)) {
@@ -70,34 +106,74 @@ TEST_CASE("Random mutations of KMALL input never crash or hang the decoder", "[p
       seeds.emplace_back(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
     }
   }
+  // Each seed decodes whole: its datagrams are the extents the mutations are judged against.
+  std::vector<std::vector<Extent>> extents;
+  for (const auto& seed : seeds) {
+    const Found clean = decode_found(seed);
+    REQUIRE(clean.bad == 0);
+    REQUIRE_FALSE(clean.partitioned);
+    REQUIRE(clean.tiled);
+    std::vector<Extent> e;
+    for (const auto& r : clean.reports) e.push_back({r.offset, r.offset + r.size});
+    extents.push_back(std::move(e));
+  }
   std::mt19937 rng(20261212);
-  std::size_t runs = 0;
-  for (int iter = 0; iter < 2000; ++iter) {
-    std::vector<std::uint8_t> b = seeds[static_cast<std::size_t>(iter) % seeds.size()];
-    const int kind = static_cast<int>(rng() % 4);
+  constexpr int kKinds = 4;
+  std::array<std::size_t, kKinds> damaged_runs{};  // runs per mutation kind with a bad report
+  std::size_t partitioned_runs = 0, intact_total = 0, found_total = 0;
+  constexpr int kRuns = 2000;
+  for (int iter = 0; iter < kRuns; ++iter) {
+    const std::size_t s = static_cast<std::size_t>(iter) % seeds.size();
+    std::vector<std::uint8_t> b = seeds[s];
+    const int kind = static_cast<int>(rng() % kKinds);
     std::uniform_int_distribution<std::size_t> pos(0, b.size() - 1);
+    std::vector<std::size_t> touched;
+    std::size_t inserted_at = 0, kept = b.size();
     switch (kind) {
       case 0:  // flip a few bytes
-        for (int k = 0; k < 1 + static_cast<int>(rng() % 8); ++k) b[pos(rng)] = static_cast<std::uint8_t>(rng());
+        for (int k = 0; k < 1 + static_cast<int>(rng() % 8); ++k) {
+          touched.push_back(pos(rng));
+          b[touched.back()] = static_cast<std::uint8_t>(rng());
+        }
         break;
       case 1:  // truncate
-        b.resize(pos(rng));
+        kept = pos(rng);
+        b.resize(kept);
         break;
       case 2: {  // corrupt a length or count field near a struct start
         const std::size_t at = pos(rng) & ~std::size_t{1};
-        if (at + 2 <= b.size()) { b[at] = 0xFF; b[at + 1] = static_cast<std::uint8_t>(rng()); }
+        if (at + 2 <= b.size()) {
+          b[at] = 0xFF;
+          b[at + 1] = static_cast<std::uint8_t>(rng());
+          touched = {at, at + 1};
+        }
         break;
       }
       default: {  // insert garbage
         std::vector<std::uint8_t> junk(1 + rng() % 64);
         for (auto& j : junk) j = static_cast<std::uint8_t>(rng());
-        b.insert(b.begin() + static_cast<std::ptrdiff_t>(pos(rng)), junk.begin(), junk.end());
+        inserted_at = pos(rng);
+        b.insert(b.begin() + static_cast<std::ptrdiff_t>(inserted_at), junk.begin(), junk.end());
       }
     }
-    (void)decode_checked(b);
-    ++runs;
+    const Found found = decode_found(b);
+    CHECK(found.reports.size() <= b.size() + 1);  // every report advances: the walk ends
+    if (found.partitioned) {  // a corrupted partition field: the byte accounting differs
+      ++partitioned_runs;
+      continue;
+    }
+    CHECK(found.tiled);
+    const std::size_t whole = intact(extents[s], touched, inserted_at, kept);
+    CHECK(found.ok >= whole);  // resynchronisation finds every datagram the mutation spared
+    intact_total += whole;
+    found_total += found.ok;
+    if (found.bad > 0) ++damaged_runs[static_cast<std::size_t>(kind)];
   }
-  CHECK(runs == 2000);
+  // What the mutations found: every kind damaged some inputs, which were reported, not hidden.
+  for (const std::size_t n : damaged_runs) CHECK(n > 0);
+  CHECK(partitioned_runs < static_cast<std::size_t>(kRuns) / 20);
+  CHECK(intact_total > 0);
+  CHECK(found_total >= intact_total);
 }
 
 TEST_CASE("Garbage between datagrams is reported once and the next datagram is found",
