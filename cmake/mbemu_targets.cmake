@@ -20,6 +20,17 @@ if(MBEMU_SANITIZE)
     -fno-sanitize-recover=undefined)
   target_link_options(mbemu_opt INTERFACE -fsanitize=address,undefined)
 endif()
+if(MBEMU_FUZZ)
+  # libFuzzer (tools/fuzz.sh): every library instrumented for coverage, ASan and UBSan; the fuzz
+  # executables add -fsanitize=fuzzer (fuzz/CMakeLists.txt). UBSan findings abort, so the fuzzer
+  # keeps their inputs.
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "MBEMU_FUZZ needs clang: -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  target_compile_options(mbemu_opt INTERFACE -fsanitize=fuzzer-no-link,address,undefined -g
+    -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(mbemu_opt INTERFACE -fsanitize=address,undefined)
+endif()
 
 # mbemu_library(NAME folder SOURCES ... DEPS ...): one static library mbemu::NAME.
 function(mbemu_library name)

@@ -1,16 +1,20 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages mbemu needs (only the missing ones), then configures and builds.
-# Idempotent and non-interactive. Usage: tools/setup.sh [--werror] [--sanitize] [--build-dir DIR]
+# Idempotent and non-interactive.
+# Usage: tools/setup.sh [--werror] [--sanitize] [--build-dir DIR] [--deps-only]
+# --deps-only: install the packages and stop (tools/fuzz.sh configures its own build).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 build_dir=build
 cmake_args=()
+deps_only=0
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --werror) cmake_args+=(-DMBEMU_WERROR=ON) ;;
     --sanitize) cmake_args+=(-DMBEMU_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo) ;;
     --build-dir) build_dir="$2"; shift ;;
+    --deps-only) deps_only=1 ;;
     *) echo "setup.sh: unknown option $1" >&2; exit 2 ;;
   esac
   shift
@@ -34,6 +38,8 @@ if [[ ${#missing[@]} -gt 0 ]]; then
   DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends \
     "${missing[@]}"
 fi
+
+[[ $deps_only -eq 1 ]] && exit 0
 
 jobs=$(nproc)
 cmake -S . -B "$build_dir" -G Ninja "${cmake_args[@]}"

@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# Coverage-guided fuzzing of every decoder and parser (fuzz/, docs/reliability.md "Fuzzing"): builds
+# the libFuzzer targets with clang (ASan + UBSan) in build-fuzz/ and runs each for SECONDS, one at a
+# time at the lowest CPU priority, on its corpus fuzz/corpus/<target>/. Afterwards the corpus is
+# replaced by the minimised merge (-merge=1) of itself and the new inputs. A crash, hang or broken
+# invariant stops that target; the input is kept in build-fuzz/crashes/<target>/: fix the decoder,
+# then keep the input in fuzz/regressions/<target>/ (the CTest replay runs it in every build).
+# A tool, not a CI gate. Usage: tools/fuzz.sh [SECONDS] [TARGET...]   (default 60 s, all targets)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+seconds=${1:-60}
+[[ $# -gt 0 ]] && shift
+targets=(kmall all s7k s7k_frames nav_lexer nmea_sentence attitude_binary nav_decoder config_yaml
+         svp_file modbus_pdu)
+[[ $# -gt 0 ]] && targets=("$@")
+
+# The project's build dependencies, then clang and its libFuzzer runtime (only for fuzzing).
+tools/setup.sh --deps-only
+missing=()
+for p in clang libclang-rt-14-dev python3; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [[ ${#missing[@]} -gt 0 ]]; then
+  sudo_cmd=()
+  [[ $(id -u) -ne 0 ]] && sudo_cmd=(sudo)
+  "${sudo_cmd[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends \
+    "${missing[@]}"
+fi
+
+build=build-fuzz
+cmake -S . -B "$build" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DMBEMU_FUZZ=ON -DMBEMU_TESTS=OFF >/dev/null
+cmake --build "$build" -j 2 --target "${targets[@]/#/fuzz_}"
+
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+export ASAN_OPTIONS=alloc_dealloc_mismatch=0
+summary=()
+for t in "${targets[@]}"; do
+  corpus=fuzz/corpus/$t
+  if [[ ! -d $corpus ]] || [[ -z $(ls -A "$corpus") ]]; then
+    # Seeds come from data/ and from mbemu's own output (needs the normal build's mbemu).
+    [[ -x build/mbemu ]] || cmake --build build --target mbemu
+    python3 fuzz/seed_corpus.py build
+  fi
+  new=$build/new/$t crashes=$build/crashes/$t log=$build/logs/$t.log
+  rm -rf "$new"
+  mkdir -p "$new" "$crashes" "$build/logs"
+  echo "fuzz: $t for ${seconds}s"
+  rc=0
+  nice -n 19 "$build/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+    -max_len=16384 -print_final_stats=1 -artifact_prefix="$crashes/" "$new" "$corpus" \
+    >"$log" 2>&1 || rc=$?
+  execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
+  # Minimise: keep the smallest set of inputs that covers what corpus and new inputs cover.
+  min=$build/min/$t
+  rm -rf "$min"
+  mkdir -p "$min"
+  if nice -n 19 "$build/fuzz/fuzz_$t" -merge=1 -max_len=16384 "$min" "$corpus" "$new" \
+    >"$build/logs/$t.merge.log" 2>&1; then
+    rm -rf "$corpus"
+    mv "$min" "$corpus"
+  else
+    echo "fuzz: $t: merge failed (see $build/logs/$t.merge.log); corpus left as it was"
+  fi
+  line="$t: ${execs:-0} executions in ${seconds}s, corpus $(ls "$corpus" | wc -l) inputs"
+  line+=" ($(du -sk --apparent-size "$corpus" | cut -f1) KiB)"
+  if [[ $rc -ne 0 ]]; then
+    line+=", FOUND a problem (exit $rc): $(ls "$crashes" | tr '\n' ' ')see $log"
+  fi
+  echo "fuzz: $line"
+  summary+=("$line")
+done
+echo
+printf 'fuzz: %s\n' "${summary[@]}"
