@@ -43,3 +43,10 @@ mbemu_fuzz_target(svp_file
   SOURCES ${PROJECT_SOURCE_DIR}/src/geo/svp_file.cpp ${PROJECT_SOURCE_DIR}/src/core/svp_layers.cpp
   LIBS mbemu::model)
 mbemu_fuzz_target(modbus_pdu SOURCES ${PROJECT_SOURCE_DIR}/src/daemon/control.cpp LIBS mbemu::model)
+
+# A replay with nothing to replay fails (it would check nothing): a missing corpus folder.
+if(NOT MBEMU_FUZZ)
+  add_test(NAME fuzz_replay_fails_without_inputs
+    COMMAND fuzz_replay_modbus_pdu ${CMAKE_CURRENT_BINARY_DIR}/no-such-corpus)
+  set_tests_properties(fuzz_replay_fails_without_inputs PROPERTIES LABELS fuzz WILL_FAIL TRUE)
+endif()

@@ -1,10 +1,13 @@
 #include "src/geo/svp_file.hpp"
 
+#include <array>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string_view>
 #include <vector>
@@ -198,6 +201,36 @@ bool parse_dms(const std::string& s, double& deg) {
   return true;
 }
 
+// A whole field as an int in [lo, hi], or nullopt (no number, other characters, out of range).
+std::optional<int> int_in_range(std::string_view field, int lo, int hi) {
+  int v = 0;
+  const auto [end, ec] = std::from_chars(field.data(), field.data() + field.size(), v);
+  if (ec != std::errc{} || end != field.data() + field.size() || v < lo || v > hi) return std::nullopt;
+  return v;
+}
+
+// A CARIS section's "YYYY-DDD" (day of year; "YYYY" alone is day 1) and "hh[:mm[:ss]]" as UTC.
+// Throws ConfigError (key "Section") for fields that are no date or time: the year must lie in
+// 1900-2200 (what UtcNs holds with room), the day in 1-366, the time within a day.
+model::UtcNs section_time_utc_ns(std::string_view date, std::string_view time, const std::string& name,
+                                 int line_no) {
+  const std::string_view day_text = date.size() > 5 ? date.substr(5) : std::string_view("1");
+  const auto year = int_in_range(date.substr(0, 4), 1900, 2200);
+  const auto doy = int_in_range(day_text, 1, 366);
+  std::array<std::optional<int>, 3> hms{0, 0, 0};
+  constexpr std::array<int, 3> kMax{23, 59, 60};
+  for (std::size_t k = 0; k < hms.size() && !time.empty(); ++k) {
+    const std::size_t colon = time.find(':');
+    hms[k] = int_in_range(time.substr(0, colon), 0, kMax[k]);
+    time = colon == std::string_view::npos ? std::string_view() : time.substr(colon + 1);
+  }
+  if (!year || !doy || !hms[0] || !hms[1] || !hms[2] || (date.size() > 4 && date[4] != '-'))
+    throw ConfigError(name, line_no, "Section",
+                      "expected the date as YYYY-DDD (1900-2200, day 1-366) and the time as hh:mm:ss");
+  return model::from_year_day(*year, *doy) +
+         ((*hms[0] * 60LL + *hms[1]) * 60LL + *hms[2]) * model::kNsPerSecond;
+}
+
 // CARIS .svp: "[SVP_VERSION_2]", a file name line, then sections
 // "Section YYYY-DDD hh:mm:ss lat lon" each followed by "depth speed" rows. Only the first section.
 model::SoundVelocityProfile parse_caris(std::istream& in, const std::string& name) {
@@ -214,14 +247,7 @@ model::SoundVelocityProfile parse_caris(std::istream& in, const std::string& nam
       if (in_section) break;  // first section only
       in_section = true;
       const std::vector<std::string> f = fields_of(std::string(t));
-      if (f.size() >= 3) {
-        const int year = std::atoi(f[1].substr(0, 4).c_str());
-        const int doy = f[1].size() > 5 ? std::atoi(f[1].substr(5).c_str()) : 1;
-        int hh = 0, mi = 0, ss = 0;
-        std::sscanf(f[2].c_str(), "%d:%d:%d", &hh, &mi, &ss);
-        svp.t_utc_ns = model::from_year_day(year, doy) +
-                       ((hh * 60LL + mi) * 60LL + ss) * model::kNsPerSecond;
-      }
+      if (f.size() >= 3) svp.t_utc_ns = section_time_utc_ns(f[1], f[2], name, line_no);
       double v = 0.0;
       if (f.size() >= 5 && parse_dms(f[3], v)) svp.lat_deg = v;
       if (f.size() >= 5 && parse_dms(f[4], v)) svp.lon_deg = v;

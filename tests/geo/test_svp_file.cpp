@@ -63,6 +63,29 @@ TEST_CASE("A CARIS .svp profile parses its first section only", "[geo]") {
   CHECK(svp.t_utc_ns == mbemu::model::from_civil(2013, 7, 19, 15, 38, 0));
 }
 
+TEST_CASE("A CARIS section whose date or time is out of range is rejected with its line", "[geo]") {
+  // Found by fuzzing (fuzz/regressions/svp_file/): the year went unchecked into the day count,
+  // whose conversion to nanoseconds overflowed (undefined behaviour), and atoi/sscanf overflowed
+  // on long digit runs. Each case: the section line, then two valid points.
+  const auto caris = [](const std::string& section) {
+    return "[SVP_VERSION_2]\nprofile.svp\n" + section + "\n0.0 1484.78\n5.0 1483.10\n";
+  };
+  for (const std::string section :
+       {"Section 9999999-001 12:00:00", "Section 2013-999 12:00:00", "Section 2013-000 12:00:00",
+        "Section 2013-200 24:00:00", "Section 2013-200 12:61:00", "Section 2013-200 99999999999:00:00",
+        "Section -703092-001 00:00:00", "Section 20x3-200 12:00:00", "Section 2013-2o0 12:00:00"}) {
+    std::string what;
+    CAPTURE(section);
+    CHECK(error_line(caris(section), "p.svp", &what) == 3);
+    CHECK(what.find("Section") != std::string::npos);
+  }
+  // The limits themselves and a time of hours only are accepted.
+  CHECK(error_line(caris("Section 1900-001 00:00:00"), "p.svp") == -1);
+  CHECK(error_line(caris("Section 2200-366 23:59:60"), "p.svp") == -1);
+  CHECK(parse_svp(caris("Section 2013-200 15"), "p.svp").t_utc_ns ==
+        mbemu::model::from_civil(2013, 7, 19, 15, 0, 0));
+}
+
 TEST_CASE("Bad profiles are rejected with the file and line of the fault", "[geo]") {
   std::string what;
   CHECK(error_line("depth_m,speed_m_s\n0,1500\n10,1499\n10,1498\n", "a.csv", &what) == 4);
