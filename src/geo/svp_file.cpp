@@ -63,6 +63,25 @@ bool parse_number(const std::string& field, double& out) {
   return end == field.c_str() + field.size();
 }
 
+// A whole field as an int in [lo, hi], or nullopt (no number, other characters, out of range).
+std::optional<int> int_in_range(std::string_view field, int lo, int hi) {
+  int v = 0;
+  const auto [end, ec] = std::from_chars(field.data(), field.data() + field.size(), v);
+  if (ec != std::errc{} || end != field.data() + field.size() || v < lo || v > hi) return std::nullopt;
+  return v;
+}
+
+// An .asvp header's "YYYYMMDDhhmm" as UTC. Throws ConfigError (key "date") for digits that are
+// no date: year 1900-2200 (what UtcNs holds with room), month, day and time within their ranges.
+model::UtcNs asvp_time_utc_ns(std::string_view dt, const std::string& name, int line_no) {
+  const auto yy = int_in_range(dt.substr(0, 4), 1900, 2200), mo = int_in_range(dt.substr(4, 2), 1, 12),
+             dd = int_in_range(dt.substr(6, 2), 1, 31), hh = int_in_range(dt.substr(8, 2), 0, 23),
+             mi = int_in_range(dt.substr(10, 2), 0, 59);
+  if (!yy || !mo || !dd || !hh || !mi)
+    throw ConfigError(name, line_no, "date", "expected the date-time as YYYYMMDDhhmm (years 1900-2200)");
+  return model::from_civil(*yy, *mo, *dd, *hh, *mi, 0);
+}
+
 struct PointLine {
   model::SvpPoint point;
   int line = 0;
@@ -158,14 +177,7 @@ model::SoundVelocityProfile parse_asvp(std::istream& in, const std::string& name
       // f[0] = SoundVelocity, f[1] version, f[2] 0, f[3] date-time, f[4] lat, f[5] lon.
       if (f.size() > 5) {
         const std::string& dt = f[3];
-        if (dt.size() >= 12) {
-          const int yy = std::atoi(dt.substr(0, 4).c_str());
-          const int mo = std::atoi(dt.substr(4, 2).c_str());
-          const int dd = std::atoi(dt.substr(6, 2).c_str());
-          const int hh = std::atoi(dt.substr(8, 2).c_str());
-          const int mi = std::atoi(dt.substr(10, 2).c_str());
-          svp.t_utc_ns = model::from_civil(yy, mo, dd, hh, mi, 0);
-        }
+        if (dt.size() >= 12) svp.t_utc_ns = asvp_time_utc_ns(dt, name, line_no);
         double v = 0.0;
         if (parse_number(f[4], v)) svp.lat_deg = v;
         if (parse_number(f[5], v)) svp.lon_deg = v;
@@ -199,14 +211,6 @@ bool parse_dms(const std::string& s, double& deg) {
   deg = std::fabs(parts[0]) + parts[1] / 60.0 + parts[2] / 3600.0;
   if (negative) deg = -deg;
   return true;
-}
-
-// A whole field as an int in [lo, hi], or nullopt (no number, other characters, out of range).
-std::optional<int> int_in_range(std::string_view field, int lo, int hi) {
-  int v = 0;
-  const auto [end, ec] = std::from_chars(field.data(), field.data() + field.size(), v);
-  if (ec != std::errc{} || end != field.data() + field.size() || v < lo || v > hi) return std::nullopt;
-  return v;
 }
 
 // A CARIS section's "YYYY-DDD" (day of year; "YYYY" alone is day 1) and "hh[:mm[:ss]]" as UTC.

@@ -86,6 +86,23 @@ TEST_CASE("A CARIS section whose date or time is out of range is rejected with i
         mbemu::model::from_civil(2013, 7, 19, 15, 0, 0));
 }
 
+TEST_CASE("An .asvp header whose date is out of range is rejected with its line", "[geo]") {
+  // Found by fuzzing (fuzz/regressions/svp_file/): year 0 (from non-digits) overflowed the
+  // conversion to nanoseconds (undefined behaviour).
+  const auto asvp = [](const std::string& date) {
+    return "( SoundVelocity 1.0 0 " + date + " 59.4 10.5 -1 0 0 mbemu NSP P 2 )\n0 1500\n10 1501\n";
+  };
+  for (const std::string date : {"abcd07191538", "000007191538", "201313191538", "201307321538",
+                                 "201307192438", "201307191560", "-20107191538"}) {
+    std::string what;
+    CAPTURE(date);
+    CHECK(error_line(asvp(date), "p.asvp", &what) == 1);
+    CHECK(what.find("date") != std::string::npos);
+  }
+  CHECK(parse_svp(asvp("201307191538"), "p.asvp").t_utc_ns ==
+        mbemu::model::from_civil(2013, 7, 19, 15, 38, 0));
+}
+
 TEST_CASE("Bad profiles are rejected with the file and line of the fault", "[geo]") {
   std::string what;
   CHECK(error_line("depth_m,speed_m_s\n0,1500\n10,1499\n10,1498\n", "a.csv", &what) == 4);
