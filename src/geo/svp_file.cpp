@@ -1,10 +1,13 @@
 #include "src/geo/svp_file.hpp"
 
+#include <array>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string_view>
 #include <vector>
@@ -58,6 +61,25 @@ bool parse_number(const std::string& field, double& out) {
   char* end = nullptr;
   out = std::strtod(field.c_str(), &end);
   return end == field.c_str() + field.size();
+}
+
+// A whole field as an int in [lo, hi], or nullopt (no number, other characters, out of range).
+std::optional<int> int_in_range(std::string_view field, int lo, int hi) {
+  int v = 0;
+  const auto [end, ec] = std::from_chars(field.data(), field.data() + field.size(), v);
+  if (ec != std::errc{} || end != field.data() + field.size() || v < lo || v > hi) return std::nullopt;
+  return v;
+}
+
+// An .asvp header's "YYYYMMDDhhmm" as UTC. Throws ConfigError (key "date") for digits that are
+// no date: year 1900-2200 (what UtcNs holds with room), month, day and time within their ranges.
+model::UtcNs asvp_time_utc_ns(std::string_view dt, const std::string& name, int line_no) {
+  const auto yy = int_in_range(dt.substr(0, 4), 1900, 2200), mo = int_in_range(dt.substr(4, 2), 1, 12),
+             dd = int_in_range(dt.substr(6, 2), 1, 31), hh = int_in_range(dt.substr(8, 2), 0, 23),
+             mi = int_in_range(dt.substr(10, 2), 0, 59);
+  if (!yy || !mo || !dd || !hh || !mi)
+    throw ConfigError(name, line_no, "date", "expected the date-time as YYYYMMDDhhmm (years 1900-2200)");
+  return model::from_civil(*yy, *mo, *dd, *hh, *mi, 0);
 }
 
 struct PointLine {
@@ -155,14 +177,7 @@ model::SoundVelocityProfile parse_asvp(std::istream& in, const std::string& name
       // f[0] = SoundVelocity, f[1] version, f[2] 0, f[3] date-time, f[4] lat, f[5] lon.
       if (f.size() > 5) {
         const std::string& dt = f[3];
-        if (dt.size() >= 12) {
-          const int yy = std::atoi(dt.substr(0, 4).c_str());
-          const int mo = std::atoi(dt.substr(4, 2).c_str());
-          const int dd = std::atoi(dt.substr(6, 2).c_str());
-          const int hh = std::atoi(dt.substr(8, 2).c_str());
-          const int mi = std::atoi(dt.substr(10, 2).c_str());
-          svp.t_utc_ns = model::from_civil(yy, mo, dd, hh, mi, 0);
-        }
+        if (dt.size() >= 12) svp.t_utc_ns = asvp_time_utc_ns(dt, name, line_no);
         double v = 0.0;
         if (parse_number(f[4], v)) svp.lat_deg = v;
         if (parse_number(f[5], v)) svp.lon_deg = v;
@@ -198,6 +213,28 @@ bool parse_dms(const std::string& s, double& deg) {
   return true;
 }
 
+// A CARIS section's "YYYY-DDD" (day of year; "YYYY" alone is day 1) and "hh[:mm[:ss]]" as UTC.
+// Throws ConfigError (key "Section") for fields that are no date or time: the year must lie in
+// 1900-2200 (what UtcNs holds with room), the day in 1-366, the time within a day.
+model::UtcNs section_time_utc_ns(std::string_view date, std::string_view time, const std::string& name,
+                                 int line_no) {
+  const std::string_view day_text = date.size() > 5 ? date.substr(5) : std::string_view("1");
+  const auto year = int_in_range(date.substr(0, 4), 1900, 2200);
+  const auto doy = int_in_range(day_text, 1, 366);
+  std::array<std::optional<int>, 3> hms{0, 0, 0};
+  constexpr std::array<int, 3> kMax{23, 59, 60};
+  for (std::size_t k = 0; k < hms.size() && !time.empty(); ++k) {
+    const std::size_t colon = time.find(':');
+    hms[k] = int_in_range(time.substr(0, colon), 0, kMax[k]);
+    time = colon == std::string_view::npos ? std::string_view() : time.substr(colon + 1);
+  }
+  if (!year || !doy || !hms[0] || !hms[1] || !hms[2] || (date.size() > 4 && date[4] != '-'))
+    throw ConfigError(name, line_no, "Section",
+                      "expected the date as YYYY-DDD (1900-2200, day 1-366) and the time as hh:mm:ss");
+  return model::from_year_day(*year, *doy) +
+         ((*hms[0] * 60LL + *hms[1]) * 60LL + *hms[2]) * model::kNsPerSecond;
+}
+
 // CARIS .svp: "[SVP_VERSION_2]", a file name line, then sections
 // "Section YYYY-DDD hh:mm:ss lat lon" each followed by "depth speed" rows. Only the first section.
 model::SoundVelocityProfile parse_caris(std::istream& in, const std::string& name) {
@@ -214,14 +251,7 @@ model::SoundVelocityProfile parse_caris(std::istream& in, const std::string& nam
       if (in_section) break;  // first section only
       in_section = true;
       const std::vector<std::string> f = fields_of(std::string(t));
-      if (f.size() >= 3) {
-        const int year = std::atoi(f[1].substr(0, 4).c_str());
-        const int doy = f[1].size() > 5 ? std::atoi(f[1].substr(5).c_str()) : 1;
-        int hh = 0, mi = 0, ss = 0;
-        std::sscanf(f[2].c_str(), "%d:%d:%d", &hh, &mi, &ss);
-        svp.t_utc_ns = model::from_year_day(year, doy) +
-                       ((hh * 60LL + mi) * 60LL + ss) * model::kNsPerSecond;
-      }
+      if (f.size() >= 3) svp.t_utc_ns = section_time_utc_ns(f[1], f[2], name, line_no);
       double v = 0.0;
       if (f.size() >= 5 && parse_dms(f[3], v)) svp.lat_deg = v;
       if (f.size() >= 5 && parse_dms(f[4], v)) svp.lon_deg = v;

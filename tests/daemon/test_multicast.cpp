@@ -194,8 +194,7 @@ TEST_CASE("KMALL reaches a multicast group listener, inside a private network na
   REQUIRE(::waitpid(pid, &status, 0) == pid);
   REQUIRE(WIFEXITED(status));
   if (WEXITSTATUS(status) == kSkip) {
-    WARN("skipped: network namespaces are not available here");
-    return;
+    MBEMU_SKIP("network namespaces are not available here");
   }
   CHECK(WEXITSTATUS(status) == 0);
 }
