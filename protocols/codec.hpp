@@ -67,6 +67,13 @@ class RecordSink {
   virtual void write(const Record& record) = 0;
   /// Completes the file (catalogue, closing records). No writes after it.
   virtual void finish() = 0;
+  /// After finish(): bytes to write over the start of the file, for formats whose header points
+  /// forward into the file (s7k: the 7200 with the 7300's offset and size, known from what was
+  /// written, no re-reading). Empty when nothing is to be rewritten (the default).
+  [[nodiscard]] virtual std::span<const std::uint8_t> start_rewrite() const noexcept { return {}; }
+  /// True when the format's own limit for one file is reached (s7k: the catalogue's entry cap):
+  /// a recorder should start a new file at the next ping boundary. Writing on is still valid.
+  [[nodiscard]] virtual bool wants_new_file() const noexcept { return false; }
 };
 
 struct Codec {
@@ -82,8 +89,9 @@ struct Codec {
   std::unique_ptr<RecordSink> (*make_writer)(std::function<void(std::span<const std::uint8_t>)> out,
                                              const model::Installation& installation);
   /// Completes a recording file after it was written and closed, where the format needs to go
-  /// back in the file (s7k: the 7200 header's pointer to the closing 7300 catalogue). nullptr
-  /// where nothing is needed. Returns false for a file that is not of this format.
+  /// back in the file (s7k: the 7200 header's pointer to the closing 7300 catalogue), by reading
+  /// the file back. nullptr where nothing is needed. Returns false for a file that is not of this
+  /// format. A writer that keeps its file open uses RecordSink::start_rewrite() instead.
   bool (*finalize_file)(const std::filesystem::path& path) = nullptr;
 };
 

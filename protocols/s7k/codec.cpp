@@ -71,7 +71,9 @@ void FileWriter::start(model::UtcNs t_utc_ns, float frequency_hz) {
   info.file_id = {static_cast<std::uint64_t>(t_utc_ns), installation_.serial_number};
   info.session_id = {static_cast<std::uint64_t>(t_utc_ns), installation_.survey_line};
   info.devices.emplace_back(source_.device_id, source_.enumerator);
+  const std::size_t header_at = buf_.size();
   encode_file_header(buf_, info, t_utc_ns, source_);
+  header_.assign(buf_.begin() + static_cast<std::ptrdiff_t>(header_at), buf_.end());
   encode_configuration(buf_, installation_, t_utc_ns, source_);
   encode_installation(buf_, installation_, frequency_hz, t_utc_ns, source_);
   flush();
@@ -149,6 +151,12 @@ void FileWriter::finish() {
   out_(buf_);
   offset_ += buf_.size();
   buf_.clear();
+  if (!patch_file_header(header_, catalog_size_, catalog_offset_)) header_.clear();
+}
+
+std::span<const std::uint8_t> FileWriter::start_rewrite() const noexcept {
+  if (!finished_) return {};
+  return header_;
 }
 
 bool finalize_file(const std::filesystem::path& path) {

@@ -17,9 +17,15 @@
 
 namespace mbemu::protocols::s7k {
 
+/// Records one file catalogues at most (a 7300 entry is 48 bytes in the file and 40 in memory):
+/// past it wants_new_file() is true, and the daemon's recorder starts a new file at the next ping
+/// boundary, so the catalogue stays bounded when rotation by size and age is off.
+inline constexpr std::size_t kMaxCatalogEntries = 1'000'000;
+
 struct FileWriterOptions {
   bool recorded = true;         ///< DRF flags bit 15 ("recorded data")
   std::uint16_t enumerator = 0;
+  std::size_t max_catalog_entries = kMaxCatalogEntries;  ///< see kMaxCatalogEntries (>= 1)
 };
 
 /// Writes records as an .s7k file through `out` (append only). Per record kind:
@@ -28,14 +34,23 @@ struct FileWriterOptions {
 /// and 1013 of its last sample; SoundVelocityProfile -> 1009; SurfaceSoundSpeed -> 7610;
 /// Installation -> 7030; ClockSample and monostate are not carried by 7k files and are skipped.
 /// The 7200 is written before the first record (its time is that record's); finish() writes 7300.
-/// Because `out` cannot seek, the 7200's catalogue pointer stays zero: callers writing a file call
-/// finalize_file() after closing it (mbemu tools do), or patch_file_header() on bytes in memory.
+/// Because `out` cannot seek, the 7200's catalogue pointer stays zero in the bytes sent: after
+/// finish(), start_rewrite() is the 7200 with the pointer filled in from the offsets catalogued
+/// while writing (the daemon's recorder writes it over the file's start); or callers call
+/// finalize_file() after closing the file (mbemu tools do), or patch_file_header() on bytes in
+/// memory. The catalogue grows by one entry per record; wants_new_file() once it holds
+/// options.max_catalog_entries.
 class FileWriter final : public RecordSink {
  public:
   FileWriter(std::function<void(std::span<const std::uint8_t>)> out,
              const model::Installation& installation, FileWriterOptions options = {});
   void write(const Record& record) override;
   void finish() override;
+  /// After finish(): the 7200 with the 7300's offset and size (empty before).
+  [[nodiscard]] std::span<const std::uint8_t> start_rewrite() const noexcept override;
+  [[nodiscard]] bool wants_new_file() const noexcept override {
+    return catalog_.size() >= options_.max_catalog_entries;
+  }
 
   [[nodiscard]] std::uint64_t bytes_written() const noexcept { return offset_; }
   /// Offset and size of the 7300 once finish() ran (0 before).
@@ -53,6 +68,7 @@ class FileWriter final : public RecordSink {
   Source source_;
   std::vector<std::uint8_t> buf_;
   std::vector<CatalogEntry> catalog_;
+  std::vector<std::uint8_t> header_;  ///< the 7200 as written; patched by finish()
   std::uint64_t offset_ = 0;
   std::uint64_t catalog_offset_ = 0;
   std::uint32_t catalog_size_ = 0;

@@ -311,3 +311,47 @@ TEST_CASE("Unknown records are listed as unsupported and a damaged record is ski
   CHECK(d.back().info.status == DecodeStatus::ok);
   CHECK(std::holds_alternative<model::SurfaceSoundSpeed>(d.back().record));
 }
+
+TEST_CASE("The writer's own 7200 rewrite equals the record walk of finalize_file", "[protocol]") {
+  std::vector<std::uint8_t> file;
+  FileWriter w([&](std::span<const std::uint8_t> b) { file.insert(file.end(), b.begin(), b.end()); },
+               test7k::make_installation());
+  CHECK(w.start_rewrite().empty());  // nothing before finish()
+  for (const Record& r : sample_records()) w.write(r);
+  w.finish();
+  const std::span<const std::uint8_t> head = w.start_rewrite();
+  REQUIRE(head.size() == at<std::uint32_t>(file, 8));  // exactly the 7200 record
+  std::vector<std::uint8_t> rewritten = file;
+  std::copy(head.begin(), head.end(), rewritten.begin());
+
+  const auto path = std::filesystem::temp_directory_path() / "mbemu_test_s7k_rewrite.s7k";
+  {
+    std::ofstream f(path, std::ios::binary);
+    f.write(reinterpret_cast<const char*>(file.data()), static_cast<std::streamsize>(file.size()));
+  }
+  REQUIRE(finalize_file(path));
+  std::ifstream f(path, std::ios::binary);
+  const std::vector<std::uint8_t> walked((std::istreambuf_iterator<char>(f)),
+                                         std::istreambuf_iterator<char>());
+  CHECK(rewritten == walked);
+  CHECK(rewritten != file);  // the pointer was zero before
+  std::filesystem::remove(path);
+}
+
+TEST_CASE("The s7k writer asks for a new file once its catalogue reaches the cap", "[protocol]") {
+  std::vector<std::uint8_t> file;
+  FileWriterOptions o;
+  o.max_catalog_entries = 6;
+  FileWriter w([&](std::span<const std::uint8_t> b) { file.insert(file.end(), b.begin(), b.end()); },
+               test7k::make_installation(), o);
+  w.write(test7k::make_position(test7k::kT0));  // 7200, 7001, 7030, 1003, 1015: 5 entries
+  CHECK(w.records_written() == 5);
+  CHECK_FALSE(w.wants_new_file());
+  w.write(test7k::make_position(test7k::kT0 + 100'000'000));
+  CHECK(w.records_written() == 7);
+  CHECK(w.wants_new_file());
+  w.finish();  // still a whole file
+  const std::vector<Decoded> d = decode_all(file);
+  REQUIRE(d.size() == 8);
+  CHECK(d.back().info.type == "7300");
+}
