@@ -16,8 +16,9 @@ using model::UtcNs;
 
 /// Writes a .kmall recording: #IIP first (the installation given, or the first Installation
 /// record when it comes before anything else), #IOP before the first ping (from its settings),
-/// then one datagram per record. Attitude is grouped into #SKM datagrams of about one second
-/// (at most 148 samples), as a PU sends it. M datagrams are never partitioned in files. The later
+/// then one datagram per record. Attitude is grouped into #SKM datagrams of at most one second
+/// (at most 148 samples), and the samples held are written before each #MRZ, so that every ping
+/// comes after the attitude received before it (as the UDP stream sends it). M datagrams are never partitioned in files. The later
 /// swaths of a multi-swath ping are written re its first swath (SwathReferencer).
 class KmallFileWriter final : public RecordSink {
  public:
@@ -41,6 +42,9 @@ class KmallFileWriter final : public RecordSink {
     if (!started_) emit_iip(t);
     if (t != 0) last_t_ = t;
     if (const auto* ping = std::get_if<model::Ping>(&record)) {
+      // Attitude before the pings that need it (as the UDP stream sends it): a reader
+      // interpolating at the ping time has the samples received up to it.
+      flush_attitude();
       if (!iop_written_) {
         kmall::encode_iop(*ping, ping->t_utc_ns, buf_);
         emit();

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <mutex>
 
 #include "src/model/time.hpp"
@@ -14,6 +15,8 @@ std::atomic<std::uint8_t> g_log_level{static_cast<std::uint8_t>(LogLevel::info)}
 
 namespace {
 
+constexpr std::size_t kStderrQueueLines = 1024;
+
 std::mutex& sink_mutex() {
   static std::mutex m;
   return m;
@@ -23,7 +26,105 @@ LogSink& sink() {
   return s;
 }
 
+void write_stderr(std::string_view line) {
+  std::fwrite(line.data(), 1, line.size(), stderr);
+  std::fputc('\n', stderr);
+}
+
+/// The stderr queue: made on first use, written out and stopped at exit (after which lines go
+/// to stderr directly). Guarded by sink_mutex().
+LogQueue* g_stderr_queue = nullptr;
+bool g_stderr_queue_stopped = false;
+
+void stop_stderr_queue() {
+  LogQueue* q = nullptr;
+  {
+    const std::lock_guard<std::mutex> lock(sink_mutex());
+    q = g_stderr_queue;
+    g_stderr_queue = nullptr;
+    g_stderr_queue_stopped = true;
+  }
+  delete q;  // writes out what is queued
+}
+
 }  // namespace
+
+// ---- LogQueue -----------------------------------------------------------------------------------
+
+LogQueue::LogQueue(std::size_t capacity, std::function<void(std::string_view)> write_line)
+    : write_line_(std::move(write_line)), slots_(capacity == 0 ? 1 : capacity),
+      thread_([this] { run(); }) {}
+
+LogQueue::~LogQueue() {
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+    paused_ = false;
+  }
+  wake_.notify_one();
+  thread_.join();
+}
+
+bool LogQueue::push(std::string_view line) {
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (stop_ || count_ == slots_.size()) {
+      ++pending_drops_;
+      ++dropped_;
+      return false;
+    }
+    Slot& s = slots_[(head_ + count_) % slots_.size()];
+    s.line.assign(line);  // keeps the slot's capacity
+    s.dropped_before = pending_drops_;
+    pending_drops_ = 0;
+    ++count_;
+    ++pushed_;
+  }
+  wake_.notify_one();
+  return true;
+}
+
+void LogQueue::flush() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  const std::uint64_t wanted = pushed_;
+  written_cv_.wait(lock, [&] { return written_ >= wanted; });
+}
+
+void LogQueue::pause(bool paused) {
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    paused_ = paused;
+  }
+  wake_.notify_one();
+}
+
+std::uint64_t LogQueue::dropped() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return dropped_;
+}
+
+void LogQueue::run() {
+  std::string line;
+  std::unique_lock<std::mutex> lock(mutex_);
+  for (;;) {
+    wake_.wait(lock, [&] { return (count_ > 0 && !paused_) || (stop_ && count_ == 0); });
+    if (count_ == 0) break;  // stopped and drained
+    // Take the line out under the lock (swap: both strings keep their capacity).
+    Slot& s = slots_[head_];
+    line.swap(s.line);
+    const std::uint64_t dropped_before = s.dropped_before;
+    head_ = (head_ + 1) % slots_.size();
+    --count_;
+    lock.unlock();
+    if (dropped_before > 0) line += " (" + std::to_string(dropped_before) + " log lines dropped)";
+    write_line_(line);
+    lock.lock();
+    ++written_;
+    written_cv_.notify_all();
+  }
+}
+
+// ---- Facade -------------------------------------------------------------------------------------
 
 bool parse_log_level(std::string_view text, LogLevel& out) noexcept {
   for (LogLevel l : {LogLevel::debug, LogLevel::info, LogLevel::warning, LogLevel::error,
@@ -67,9 +168,26 @@ void log_write(LogLevel level, std::string_view message) {
   const std::lock_guard<std::mutex> lock(sink_mutex());
   if (sink()) {
     sink()(level, line);
-  } else {
-    std::fprintf(stderr, "%s\n", line.c_str());
+    return;
   }
+  if (g_stderr_queue == nullptr && !g_stderr_queue_stopped) {
+    g_stderr_queue = new LogQueue(kStderrQueueLines, &write_stderr);
+    std::atexit(&stop_stderr_queue);
+  }
+  if (g_stderr_queue != nullptr) {
+    (void)g_stderr_queue->push(line);
+  } else {
+    write_stderr(line);
+  }
+}
+
+void log_flush() {
+  LogQueue* q = nullptr;
+  {
+    const std::lock_guard<std::mutex> lock(sink_mutex());
+    q = g_stderr_queue;
+  }
+  if (q != nullptr) q->flush();
 }
 
 }  // namespace mbemu::daemon

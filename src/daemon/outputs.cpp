@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "protocols/swath_reference.hpp"
+#include "protocols/synthesis.hpp"
 #include "protocols/all/udp_sender.hpp"
 #include "protocols/kmall/encoder.hpp"
 #include "protocols/kmall/format.hpp"
@@ -15,6 +16,7 @@
 #include "protocols/s7k/records.hpp"
 #include "protocols/s7k/server.hpp"
 #include "src/daemon/log.hpp"
+#include "src/daemon/recording_writer.hpp"
 #include "src/model/config_error.hpp"
 
 namespace mbemu::daemon {
@@ -32,6 +34,15 @@ auto with_key(const std::string& file, const std::string& section, F&& make) {
   } catch (const std::exception& e) {
     throw ConfigError(file, 0, section, e.what());
   }
+}
+
+/// 7610: the sound speed at the transducer the ping was steered with (the 7k server and .s7k
+/// recordings send one per ping).
+model::SurfaceSoundSpeed surface_sound_speed_of(const model::Ping& p) {
+  model::SurfaceSoundSpeed ss;
+  ss.t_utc_ns = p.t_utc_ns;
+  ss.speed_m_s = static_cast<double>(p.sound_speed_at_tx_m_s);
+  return ss;
 }
 
 // ---- KMALL over UDP -------------------------------------------------------------------------
@@ -182,12 +193,8 @@ class S7kServerOutput final : public Output {
     buf_.clear();
     protocols::s7k::encode_raw_detection(buf_, p, src_);
     out();
-    // 7610: the sound speed at the transducer the ping was steered with.
-    model::SurfaceSoundSpeed ss;
-    ss.t_utc_ns = p.t_utc_ns;
-    ss.speed_m_s = static_cast<double>(p.sound_speed_at_tx_m_s);
     buf_.clear();
-    protocols::s7k::encode_surface_sound_speed(buf_, ss, src_);
+    protocols::s7k::encode_surface_sound_speed(buf_, surface_sound_speed_of(p), src_);
     out();
   }
   void position(const model::PositionSample& f) override {
@@ -263,163 +270,65 @@ class S7kServerOutput final : public Output {
 };
 
 // ---- Recording ------------------------------------------------------------------------------
+/// Hands every record to a RecordingWriter (its own thread writes, flushes, rotates and completes
+/// the files); the io thread only copies into the writer's ring.
 class RecordingOutput final : public Output {
  public:
-  RecordingOutput(const protocols::Codec& codec, RecordingConfig config, std::string ship,
-                  Clock& clock)
-      : codec_(codec), config_(std::move(config)), ship_(std::move(ship)), clock_(clock),
-        name_("record_" + std::string(protocols::format_name(codec.format))) {}
+  RecordingOutput(const protocols::Codec& codec, const RecordingConfig& config,
+                  const std::string& ship, Clock& clock, std::size_t queue_records)
+      : name_("record_" + std::string(protocols::format_name(codec.format))),
+        s7k_(codec.format == protocols::Format::s7k),
+        writer_(codec, config, ship, clock, name_, queue_records) {}
   ~RecordingOutput() override { close(); }
   [[nodiscard]] const std::string& name() const noexcept override { return name_; }
-  void installation(const model::Installation& inst) override {
-    inst_ = inst;
-    have_inst_ = true;
-  }
+  [[nodiscard]] RecordingWriter& writer() noexcept { return writer_; }
+  void installation(const model::Installation& inst) override { (void)writer_.push(inst); }
   void ping(const model::Ping& p) override {
-    maybe_rotate();
-    write_as(p);
+    if (s7k_) {
+      // MB-System's 7k reader keeps only the second of two swaths of one ping number unless a
+      // navigation record comes between them (docs/interop.md): as `mbemu simulate` does, a
+      // 1003/1015 at the later swath's own time goes first when no position came since.
+      const bool nav_between = p.swath_along_position > 0 && !position_since_ping_;
+      if (nav_between) position_ = protocols::position_of(p);
+      // What the 7k server streams: a 7610 per ping, ahead of it in the ping's file.
+      speed_ = surface_sound_speed_of(p);
+      (void)writer_.push(p, nav_between ? &position_ : nullptr, &speed_);
+    } else {
+      (void)writer_.push(p);
+    }
+    position_since_ping_ = false;
   }
-  void position(const model::PositionSample& f) override { write_as(f); }
-  void attitude(std::span<const model::AttitudeSample> s) override {
-    if (!open_or_keep()) return;
-    if (!std::holds_alternative<protocols::AttitudeBlock>(rec_)) rec_ = protocols::AttitudeBlock{};
-    std::get<protocols::AttitudeBlock>(rec_).assign(s.begin(), s.end());
-    write_record();
+  void position(const model::PositionSample& f) override {
+    (void)writer_.push(f);
+    position_since_ping_ = true;
   }
-  void svp(const model::SoundVelocityProfile& p) override {
-    last_svp_ = p;
-    have_svp_ = true;
-    write_as(p);
-  }
-  void clock(const model::ClockSample& c) override { write_as(c); }
+  void attitude(std::span<const model::AttitudeSample> s) override { (void)writer_.push(s); }
+  void svp(const model::SoundVelocityProfile& p) override { (void)writer_.push(p); }
+  void clock(const model::ClockSample& c) override { (void)writer_.push(c); }
   void count_injected_loss() noexcept override { ++injected_; }
   [[nodiscard]] OutputCounters counters() const override {
+    const RecordingWriterCounters w = writer_.counters();
     OutputCounters c;
-    c.sent = records_;
-    c.dropped = write_errors_ + injected_;
-    c.bytes = bytes_total_;
-    c.detail = current_.empty() ? "no file" : current_;
+    c.sent = w.records;
+    c.dropped = w.dropped_queue_full + w.write_errors + injected_;
+    c.bytes = w.bytes;
+    c.detail = writer_.current_file();
+    if (c.detail.empty()) c.detail = "no file";
+    if (w.dropped_queue_full > 0)
+      c.detail += ", queue full " + std::to_string(w.dropped_queue_full);
+    if (w.write_errors > 0) c.detail += ", write errors " + std::to_string(w.write_errors);
     return c;
   }
-  void close() noexcept override { close_file(); }
+  void close() noexcept override { writer_.close(); }
 
  private:
-  template <typename T>
-  void write_as(const T& v) {
-    if (!open_or_keep()) return;
-    if (auto* held = std::get_if<T>(&rec_)) {
-      *held = v;
-    } else {
-      rec_ = v;
-    }
-    write_record();
-  }
-  void write_record() {
-    try {
-      writer_->write(rec_);
-      ++records_;
-    } catch (const std::exception& e) {
-      ++write_errors_;
-      MBEMU_LOG(LogLevel::debug, name_ << ": record not written: " << e.what());
-    }
-    const model::UtcNs now = clock_.now_utc_ns();
-    if (now - last_flush_utc_ns_ >= model::kNsPerSecond) {
-      std::fflush(file_);
-      last_flush_utc_ns_ = now;
-    }
-  }
-  bool open_or_keep() {
-    if (closed_) return false;
-    if (file_ != nullptr) return true;
-    if (!have_inst_) return false;
-    opened_utc_ns_ = clock_.now_utc_ns();
-    const std::filesystem::path path =
-        std::filesystem::path(config_.directory) /
-        recording_file_name(line_, opened_utc_ns_, ship_, codec_.extension);
-    file_ = std::fopen(path.c_str(), "wb");
-    if (file_ == nullptr) {
-      ++write_errors_;
-      if (!open_failed_logged_)
-        MBEMU_LOG(LogLevel::error, name_ << ": cannot create " << path.string());
-      open_failed_logged_ = true;
-      return false;
-    }
-    std::setvbuf(file_, nullptr, _IOFBF, 1 << 20);
-    current_ = path.string();
-    file_bytes_ = 0;
-    writer_ = codec_.make_writer(
-        [this](std::span<const std::uint8_t> b) {
-          if (std::fwrite(b.data(), 1, b.size(), file_) != b.size()) ++write_errors_;
-          file_bytes_ += b.size();
-          bytes_total_ += b.size();
-        },
-        inst_);
-    MBEMU_LOG(LogLevel::info, name_ << ": recording to " << current_);
-    if (have_svp_) {
-      rec_ = last_svp_;
-      write_record();
-    }
-    return true;
-  }
-  void maybe_rotate() {
-    if (file_ == nullptr) return;
-    const bool by_time = config_.rotate_after_s > 0.0 &&
-                         model::seconds_between(opened_utc_ns_, clock_.now_utc_ns()) >=
-                             config_.rotate_after_s;
-    const bool by_size = config_.rotate_after_mb > 0.0 &&
-                         static_cast<double>(file_bytes_) >= config_.rotate_after_mb * 1e6;
-    if (!by_time && !by_size) return;
-    close_file();
-    closed_ = false;
-    ++line_;
-  }
-  void close_file() noexcept {
-    if (file_ != nullptr) {
-      try {
-        writer_->finish();
-      } catch (...) {
-        ++write_errors_;
-      }
-      writer_.reset();
-      if (std::fclose(file_) != 0) ++write_errors_;
-      file_ = nullptr;
-      // Formats that point back into the file (s7k: 7200 -> 7300 catalogue) finish it here.
-      if (codec_.finalize_file != nullptr) {
-        try {
-          if (!codec_.finalize_file(current_)) ++write_errors_;
-        } catch (...) {
-          ++write_errors_;
-        }
-      }
-      MBEMU_LOG(LogLevel::info, name_ << ": closed " << current_ << " (" << file_bytes_
-                                      << " bytes)");
-    }
-    closed_ = true;
-  }
-
-  const protocols::Codec& codec_;
-  RecordingConfig config_;
-  std::string ship_;
-  Clock& clock_;
   std::string name_;
-  model::Installation inst_;
-  bool have_inst_ = false;
-  model::SoundVelocityProfile last_svp_;
-  bool have_svp_ = false;
-  std::unique_ptr<protocols::RecordSink> writer_;
-  protocols::Record rec_;
-  std::FILE* file_ = nullptr;
-  std::string current_;
-  int line_ = 0;
-  model::UtcNs opened_utc_ns_ = 0;
-  model::UtcNs last_flush_utc_ns_ = 0;
-  std::uint64_t file_bytes_ = 0;
-  std::uint64_t bytes_total_ = 0;
-  std::uint64_t records_ = 0;
-  std::uint64_t write_errors_ = 0;
+  bool s7k_;
+  bool position_since_ping_ = false;
+  model::PositionSample position_;   ///< scratch: a later swath's position (.s7k)
+  model::SurfaceSoundSpeed speed_;   ///< scratch: the ping's 7610 (.s7k)
+  RecordingWriter writer_;
   std::uint64_t injected_ = 0;
-  bool closed_ = false;
-  bool open_failed_logged_ = false;
 };
 
 }  // namespace
@@ -474,13 +383,19 @@ std::uint16_t s7k_server_port(const Output& output) noexcept {
 std::unique_ptr<Output> make_recording_output(const protocols::Codec& codec,
                                               const RecordingConfig& config,
                                               const std::string& ship_name, Clock& clock,
-                                              const std::string& config_file) {
+                                              const std::string& config_file,
+                                              std::size_t queue_records) {
   std::error_code ec;
   std::filesystem::create_directories(config.directory, ec);
   if (ec)
     throw ConfigError(config_file, 0, "outputs.recording.directory",
                       "cannot create '" + config.directory + "': " + ec.message());
-  return std::make_unique<RecordingOutput>(codec, config, ship_name, clock);
+  return std::make_unique<RecordingOutput>(codec, config, ship_name, clock, queue_records);
+}
+
+RecordingWriter* recording_writer(Output& output) noexcept {
+  auto* r = dynamic_cast<RecordingOutput*>(&output);
+  return r != nullptr ? &r->writer() : nullptr;
 }
 
 }  // namespace mbemu::daemon

@@ -3,8 +3,10 @@
 // .all over UDP, the 7k TCP server, and recording to rotating files in any of the three formats.
 // Each encodes into buffers it keeps (steady state does not allocate) and never blocks: UDP sends
 // are non-blocking and drop on a full socket, the 7k server queues per client and drops slow
-// clients. Recording writes through stdio buffers, flushes once a second and completes the file
-// (the codec's finish: closing records, catalogue) on rotation and on close.
+// clients. Recording hands each record to a RecordingWriter (recording_writer.hpp): a bounded ring
+// (full: dropped and counted) drained by a writer thread that writes, flushes once a second,
+// rotates at ping boundaries and completes the file (closing records, catalogue) on rotation and
+// on close.
 // Thread safety: io thread only.
 
 #include <memory>
@@ -39,15 +41,21 @@ namespace mbemu::daemon {
 /// The 7k server's bound port (for tests with port 0); 0 when `output` is not a 7k server.
 [[nodiscard]] std::uint16_t s7k_server_port(const Output& output) noexcept;
 
+class RecordingWriter;
+
 /// Recording of one format to `directory` with vendor file naming:
 /// <line 4 digits>_<YYYYMMDD>_<hhmmss>_<ship><extension>, e.g. 0000_20240512_083001_MBEMU.kmall;
-/// the line number counts up with each rotation. Throws model::ConfigError when the directory
-/// cannot be made.
+/// the line number counts up with each rotation. `queue_records`: the writer's ring (records;
+/// 0 = RecordingWriter::kDefaultQueueRecords). counters().dropped counts ring-full drops, write
+/// errors and injected loss. Throws model::ConfigError when the directory cannot be made.
 [[nodiscard]] std::unique_ptr<Output> make_recording_output(const protocols::Codec& codec,
                                                             const RecordingConfig& config,
                                                             const std::string& ship_name,
                                                             Clock& clock,
-                                                            const std::string& config_file);
+                                                            const std::string& config_file,
+                                                            std::size_t queue_records = 0);
+/// The recording's writer (for tests: pause, sync); nullptr when `output` is not a recording.
+[[nodiscard]] RecordingWriter* recording_writer(Output& output) noexcept;
 /// The vendor file name of a recording started at t_utc_ns.
 [[nodiscard]] std::string recording_file_name(int line_number, model::UtcNs t_utc_ns,
                                               const std::string& ship_name,

@@ -8,6 +8,8 @@ mbemu_add_test(test_daemon
     test_end_to_end.cpp
     test_svp_sources.cpp
     test_recording.cpp
+    test_recording_writer.cpp
+    test_log.cpp
     test_multicast.cpp
     test_clock.cpp
     test_pps.cpp

@@ -56,6 +56,11 @@ inline std::uint16_t free_port(bool tcp) {
   return s.local_endpoint().port();
 }
 
+/// The recording ring (records) for tests on simulated time: they drive time much faster than
+/// real time, and on a loaded machine the writer thread may fall behind by a whole run, which
+/// the daemon's 256-record ring would (rightly) drop. This holds every record of such a test.
+inline constexpr std::size_t kSimTimeRecordingQueue = 4096;
+
 /// A fresh directory under the system's temporary directory.
 inline std::filesystem::path temp_dir(const std::string& stem) {
   std::string tmpl = (std::filesystem::temp_directory_path() / (stem + "-XXXXXX")).string();

@@ -161,9 +161,11 @@ struct PpsRig {
     rec.enabled = true;
     rec.directory = dir.string();
     daemon->add_output(mbemu::daemon::make_recording_output(
-        mbemu::protocols::kmall_codec(), rec, "TEST", daemon->sonar_clock(), "test.yaml"));
+        mbemu::protocols::kmall_codec(), rec, "TEST", daemon->sonar_clock(), "test.yaml",
+        test::kSimTimeRecordingQueue));
     daemon->add_output(mbemu::daemon::make_recording_output(
-        mbemu::protocols::all_codec(), rec, "TEST", daemon->sonar_clock(), "test.yaml"));
+        mbemu::protocols::all_codec(), rec, "TEST", daemon->sonar_clock(), "test.yaml",
+        test::kSimTimeRecordingQueue));
     auto fake = std::make_unique<FakeEdges>();
     edges = fake.get();
     watch = std::make_unique<mbemu::daemon::PpsWatch>(std::move(fake), *daemon, "gnss");

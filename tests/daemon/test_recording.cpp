@@ -54,7 +54,8 @@ TEST_CASE("Recordings rotate by age into complete files without losing a ping", 
   mbemu::daemon::Daemon daemon(io, clock, cfg, std::make_unique<test::FlatEngine>(nav, 0.1), nav,
                                mbemu::model::Installation{}, svp);
   daemon.add_output(mbemu::daemon::make_recording_output(mbemu::protocols::kmall_codec(), rec,
-                                                         "TEST", clock, "test.yaml"));
+                                                         "TEST", clock, "test.yaml",
+                                                         test::kSimTimeRecordingQueue));
   for (int k = 0; k <= 60; ++k) {  // 6 s of navigation at 10 Hz
     const UtcNs t = kT0 + k * 100 * kMs;
     clock.advance_to(t, [&] { test::settle(io, daemon); });

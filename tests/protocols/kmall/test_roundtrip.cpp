@@ -487,3 +487,40 @@ TEST_CASE("Re-encoding into a cleared buffer reuses its storage", "[protocol]") 
   }
   CHECK(buf == first);
 }
+
+TEST_CASE("The kmall file writer puts the attitude received before a ping ahead of its #MRZ",
+          "[protocol]") {
+  std::vector<std::uint8_t> file;
+  auto sink = protocols::kmall_codec().make_writer(
+      [&](std::span<const std::uint8_t> b) { file.insert(file.end(), b.begin(), b.end()); },
+      test::make_installation());
+  // 50 Hz attitude in blocks of 5 (100 ms), a ping after every block: 4 pings in 0.4 s.
+  std::vector<std::size_t> samples_before_ping;
+  for (int blk = 0; blk < 4; ++blk) {
+    protocols::AttitudeBlock att;
+    for (int i = 0; i < 5; ++i) {
+      model::AttitudeSample a;
+      a.t_utc_ns = test::kT0 + (blk * 5 + i) * 20'000'000LL;
+      att.push_back(a);
+    }
+    sink->write(protocols::Record{att});
+    model::Ping p = test::make_ping(16, 0, static_cast<std::uint32_t>(blk + 1));
+    p.t_utc_ns = att.back().t_utc_ns;
+    sink->write(protocols::Record{p});
+    samples_before_ping.push_back(static_cast<std::size_t>(blk + 1) * 5);
+  }
+  sink->finish();
+  std::size_t samples = 0;
+  std::size_t pings = 0;
+  protocols::kmall_codec().decode(file, [&](const protocols::Decoded& d) {
+    CHECK(d.info.status == protocols::DecodeStatus::ok);
+    if (const auto* b = std::get_if<protocols::AttitudeBlock>(&d.record)) samples += b->size();
+    if (std::holds_alternative<model::Ping>(d.record)) {
+      REQUIRE(pings < samples_before_ping.size());
+      CHECK(samples == samples_before_ping[pings]);  // every sample up to the ping time is ahead
+      ++pings;
+    }
+  });
+  CHECK(pings == 4);
+  CHECK(samples == 20);
+}
