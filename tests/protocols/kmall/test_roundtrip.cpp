@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <vector>
 
 #include "protocols/codec.hpp"
@@ -21,6 +22,13 @@ namespace {
 
 using namespace mbemu;
 namespace km = mbemu::protocols::kmall;
+
+/// A .kmall file writer appending to `file`, with the test installation.
+std::unique_ptr<protocols::RecordSink> writer_into(std::vector<std::uint8_t>& file) {
+  return protocols::kmall_codec().make_writer(
+      [&file](std::span<const std::uint8_t> b) { file.insert(file.end(), b.begin(), b.end()); },
+      test::make_installation());
+}
 
 template <typename T>
 T at(const std::vector<std::uint8_t>& b, std::size_t off) {
@@ -356,9 +364,7 @@ TEST_CASE("Position, attitude, sound speed, clock and installation datagrams rou
 TEST_CASE("The kmall file writer emits IIP, IOP, sensors and pings that decode in order",
           "[protocol]") {
   std::vector<std::uint8_t> file;
-  auto sink = protocols::kmall_codec().make_writer(
-      [&](std::span<const std::uint8_t> b) { file.insert(file.end(), b.begin(), b.end()); },
-      test::make_installation());
+  auto sink = writer_into(file);
   model::PositionSample fix;
   fix.t_utc_ns = test::kT0;
   fix.lat_deg = 59.45;
@@ -409,9 +415,7 @@ TEST_CASE("A recording with every datagram type mbemu emits decodes completely",
   // Also left in the build directory (test_output/mbemu_all_types.kmall) for the independent
   // readers of docs/interop-kmall.md.
   std::vector<std::uint8_t> file;
-  auto sink = protocols::kmall_codec().make_writer(
-      [&](std::span<const std::uint8_t> b) { file.insert(file.end(), b.begin(), b.end()); },
-      test::make_installation());
+  auto sink = writer_into(file);
   model::SoundVelocityProfile svp;
   svp.t_utc_ns = test::kT0 - 600 * model::kNsPerSecond;
   svp.lat_deg = 59.45;
@@ -491,9 +495,7 @@ TEST_CASE("Re-encoding into a cleared buffer reuses its storage", "[protocol]") 
 TEST_CASE("The kmall file writer puts the attitude received before a ping ahead of its #MRZ",
           "[protocol]") {
   std::vector<std::uint8_t> file;
-  auto sink = protocols::kmall_codec().make_writer(
-      [&](std::span<const std::uint8_t> b) { file.insert(file.end(), b.begin(), b.end()); },
-      test::make_installation());
+  auto sink = writer_into(file);
   // 50 Hz attitude in blocks of 5 (100 ms), a ping after every block: 4 pings in 0.4 s.
   std::vector<std::size_t> samples_before_ping;
   for (int blk = 0; blk < 4; ++blk) {
