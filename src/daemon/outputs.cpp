@@ -36,8 +36,7 @@ auto with_key(const std::string& file, const std::string& section, F&& make) {
   }
 }
 
-/// 7610: the sound speed at the transducer the ping was steered with (the 7k server and .s7k
-/// recordings send one per ping).
+/// 7610 of an .s7k recording: the sound speed at the transducer the ping was steered with.
 model::SurfaceSoundSpeed surface_sound_speed_of(const model::Ping& p) {
   model::SurfaceSoundSpeed ss;
   ss.t_utc_ns = p.t_utc_ns;
@@ -193,8 +192,12 @@ class S7kServerOutput final : public Output {
     buf_.clear();
     protocols::s7k::encode_raw_detection(buf_, p, src_);
     out();
+    // 7610: the sound speed at the transducer the ping was steered with.
+    model::SurfaceSoundSpeed ss;
+    ss.t_utc_ns = p.t_utc_ns;
+    ss.speed_m_s = static_cast<double>(p.sound_speed_at_tx_m_s);
     buf_.clear();
-    protocols::s7k::encode_surface_sound_speed(buf_, surface_sound_speed_of(p), src_);
+    protocols::s7k::encode_surface_sound_speed(buf_, ss, src_);
     out();
   }
   void position(const model::PositionSample& f) override {
