@@ -357,6 +357,8 @@ DaemonConfig read_root(const YAML::Node& root, const std::string& name, const st
       rec.rotate_after_mb = r.number("rotate_after_mb", rec.rotate_after_mb, 0.0, 1e6);
       r.finish();
     }
+    c.outputs.position_rate_hz = m.number("position_rate_hz", c.outputs.position_rate_hz, 0.1, 1000.0);
+    c.outputs.attitude_rate_hz = m.number("attitude_rate_hz", c.outputs.attitude_rate_hz, 0.1, 1000.0);
     m.finish();
   }
   {

@@ -152,6 +152,9 @@ struct OutputsConfig {
   UdpOutputConfig all_udp{false, {"127.0.0.1", 16103}, 1, ""};  // the SIS 4 distribution port
   S7kServerConfig s7k_server;
   RecordingConfig recording;
+  /// Navigation to the outputs at most at these rates, however fast it comes in (nav_fanout.hpp).
+  double position_rate_hz = 20.0;  ///< fixes per second (newest wins), 0.1..1000
+  double attitude_rate_hz = 10.0;  ///< attitude batches per second (also before each ping)
   bool operator==(const OutputsConfig&) const = default;
 };
 

@@ -17,8 +17,22 @@ void PingScheduler::start(model::UtcNs first_utc_ns) noexcept {
   deadline_utc_ns_ = first_utc_ns;
 }
 
+namespace {
+std::int64_t interval_ns_of(double interval_s) noexcept {
+  return std::max<std::int64_t>(model::seconds_to_ns(interval_s), 1000);
+}
+}  // namespace
+
+void PingScheduler::realign(model::UtcNs now_utc_ns, double interval_s) noexcept {
+  const std::int64_t interval_ns = interval_ns_of(interval_s);
+  if (deadline_utc_ns_ < now_utc_ns)
+    deadline_utc_ns_ += (now_utc_ns - deadline_utc_ns_ + interval_ns - 1) / interval_ns * interval_ns;
+  else
+    deadline_utc_ns_ -= (deadline_utc_ns_ - now_utc_ns) / interval_ns * interval_ns;
+}
+
 ScheduleTick PingScheduler::fire(model::UtcNs now_utc_ns, double interval_s) noexcept {
-  const std::int64_t interval_ns = std::max<std::int64_t>(model::seconds_to_ns(interval_s), 1000);
+  const std::int64_t interval_ns = interval_ns_of(interval_s);
   ScheduleTick tick;
   if (now_utc_ns - deadline_utc_ns_ >= interval_ns) {
     // Woken more than a whole interval late: skip to the latest deadline not after now.

@@ -40,6 +40,9 @@ class PingScheduler {
   /// after now (skipping and counting whole missed intervals of interval_s), and moves the next
   /// deadline to that tick plus interval_s. interval_s must be > 0 (clamped to 1 us).
   ScheduleTick fire(model::UtcNs now_utc_ns, double interval_s) noexcept;
+  /// After the clock was stepped: keeps the grid (its phase) and moves the next deadline to its
+  /// first point not before now_utc_ns, forwards or back, counting nothing as missed.
+  void realign(model::UtcNs now_utc_ns, double interval_s) noexcept;
 
   [[nodiscard]] std::uint64_t pings() const noexcept { return pings_; }
   [[nodiscard]] std::uint64_t missed_total() const noexcept { return missed_total_; }

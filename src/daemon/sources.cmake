@@ -9,6 +9,11 @@ set(MBEMU_DAEMON_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/ping_worker.cpp
   ${CMAKE_CURRENT_LIST_DIR}/realtime.cpp
   ${CMAKE_CURRENT_LIST_DIR}/timing.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/clock_discipline.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/control_model.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/status.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/nav_fanout.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/ping_loop.cpp
   ${CMAKE_CURRENT_LIST_DIR}/daemon.cpp
   ${CMAKE_CURRENT_LIST_DIR}/outputs.cpp
   ${CMAKE_CURRENT_LIST_DIR}/sim_engine.cpp

@@ -1,0 +1,63 @@
+#pragma once
+// The one control model of the daemon: every run-time control (Modbus writes, SIGHUP, and the
+// K-Controller text commands and web console to come) applies a *change* here — only the fields
+// that caller sets — so callers never overwrite each other's settings. The model logs each
+// effective change once, naming its source, and notifies the daemon once per change.
+// SIGHUP's rule (reload_change): only the keys whose value changed in the file since the file was
+// last loaded are applied; a value set through Modbus survives a reload that did not touch it.
+// Thread safety: the io thread only.
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+
+#include "src/daemon/config.hpp"
+#include "src/daemon/control.hpp"
+
+namespace mbemu::daemon {
+
+/// Who changes the controls (named in the log).
+enum class ControlSource : std::uint8_t { config, modbus, sighup, kcontroller, web, test };
+[[nodiscard]] const char* control_source_name(ControlSource s) noexcept;
+
+/// A change: the fields set are applied, the others stay as they are.
+struct ControlChange {
+  std::optional<bool> pinging;
+  std::optional<double> max_rate_hz;
+  std::optional<double> fixed_interval_s;
+  std::optional<double> max_angle_port_deg;
+  std::optional<double> max_angle_stbd_deg;
+  std::optional<bool> nav_dropout;
+  std::optional<double> svp_bias_m_s;
+  std::optional<double> roll_bias_deg;
+  std::optional<double> pitch_bias_deg;
+  std::optional<double> datagram_loss_percent;
+  [[nodiscard]] bool empty() const noexcept;
+};
+
+/// The fields in which `to` differs from `from` (values compared to 1e-9).
+[[nodiscard]] ControlChange control_diff(const ControlState& from, const ControlState& to) noexcept;
+/// The controls a configuration file sets (pinging from ping.start_pinging).
+[[nodiscard]] ControlState controls_from_config(const DaemonConfig& c) noexcept;
+/// SIGHUP: the controls whose keys changed between the file as last loaded and as read now
+/// (ping.start_pinging is a start-up setting and never changes pinging at a reload).
+[[nodiscard]] ControlChange reload_change(const DaemonConfig& previous_file,
+                                          const DaemonConfig& fresh_file) noexcept;
+
+class ControlModel {
+ public:
+  /// Called once per effective change with the state before and after.
+  using Notify = std::function<void(const ControlState& before, const ControlState& after)>;
+  ControlModel(ControlState initial, Notify notify);
+
+  [[nodiscard]] const ControlState& state() const noexcept { return state_; }
+  /// Applies the fields set in `change`; logs and notifies once when anything changed. Returns
+  /// whether it did.
+  bool apply(const ControlChange& change, ControlSource source);
+
+ private:
+  ControlState state_;
+  Notify notify_;
+};
+
+}  // namespace mbemu::daemon
