@@ -51,8 +51,11 @@ ClockDecision ClockDiscipline::sample(std::int64_t offset_ns, model::UtcNs t_loc
   for (std::int64_t& x : scratch_ns_) x = std::abs(x - median_ns);
   const std::int64_t mad_ns = median_of(scratch_ns_);
   const std::int64_t floor_ns = kind == OffsetKind::pps ? kPpsFloorNs : kZdaFloorNs;
-  const auto limit_ns = std::max<std::int64_t>(
-      floor_ns, static_cast<std::int64_t>(3.0 * 1.4826 * static_cast<double>(mad_ns)));
+  // Capped at max_step_s: two groups a step apart (a jump half through the window) never pass
+  // for one, so a jump counts only once it is the majority.
+  const std::int64_t cap_ns = std::max(floor_ns, model::seconds_to_ns(config_.max_step_s));
+  const std::int64_t limit_ns = std::clamp<std::int64_t>(
+      static_cast<std::int64_t>(3.0 * 1.4826 * static_cast<double>(mad_ns)), floor_ns, cap_ns);
   // The estimate: the largest inlier.
   std::size_t inliers = 0;
   std::int64_t best_ns = 0;

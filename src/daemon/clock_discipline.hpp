@@ -8,7 +8,8 @@
 // - Each used ZDA gives one offset sample: stated time minus local arrival, or, when it is paired
 //   with a trusted 1PPS edge, the second it names minus the edge's local time.
 // - The last `window` samples are kept. The newest is an outlier when it lies further from the
-//   window's median than max(kind floor, 3 x 1.4826 x MAD); outliers are counted and never used.
+//   window's median than 3 x 1.4826 x MAD, bounded below by a floor per kind and above by
+//   max_step_s; outliers are counted and never used.
 // - The filtered estimate is the largest inlier: transit delay and the ZDA's truncation to 0.01 s
 //   only make an offset smaller, so the largest consistent one is the least disturbed (a min-delay
 //   filter); a single sample far from the rest never becomes the estimate.

@@ -184,15 +184,17 @@ TEST_CASE("ZDA 2.5 s ahead of the local clock makes ping times 2.5 s ahead", "[d
   rig.run_to(kT0 + 100 * kMs, 2.5, "gnss", kMs);
   rig.daemon->start();
   CHECK(rig.daemon->status_line().find("clock zda (none yet)") != std::string::npos);
-  rig.run_to(kT0 + 900 * kMs, 2.5, "gnss", kMs);
+  rig.run_to(kT0 + 2'900 * kMs, 2.5, "gnss", kMs);
+  // Two ZDA (local 1.001 and 2.008 s) are not enough to set the clock.
+  CHECK(rig.daemon->status_line().find("clock zda (none yet)") != std::string::npos);
   const std::uint64_t stale_before = rig.daemon->counters().skipped_stale;
-  rig.run_to(kT0 + 6'000 * kMs, 2.5, "gnss", kMs);
-  // The first ZDA arrives at local 1.001 s (after that deadline fired): the sonar runs on the
-  // local clock until then.
-  constexpr UtcNs kFirstZda = kT0 + 1'001 * kMs;
+  rig.run_to(kT0 + 8'000 * kMs, 2.5, "gnss", kMs);
+  // The third consistent ZDA arrives at local 3.015 s (after that deadline fired): the sonar
+  // runs on the local clock until then.
+  constexpr UtcNs kFirstStep = kT0 + 3'015 * kMs;
   const auto& timed = rig.out->ping_and_local_utc_ns;
   std::size_t first_after = 0;
-  while (first_after < timed.size() && timed[first_after].second <= kFirstZda) {
+  while (first_after < timed.size() && timed[first_after].second <= kFirstStep) {
     CHECK(timed[first_after].first == timed[first_after].second);
     ++first_after;
   }
@@ -204,38 +206,59 @@ TEST_CASE("ZDA 2.5 s ahead of the local clock makes ping times 2.5 s ahead", "[d
     CHECK(ahead_s <= 2.5);
     CHECK(ahead_s >= 2.5 - 0.011);
   }
-  // The grid restarted once at the step and keeps its 50 ms interval.
+  // The grid is kept across the step (not restarted): every ping, before and after, on the
+  // 50 ms grid that began at 0.101 s, and nothing counted as missed.
+  for (const auto& [ping, local] : timed) CHECK((ping - (kT0 + 101 * kMs)) % (50 * kMs) == 0);
   for (std::size_t k = first_after + 1; k < timed.size(); ++k)
     CHECK(timed[k].first - timed[k - 1].first == 50 * kMs);
+  CHECK(rig.daemon->counters().missed == 0);
   // Only the deadlines before the next navigation sample (100 ms, two deadlines) find the
   // navigation stamped before the step stale.
   CHECK(rig.daemon->counters().skipped_stale - stale_before <= 2);
   CHECK(rig.daemon->clock_offset_s() == Approx(2.5).margin(0.011));
-  CHECK(rig.daemon->counters().clock_steps == 1);
-  CHECK(rig.daemon->counters().zda_used == 5);
+  CHECK(rig.daemon->clock_discipline()->counters().steps == 1);
+  CHECK(rig.daemon->clock_discipline()->counters().zda_used == 7);
   CHECK(rig.daemon->status_line().find("clock zda +2.49") != std::string::npos);
 }
 
-TEST_CASE("A small ZDA change is slewed, a large one stepped", "[daemon]") {
+TEST_CASE("A small ZDA change is slewed, a large one stepped once it persists", "[daemon]") {
   DaemonConfig cfg = zda_config();
-  cfg.clock.window = 1;
+  cfg.clock.window = 4;
   cfg.clock.max_step_s = 0.5;
   cfg.clock.slew_rate_ppm = 1000.0;  // 1 ms per second
   ClockRig rig(cfg);
   rig.daemon->start();
-  rig.run_to(kT0 + 1'500 * kMs, 2.5, "gnss", 0);
+  rig.run_to(kT0 + 3'500 * kMs, 2.5, "gnss", 0);  // three ZDA: set
   const double first_s = rig.daemon->clock_offset_s();
   CHECK(first_s == Approx(2.5).margin(0.01));
-  // The reference moves 0.1 s: below max_step_s, so about 1 ms per second towards it.
-  rig.run_to(kT0 + 11'500 * kMs, 2.6, "gnss", 0);
-  CHECK(rig.daemon->counters().clock_steps == 1);
+  // The reference moves 0.1 s: below max_step_s, so (once it persists) about 1 ms per second
+  // of local time since the setting towards it.
+  rig.run_to(kT0 + 13'500 * kMs, 2.6, "gnss", 0);
+  CHECK(rig.daemon->clock_discipline()->counters().steps == 1);
   const double slewed_s = rig.daemon->clock_offset_s() - first_s;
   CHECK(slewed_s > 0.008);
   CHECK(slewed_s < 0.0102);
-  // 3 s more: stepped at once.
-  rig.run_to(kT0 + 13'500 * kMs, 5.6, "gnss", 0);
-  CHECK(rig.daemon->counters().clock_steps == 2);
+  // 3 s more: not on the first two messages (a glitch would look the same) ...
+  rig.run_to(kT0 + 15'500 * kMs, 5.6, "gnss", 0);
+  CHECK(rig.daemon->clock_discipline()->counters().steps == 1);
+  CHECK(rig.daemon->clock_offset_s() < 2.62);
+  // ... but stepped at once on the third.
+  rig.run_to(kT0 + 16'500 * kMs, 5.6, "gnss", 0);
+  CHECK(rig.daemon->clock_discipline()->counters().steps == 2);
   CHECK(rig.daemon->clock_offset_s() == Approx(5.6).margin(0.01));
+}
+
+TEST_CASE("A single wrong ZDA neither sets nor steps the sonar clock", "[daemon]") {
+  ClockRig rig(zda_config());
+  rig.daemon->start();
+  rig.run_to(kT0 + 1'500 * kMs, 2.5, "gnss", kMs);  // one ZDA
+  CHECK(rig.daemon->clock_offset_s() == 0.0);
+  rig.run_to(kT0 + 5'500 * kMs, 2.5, "gnss", kMs);  // five: set
+  REQUIRE(rig.daemon->clock_offset_s() == Approx(2.5).margin(0.011));
+  rig.run_to(kT0 + 6'500 * kMs, 9.0, "gnss", kMs);  // one 6.5 s off
+  CHECK(rig.daemon->clock_offset_s() == Approx(2.5).margin(0.011));
+  rig.run_to(kT0 + 9'500 * kMs, 2.5, "gnss", kMs);
+  CHECK(rig.daemon->clock_offset_s() == Approx(2.5).margin(0.011));
 }
 
 TEST_CASE("With source system, or from another input, ZDA is ignored", "[daemon]") {
@@ -256,7 +279,7 @@ TEST_CASE("With source system, or from another input, ZDA is ignored", "[daemon]
     rig.daemon->start();
     rig.run_to(kT0 + 5'000 * kMs, 2.5, "gyro", kMs);
     CHECK(rig.daemon->counters().zda_ignored == 4);
-    CHECK(rig.daemon->counters().zda_used == 0);
+    CHECK(rig.daemon->clock_discipline()->counters().zda_used == 0);
     CHECK(rig.daemon->clock_offset_s() == 0.0);
     for (const auto& [ping, local] : rig.out->ping_and_local_utc_ns) CHECK(ping == local);
   }

@@ -279,16 +279,17 @@ TEST_CASE("1PPS edges with ZDA 150 ms late give the offset to better than 1 ms",
   CHECK(with_pps.daemon->pps_in_use());
   CHECK(with_pps.daemon->status_line().find("clock zda+pps +2.500 s") != std::string::npos);
   CHECK(zda_only.daemon->status_line().find("clock zda +2.350 s") != std::string::npos);
-  // The first edge has no edge before it (off the grid): its ZDA sets the clock from its own
-  // arrival; from the second edge on every ZDA is paired.
-  const auto& c = with_pps.daemon->counters();
+  // The first edge has no edge before it (off the grid): its ZDA is a ZDA-alone sample; from the
+  // second edge on every ZDA is paired (1PPS in use, the window restarts) and the third paired
+  // one sets the clock.
+  const auto& c = with_pps.daemon->clock_discipline()->counters();
   CHECK(c.pps_edges == 8);
   CHECK(c.pps_off_grid == 1);
   CHECK(c.pps_used == 7);
   CHECK(c.zda_unpaired == 0);
   REQUIRE(with_pps.offset_after_zda_s.size() == 8);
-  CHECK(with_pps.offset_after_zda_s.front() == Approx(2.35).margin(1e-6));
-  for (std::size_t k = 1; k < 8; ++k) CHECK(with_pps.offset_after_zda_s[k] == Approx(2.5).margin(1e-3));
+  for (std::size_t k = 0; k < 3; ++k) CHECK(with_pps.offset_after_zda_s[k] == 0.0);
+  for (std::size_t k = 3; k < 8; ++k) CHECK(with_pps.offset_after_zda_s[k] == Approx(2.5).margin(1e-3));
   CHECK(log.count("1PPS on gnss in use") == 1);
 
   // The clock records say so: KMALL #SCL status and the .all 'C' PPS flag.
@@ -297,7 +298,9 @@ TEST_CASE("1PPS edges with ZDA 150 ms late give the offset to better than 1 ms",
   CHECK_FALSE(scl.front().pps_in_use);
   for (std::size_t k = 1; k < scl.size(); ++k) {
     CHECK(scl[k].pps_in_use);
-    // Stated time: the reference's second; header: its arrival on the sonar's (exact) time.
+    // Once the clock is set: stated time, the reference's second; header, its arrival on the
+    // sonar's (exact) time. (Before, the two lie 2.35 s apart: beyond what #SCL can state.)
+    if (k < 3) continue;
     CHECK(scl[k].t_utc_ns == kT0 + 3 * kSecond + static_cast<UtcNs>(k) * kSecond);
     CHECK(scl[k].t_received_utc_ns - scl[k].t_utc_ns == kZdaLateNs);
   }
@@ -325,12 +328,13 @@ TEST_CASE("Edges that stop fall back to ZDA alone, and the status says so", "[da
   CHECK_FALSE(rig.daemon->pps_in_use());
   CHECK(log.count("1PPS on gnss lost") == 1);
   CHECK(log.count("1PPS on gnss in use") == 1);
-  // Back on the ZDA's own arrival (150 ms late, stepped: above max_step_s 0.1 s).
+  // Back on the ZDA's own arrival (150 ms late, stepped: above max_step_s 0.1 s) after three
+  // consistent ZDA alone.
   CHECK(rig.daemon->clock_offset_s() == Approx(2.35).margin(1e-6));
   CHECK(rig.daemon->status_line().find("clock zda +2.350 s") != std::string::npos);
   // The last edge was at local 5.5 s; the ZDA at 6.65 s still finds it fresh (1.15 s) but has
   // no edge of its own, as has the one at 7.65 s (2.15 s: stale, so the fall-back happens).
-  const auto& c = rig.daemon->counters();
+  const auto& c = rig.daemon->clock_discipline()->counters();
   CHECK(c.zda_unpaired == 1);
   REQUIRE(rig.pps_after_zda.size() == 12);
   for (std::size_t k = 1; k < 7; ++k) CHECK(rig.pps_after_zda[k]);
@@ -358,7 +362,7 @@ TEST_CASE("A ZDA without its edge, an edge without its ZDA or a stray edge leave
   for (std::size_t k = 1; k < rig.offset_after_zda_s.size(); ++k)
     CHECK(rig.offset_after_zda_s[k] == Approx(2.5).margin(1e-6));
   for (std::size_t k = 1; k < rig.pps_after_zda.size(); ++k) CHECK(rig.pps_after_zda[k]);
-  const auto& c = rig.daemon->counters();
+  const auto& c = rig.daemon->clock_discipline()->counters();
   // Off the grid: the first edge (none before it) and the stray one. The edge of second 5 is
   // 2 s after the trusted one of second 3, so on the grid.
   CHECK(c.pps_edges == 14);
@@ -367,7 +371,7 @@ TEST_CASE("A ZDA without its edge, an edge without its ZDA or a stray edge leave
   // trusted edge, not the stray one after it.
   CHECK(c.zda_unpaired == 1);
   CHECK(c.pps_used == 13 - 1 - 1);
-  CHECK(c.clock_steps == 2);  // ZDA alone first, then the edges
+  CHECK(c.steps == 2);  // ZDA alone first, then the edges
   CHECK(log.count("1PPS on gnss lost") == 0);
 }
 
@@ -377,7 +381,7 @@ TEST_CASE("Edges before any ZDA, or ZDA before any edge, do not set the clock wr
   SECTION("edges alone") {
     PpsRig rig(true);
     rig.run_to(kT0 + 5 * kSecond, Plan{every_second(0, 5).edges_local, {}});
-    CHECK(rig.daemon->counters().pps_edges == 5);
+    CHECK(rig.daemon->clock_discipline()->counters().pps_edges == 5);
     CHECK(rig.daemon->clock_offset_s() == 0.0);
     CHECK_FALSE(rig.daemon->pps_in_use());
     CHECK(rig.daemon->status_line().find("clock zda (none yet)") != std::string::npos);
@@ -385,8 +389,8 @@ TEST_CASE("Edges before any ZDA, or ZDA before any edge, do not set the clock wr
   SECTION("ZDA alone on a line with pps: dcd") {
     PpsRig rig(true);
     rig.run_to(kT0 + 5 * kSecond, every_second(0, 5, false));
-    CHECK(rig.daemon->counters().zda_used == 5);
-    CHECK(rig.daemon->counters().pps_used == 0);
+    CHECK(rig.daemon->clock_discipline()->counters().zda_used == 5);
+    CHECK(rig.daemon->clock_discipline()->counters().pps_used == 0);
     CHECK(rig.daemon->clock_offset_s() == Approx(2.35).margin(1e-6));
     CHECK_FALSE(rig.daemon->pps_in_use());
   }
@@ -468,16 +472,16 @@ TEST_CASE("pps: dcd on a pty (no modem lines) is logged as unavailable and the l
   CHECK(log.count("input gnss: 1PPS unavailable") == 1);
   CHECK(log.count("TIOCMGET") == 1);
 
-  // ZDA over the line still sets the clock (from its arrival).
+  // ZDA over the line still reaches the clock discipline (from its arrival).
   const int fd = ::open(b.c_str(), O_WRONLY | O_NOCTTY);
   REQUIRE(fd >= 0);
   const std::string zda = test::nmea("GPZDA," + test::nmea_time(test::system_utc_ns()) +
                                      ",12,12,2026,00,00");
   REQUIRE(::write(fd, zda.data(), zda.size()) == static_cast<ssize_t>(zda.size()));
-  for (int i = 0; i < 200 && daemon.counters().zda_used == 0; ++i)
+  for (int i = 0; i < 200 && daemon.clock_discipline()->counters().zda_used == 0; ++i)
     io.run_for(std::chrono::milliseconds(10));
-  CHECK(daemon.counters().zda_used == 1);
-  CHECK(daemon.counters().pps_edges == 0);
+  CHECK(daemon.clock_discipline()->counters().zda_used == 1);
+  CHECK(daemon.clock_discipline()->counters().pps_edges == 0);
   CHECK_FALSE(daemon.pps_in_use());
   input->close();
   input.reset();

@@ -126,3 +126,19 @@ TEST_CASE("A periodic task on the simulated clock keeps its grid over 10 000 per
   for (std::size_t k = 0; k < stamps.size(); ++k)
     REQUIRE(stamps[k] == kT0 + 1'000'000 + static_cast<std::int64_t>(k) * 20'000'000);
 }
+
+TEST_CASE("After a clock step the grid keeps its phase, forwards and back, and misses nothing",
+          "[daemon]") {
+  constexpr UtcNs kMs = 1'000'000;
+  PingScheduler s;
+  s.start(kT0 + 101 * kMs);
+  (void)s.fire(kT0 + 101 * kMs, 0.05);
+  REQUIRE(s.deadline_utc_ns() == kT0 + 151 * kMs);
+  s.realign(kT0 + 2'620 * kMs, 0.05);  // stepped 2.5 s ahead
+  CHECK(s.deadline_utc_ns() == kT0 + 2'651 * kMs);
+  s.realign(kT0 + 1'000 * kMs, 0.05);  // and back
+  CHECK(s.deadline_utc_ns() == kT0 + 1'001 * kMs);
+  s.realign(kT0 + 1'001 * kMs, 0.05);  // on a grid point: stays
+  CHECK(s.deadline_utc_ns() == kT0 + 1'001 * kMs);
+  CHECK(s.missed_total() == 0);
+}
