@@ -158,3 +158,17 @@ TEST_CASE("A missing configuration file is an error naming the file", "[daemon]"
     CHECK(e.file() == "/nonexistent/mbemud.yaml");
   }
 }
+
+TEST_CASE("The navigation rates to the outputs parse, default, and are range-checked", "[daemon]") {
+  const DaemonConfig d = parse_config(kGood, "good.yaml", "/etc/mbemu");
+  CHECK(d.outputs.position_rate_hz == 20.0);
+  CHECK(d.outputs.attitude_rate_hz == 10.0);
+  const std::string with_rates = good_with("outputs:\n", "outputs:\n  position_rate_hz: 5\n  attitude_rate_hz: 2\n");
+  const DaemonConfig r = parse_config(with_rates, "good.yaml", "/etc/mbemu");
+  CHECK(r.outputs.position_rate_hz == 5.0);
+  CHECK(r.outputs.attitude_rate_hz == 2.0);
+  const auto e = reject(good_with("outputs:\n", "outputs:\n  position_rate_hz: 0\n"));
+  CHECK(e.key() == "outputs.position_rate_hz");
+  CHECK(e.line() == 23);
+  CHECK(e.file() == "bad.yaml");
+}
