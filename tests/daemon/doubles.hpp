@@ -2,14 +2,17 @@
 // Test doubles of the daemon's edges (tests only): an engine that reports the navigation it is
 // given as a one-beam ping over a flat 50 m seabed, and an output that keeps what it receives.
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
 #include "src/daemon/daemon.hpp"
+#include "src/daemon/log.hpp"
 #include "src/sim/nav_buffer.hpp"
 
 namespace mbemu::test {
@@ -78,6 +81,33 @@ class CaptureOutput final : public daemon::Output {
  private:
   std::string name_;
   std::shared_ptr<Captured> c_;
+};
+
+/// Log lines at info level and above, captured for the test's lifetime.
+struct LogCapture {
+  std::vector<std::string> lines;
+  LogCapture() {
+    daemon::set_log_level(daemon::LogLevel::info);
+    daemon::set_log_sink([this](daemon::LogLevel, std::string_view l) { lines.emplace_back(l); });
+  }
+  ~LogCapture() {
+    daemon::set_log_sink({});
+    daemon::set_log_level(daemon::LogLevel::warning);
+  }
+  LogCapture(const LogCapture&) = delete;
+  LogCapture& operator=(const LogCapture&) = delete;
+  /// Lines that contain `what`.
+  [[nodiscard]] std::size_t count(const std::string& what) const {
+    return static_cast<std::size_t>(std::count_if(lines.begin(), lines.end(), [&](const auto& l) {
+      return l.find(what) != std::string::npos;
+    }));
+  }
+  /// The newest line that contains `what` ("" when none).
+  [[nodiscard]] std::string last_with(const std::string& what) const {
+    for (auto it = lines.rbegin(); it != lines.rend(); ++it)
+      if (it->find(what) != std::string::npos) return *it;
+    return {};
+  }
 };
 
 /// Polls the io_context until the daemon has no job in flight (bounded: 10 s of real time).

@@ -17,7 +17,6 @@
 
 #include "src/daemon/clock.hpp"
 #include "src/daemon/daemon.hpp"
-#include "src/daemon/log.hpp"
 #include "tests/daemon/doubles.hpp"
 
 using mbemu::daemon::Daemon;
@@ -31,25 +30,7 @@ namespace {
 constexpr UtcNs kT0 = 1'700'000'000LL * 1'000'000'000LL;
 constexpr UtcNs kMs = 1'000'000;
 
-struct LogLines {
-  std::vector<std::string> lines;
-  LogLines() {
-    mbemu::daemon::set_log_level(mbemu::daemon::LogLevel::info);
-    mbemu::daemon::set_log_sink(
-        [this](mbemu::daemon::LogLevel, std::string_view l) { lines.emplace_back(l); });
-  }
-  ~LogLines() {
-    mbemu::daemon::set_log_sink({});
-    mbemu::daemon::set_log_level(mbemu::daemon::LogLevel::warning);
-  }
-  LogLines(const LogLines&) = delete;
-  LogLines& operator=(const LogLines&) = delete;
-  [[nodiscard]] std::string last_with(const std::string& what) const {
-    for (auto it = lines.rbegin(); it != lines.rend(); ++it)
-      if (it->find(what) != std::string::npos) return *it;
-    return {};
-  }
-};
+using LogLines = mbemu::test::LogCapture;
 
 DaemonConfig base_config() {
   DaemonConfig c;

@@ -82,26 +82,7 @@ class FakeEdges final : public mbemu::drivers::PpsEdgeSource {
   Handlers handlers_;
 };
 
-/// Log lines, captured for the test's lifetime.
-struct LogCapture {
-  std::vector<std::string> lines;
-  LogCapture() {
-    mbemu::daemon::set_log_level(mbemu::daemon::LogLevel::info);
-    mbemu::daemon::set_log_sink(
-        [this](mbemu::daemon::LogLevel, std::string_view l) { lines.emplace_back(l); });
-  }
-  ~LogCapture() {
-    mbemu::daemon::set_log_sink({});
-    mbemu::daemon::set_log_level(mbemu::daemon::LogLevel::warning);
-  }
-  LogCapture(const LogCapture&) = delete;
-  LogCapture& operator=(const LogCapture&) = delete;
-  [[nodiscard]] std::size_t count(const std::string& what) const {
-    return static_cast<std::size_t>(std::count_if(lines.begin(), lines.end(), [&](const auto& l) {
-      return l.find(what) != std::string::npos;
-    }));
-  }
-};
+using LogCapture = mbemu::test::LogCapture;
 
 /// What happens on the line, in local time: edges, and ZDA (arrival, stated time).
 struct Plan {
