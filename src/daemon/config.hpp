@@ -185,12 +185,13 @@ struct StatusConfig {
 enum class ClockSource : std::uint8_t { system, zda };
 
 /// Where the sonar's time comes from. system: the local clock. zda: the local clock plus an
-/// offset estimated from ZDA messages (stated time minus arrival time), the largest of the last
-/// `window` offsets (transmission delay and the ZDA's truncation to 0.01 s only make an offset
-/// smaller). The first estimate is stepped to; later differences above max_step_s are stepped
-/// (the ping grid restarts), smaller ones slewed at up to slew_rate_ppm. With 1PPS on the ZDA
-/// input (InputConfig::pps), a ZDA that follows an edge within 1 s gives the offset (the second it
-/// names) minus (the edge's local time) instead; 2 s without edges falls back to ZDA alone.
+/// offset filtered from ZDA messages (stated time minus arrival time) by the clock discipline
+/// (clock_discipline.hpp: outliers rejected, the largest consistent offset of the last `window`,
+/// several consistent samples before any decision). The first estimate is stepped to; later
+/// differences above max_step_s are stepped (the ping grid is kept), smaller ones slewed at up to
+/// slew_rate_ppm. With 1PPS on the ZDA input (InputConfig::pps), a ZDA that follows an edge
+/// within 1 s gives the offset (the second it names) minus (the edge's local time) instead; 2 s
+/// without edges falls back to ZDA alone.
 struct ClockConfig {
   ClockSource source = ClockSource::system;
   std::string zda_input;          ///< only ZDA from this input ("" = any input)

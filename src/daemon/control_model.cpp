@@ -18,12 +18,11 @@ void take(const std::optional<T>& v, T& into) noexcept {
 
 const char* control_source_name(ControlSource s) noexcept {
   switch (s) {
-    case ControlSource::config: return "configuration";
     case ControlSource::modbus: return "modbus";
     case ControlSource::sighup: return "reload";
     case ControlSource::kcontroller: return "k-controller";
     case ControlSource::web: return "web";
-    case ControlSource::test: return "test";
+    case ControlSource::api: return "api";
   }
   return "?";
 }

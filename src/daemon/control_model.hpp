@@ -17,7 +17,8 @@
 namespace mbemu::daemon {
 
 /// Who changes the controls (named in the log).
-enum class ControlSource : std::uint8_t { config, modbus, sighup, kcontroller, web, test };
+/// `api`: a direct call (tools, tests).
+enum class ControlSource : std::uint8_t { modbus, sighup, kcontroller, web, api };
 [[nodiscard]] const char* control_source_name(ControlSource s) noexcept;
 
 /// A change: the fields set are applied, the others stay as they are.

@@ -110,6 +110,12 @@ struct LogCapture {
   }
 };
 
+/// Applies `c` as a direct control call would: the fields that differ from the state in force.
+inline void set_controls(daemon::Daemon& d, const daemon::ControlState& c,
+                         daemon::ControlSource source = daemon::ControlSource::api) {
+  d.control().apply(daemon::control_diff(d.controls(), c), source);
+}
+
 /// Polls the io_context until the daemon has no job in flight (bounded: 10 s of real time).
 inline void settle(boost::asio::io_context& io, const daemon::Daemon& d) {
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);

@@ -125,8 +125,7 @@ TEST_CASE("The status log line reports navigation out of order and dropped by th
   mbemu::test::feed_fix(*rig.daemon, kT0 + 5 * kMs);  // older than the newest: 2 out of order
   auto c = rig.daemon->controls();
   c.faults.nav_dropout = true;
-  rig.daemon->control().apply(mbemu::daemon::control_diff(rig.daemon->controls(), c),
-                              mbemu::daemon::ControlSource::test);
+  mbemu::test::set_controls(*rig.daemon, c);
   mbemu::test::feed_fix(*rig.daemon, kT0 + 20 * kMs);  // 2 dropped by the fault
   rig.advance(kT0 + 1'100 * kMs);
   const std::string line = log.last_with("status:");
@@ -144,8 +143,7 @@ TEST_CASE("A SIGHUP keeps what Modbus set and names the ping settings that need 
   rig.daemon->start();
   auto c = rig.daemon->controls();
   c.max_rate_hz = 2.0;
-  rig.daemon->control().apply(mbemu::daemon::control_diff(rig.daemon->controls(), c),
-                              mbemu::daemon::ControlSource::modbus);
+  mbemu::test::set_controls(*rig.daemon, c, mbemu::daemon::ControlSource::modbus);
   DaemonConfig fresh = cfg;
   fresh.faults.pitch_bias_deg = 0.2;
   fresh.ping.job_slots = 8;

@@ -145,13 +145,13 @@ TEST_CASE("Controls stop and restart pinging and inject faults", "[daemon]") {
   CHECK(rig.out->pings.size() == 18);  // 0.101 .. 0.951 s
   auto c = rig.daemon->controls();
   c.pinging = false;
-  rig.daemon->control().apply(mbemu::daemon::control_diff(rig.daemon->controls(), c), mbemu::daemon::ControlSource::test);
+  mbemu::test::set_controls(*rig.daemon, c);
   rig.run_to(kT0 + 2'000 * kMs);
   CHECK(rig.out->pings.size() == 18);
   c.pinging = true;
   c.faults.roll_bias_deg = 0.5;
   c.faults.datagram_loss_percent = 50.0;
-  rig.daemon->control().apply(mbemu::daemon::control_diff(rig.daemon->controls(), c), mbemu::daemon::ControlSource::test);
+  mbemu::test::set_controls(*rig.daemon, c);
   rig.run_to(kT0 + 22'000 * kMs);
   const std::size_t sent = rig.out->pings.size() - 18;
   const std::uint64_t lost = rig.out->losses;
@@ -164,7 +164,7 @@ TEST_CASE("Controls stop and restart pinging and inject faults", "[daemon]") {
   // Navigation dropout: samples are refused, navigation goes stale, pinging stops.
   c.faults.datagram_loss_percent = 0.0;
   c.faults.nav_dropout = true;
-  rig.daemon->control().apply(mbemu::daemon::control_diff(rig.daemon->controls(), c), mbemu::daemon::ControlSource::test);
+  mbemu::test::set_controls(*rig.daemon, c);
   const std::size_t n = rig.out->pings.size();
   rig.run_to(kT0 + 25'000 * kMs);
   CHECK(rig.out->pings.size() - n == 10);  // 0.5 s until stale
