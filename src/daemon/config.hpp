@@ -154,6 +154,9 @@ struct OutputsConfig {
   UdpOutputConfig all_udp{false, {"127.0.0.1", 16103}, 1, ""};  // the SIS 4 distribution port
   S7kServerConfig s7k_server;
   RecordingConfig recording;
+  /// Navigation to the outputs at most at these rates, however fast it comes in (nav_fanout.hpp).
+  double position_rate_hz = 20.0;  ///< fixes per second (newest wins), 0.1..1000
+  double attitude_rate_hz = 10.0;  ///< attitude batches per second (also before each ping)
   bool operator==(const OutputsConfig&) const = default;
 };
 
@@ -184,12 +187,13 @@ struct StatusConfig {
 enum class ClockSource : std::uint8_t { system, zda };
 
 /// Where the sonar's time comes from. system: the local clock. zda: the local clock plus an
-/// offset estimated from ZDA messages (stated time minus arrival time), the largest of the last
-/// `window` offsets (transmission delay and the ZDA's truncation to 0.01 s only make an offset
-/// smaller). The first estimate is stepped to; later differences above max_step_s are stepped
-/// (the ping grid restarts), smaller ones slewed at up to slew_rate_ppm. With 1PPS on the ZDA
-/// input (InputConfig::pps), a ZDA that follows an edge within 1 s gives the offset (the second it
-/// names) minus (the edge's local time) instead; 2 s without edges falls back to ZDA alone.
+/// offset filtered from ZDA messages (stated time minus arrival time) by the clock discipline
+/// (clock_discipline.hpp: outliers rejected, the largest consistent offset of the last `window`,
+/// several consistent samples before any decision). The first estimate is stepped to; later
+/// differences above max_step_s are stepped (the ping grid is kept), smaller ones slewed at up to
+/// slew_rate_ppm. With 1PPS on the ZDA input (InputConfig::pps), a ZDA that follows an edge
+/// within 1 s gives the offset (the second it names) minus (the edge's local time) instead; 2 s
+/// without edges falls back to ZDA alone.
 struct ClockConfig {
   ClockSource source = ClockSource::system;
   std::string zda_input;          ///< only ZDA from this input ("" = any input)

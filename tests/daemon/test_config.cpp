@@ -173,3 +173,17 @@ TEST_CASE("The 7k server's idle timeout and altitude keys parse, with their defa
   const auto e = reject(good_with("outputs:\n", "outputs:\n  s7k_server: {idle_timeout_s: -1}\n"));
   CHECK(e.key() == "outputs.s7k_server.idle_timeout_s");
 }
+
+TEST_CASE("The navigation rates to the outputs parse, default, and are range-checked", "[daemon]") {
+  const DaemonConfig d = parse_config(kGood, "good.yaml", "/etc/mbemu");
+  CHECK(d.outputs.position_rate_hz == 20.0);
+  CHECK(d.outputs.attitude_rate_hz == 10.0);
+  const std::string with_rates = good_with("outputs:\n", "outputs:\n  position_rate_hz: 5\n  attitude_rate_hz: 2\n");
+  const DaemonConfig r = parse_config(with_rates, "good.yaml", "/etc/mbemu");
+  CHECK(r.outputs.position_rate_hz == 5.0);
+  CHECK(r.outputs.attitude_rate_hz == 2.0);
+  const auto e = reject(good_with("outputs:\n", "outputs:\n  position_rate_hz: 0\n"));
+  CHECK(e.key() == "outputs.position_rate_hz");
+  CHECK(e.line() == 23);
+  CHECK(e.file() == "bad.yaml");
+}
