@@ -5,6 +5,7 @@ find_package(GDAL REQUIRED)
 find_package(nanoflann REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Boost 1.74 REQUIRED)
+find_package(ZLIB REQUIRED)
 
 # GeographicLib ships a find module outside CMake's default module path on Debian.
 find_path(GEOGRAPHICLIB_INCLUDE_DIR GeographicLib/Geodesic.hpp REQUIRED)

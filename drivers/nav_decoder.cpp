@@ -77,7 +77,8 @@ void append_summary(std::string& out, const NavCounters& c, const LexerCounters&
 }
 
 NavDecoder::NavDecoder(NavDecoderOptions options, NavHandlers handlers)
-    : options_(options), handlers_(std::move(handlers)), lexer_(options.lexer) {
+    : options_(options), handlers_(std::move(handlers)), lexer_(options.lexer),
+      time_gate_(options.time_gate), rate_limit_(options.max_frames_per_s) {
   position_.raw_sentence.reserve(options_.lexer.max_line_bytes);
   clock_.raw_sentence.reserve(options_.lexer.max_line_bytes);
 }
@@ -116,7 +117,6 @@ std::optional<model::UtcNs> NavDecoder::resolve_time_of_day(std::int64_t tod_ns,
   model::UtcNs out = midnight + tod_ns;
   if (out - *ref > kHalfDayNs) out -= model::kNsPerDay;
   else if (*ref - out > kHalfDayNs) out += model::kNsPerDay;
-  reference_utc_ns_ = out;
   return out;
 }
 
@@ -126,23 +126,37 @@ std::optional<model::UtcNs> NavDecoder::untimed(ArrivalStamp t) const noexcept {
 }
 
 DecodeResult NavDecoder::decode(const Frame& frame) {
+  if (!rate_limit_.allow(frame.arrival.steady_ns)) {
+    DecodeResult r{ParseStatus::rate_limited, MessageType::other, 0, nullptr};
+    ++counters_.by_type[static_cast<std::size_t>(r.type)][static_cast<std::size_t>(r.status)];
+    ++counters_.by_status[static_cast<std::size_t>(r.status)];
+    if (handlers_.frame) handlers_.frame(frame, r);
+    return r;
+  }
   ParseStatus s = parse_frame(frame);
   DecodeResult r{s, msg_.type, 0, &msg_};
   if (s == ParseStatus::ok) {
     std::optional<model::UtcNs> t;
-    if (msg_.has(field::kUtc)) {
-      t = msg_.t_utc_ns;
-      reference_utc_ns_ = t;
-    } else if (msg_.has(field::kTimeOfDay)) {
-      t = resolve_time_of_day(msg_.time_of_day_ns, frame.arrival);
-    } else {
-      t = untimed(frame.arrival);
+    const bool stated = msg_.has(field::kUtc) || msg_.has(field::kTimeOfDay);
+    if (msg_.has(field::kUtc)) t = msg_.t_utc_ns;
+    else if (msg_.has(field::kTimeOfDay)) t = resolve_time_of_day(msg_.time_of_day_ns, frame.arrival);
+    else t = untimed(frame.arrival);
+    TimeVerdict verdict = TimeVerdict::plausible;
+    if (t && stated) {
+      // A stated time becomes the stream's reference only when it is plausible.
+      verdict = time_gate_.check(*t, frame.arrival.utc_ns);
+      if (verdict != TimeVerdict::implausible) reference_utc_ns_ = t;
+      if (verdict == TimeVerdict::jumped && handlers_.time_jump)
+        handlers_.time_jump(*t, time_gate_.accepted_offset_ns());
     }
-    if (t) {
+    if (!t) {
+      s = ParseStatus::no_time;
+    } else if (verdict == TimeVerdict::implausible) {
+      r.t_utc_ns = *t;
+      s = ParseStatus::implausible_time;
+    } else {
       r.t_utc_ns = *t;
       s = emit(frame, *t);
-    } else {
-      s = ParseStatus::no_time;
     }
   }
   r.status = s;

@@ -11,6 +11,12 @@
 //    dropped as no_time;
 //  - a message without time (HDT, VTG, $PSXN,23, TSS1, EM3000) takes its arrival UTC, or, for
 //    file input without arrival times, the latest time the stream stated.
+//  - with options.time_gate.max_offset_s > 0 (live inputs), a stated time too far from its
+//    arrival is dropped as implausible_time and does not become the reference; a jump of the
+//    source's time, once confirmed (drivers::TimeGate), is accepted and reported to
+//    handlers.time_jump before the sample that confirmed it.
+// With options.max_frames_per_s > 0, frames over that rate (steady arrival clock) are dropped
+// before decoding as rate_limited (type `other`).
 //
 // Samples go to the handlers (any may be empty). Handler arguments are valid during the call
 // only. An AttitudeSample's heading_deg / heave_up_m are NaN when the format does not carry
@@ -26,6 +32,8 @@
 
 #include "drivers/lexer.hpp"
 #include "drivers/nav_message.hpp"
+#include "drivers/rate_limit.hpp"
+#include "drivers/time_gate.hpp"
 #include "src/model/nav.hpp"
 
 namespace mbemu::drivers {
@@ -96,6 +104,9 @@ struct NavHandlers {
   std::function<void(const PositionErrorSample&)> position_error;
   /// Every frame with its result, after the sample handlers (logs, replay, diagnostics).
   std::function<void(const Frame&, const DecodeResult&)> frame;
+  /// The source's time jumped (confirmed): samples from before the jump no longer order with
+  /// the ones that follow. `offset_ns` is the source's new offset from the arrival clock.
+  std::function<void(model::UtcNs t_stated_utc_ns, std::int64_t offset_ns)> time_jump;
 };
 
 struct NavDecoderOptions {
@@ -107,6 +118,10 @@ struct NavDecoderOptions {
   double rmc_position_after_gga_s = 3.0;
   /// Speed/course (VTG, RMC) and GST errors older than this (s) are not merged into positions.
   double merge_max_age_s = 2.0;
+  /// Plausibility of stated times against the arrival (off by default: logs).
+  TimeGateOptions time_gate;
+  /// Frames per second decoded at most (0 = no limit).
+  double max_frames_per_s = 0.0;
 };
 
 class NavDecoder {
@@ -144,6 +159,8 @@ class NavDecoder {
   NavDecoderOptions options_;
   NavHandlers handlers_;
   Lexer lexer_;
+  TimeGate time_gate_;
+  RateLimit rate_limit_;
   NavCounters counters_;
   NavMessage msg_;
   std::optional<model::UtcNs> reference_utc_ns_;

@@ -1,8 +1,11 @@
 #include "drivers/nav_log.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
+
+#include <zlib.h>
 
 #include "drivers/nav_format.hpp"
 #include "drivers/nmea.hpp"
@@ -154,6 +157,31 @@ NavLog parse_nav_log(std::string_view content, std::string source, const NavLogO
   return log;
 }
 
+namespace {
+
+/// The whole of a gzip file, decompressed (concatenated members too).
+std::string read_gzip(const std::filesystem::path& path) {
+  gzFile gz = gzopen(path.c_str(), "rb");
+  if (gz == nullptr) throw model::ConfigError(path.string(), 0, "", "cannot open navigation log");
+  std::string content;
+  std::array<char, 1 << 16> chunk{};
+  for (;;) {
+    const int n = gzread(gz, chunk.data(), static_cast<unsigned>(chunk.size()));
+    if (n < 0) {
+      int code = 0;
+      const std::string why = gzerror(gz, &code);
+      gzclose(gz);
+      throw model::ConfigError(path.string(), 0, "", "cannot decompress navigation log: " + why);
+    }
+    if (n == 0) break;
+    content.append(chunk.data(), static_cast<std::size_t>(n));
+  }
+  gzclose(gz);
+  return content;
+}
+
+}  // namespace
+
 NavLog read_nav_log(const std::filesystem::path& path, const NavLogOptions& options) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw model::ConfigError(path.string(), 0, "", "cannot open navigation log");
@@ -164,6 +192,10 @@ NavLog read_nav_log(const std::filesystem::path& path, const NavLogOptions& opti
   in.read(content.data(), static_cast<std::streamsize>(content.size()));
   if (in.gcount() != static_cast<std::streamsize>(content.size()))
     throw model::ConfigError(path.string(), 0, "", "read error");
+  constexpr unsigned char kGzipMagic[2] = {0x1f, 0x8b};
+  if (content.size() >= 2 && static_cast<unsigned char>(content[0]) == kGzipMagic[0] &&
+      static_cast<unsigned char>(content[1]) == kGzipMagic[1])
+    content = read_gzip(path);
   return parse_nav_log(content, path.string(), options);
 }
 
@@ -186,10 +218,23 @@ NavReplay::NavReplay(const NavLog& log, ReplayOptions options) : log_(log), opti
   for (const LogEntry& e : log_.entries)
     if (wanted(e) && e.t_utc_ns > last) last = e.t_utc_ns;
   lap_ns_ = ((last - t0_utc_ns_) / kNsPerSecondI + 2) * kNsPerSecondI;  // span + 1 s, rounded up
+  anchor_utc_ns_ = t0_utc_ns_;
   if (options_.origin_lat_deg && options_.origin_lon_deg && !log_.positions.empty()) {
     dlat_deg_ = *options_.origin_lat_deg - log_.positions.front().lat_deg;
     dlon_deg_ = *options_.origin_lon_deg - log_.positions.front().lon_deg;
   }
+}
+
+void require_replayable(const NavLog& log, const ReplayOptions& options) {
+  const NavReplay probe(log, options);
+  if (probe.frames_to_send() == 0)
+    throw model::ConfigError(log.source, 0, "",
+                             "no frame to replay (" + std::to_string(log.entries.size()) +
+                                 " frames read, none intact: not a navigation log?)");
+  if (!probe.timed() && (options.rate > 0.0 || options.start_utc_ns))
+    throw model::ConfigError(log.source, 0, "",
+                             "no usable times (no logger stamps, no ZDA/RMC date, no time of day "
+                             "with a date): nothing to pace or move the replay by");
 }
 
 bool NavReplay::wanted(const LogEntry& e) const noexcept {
@@ -201,9 +246,17 @@ bool NavReplay::wanted(const LogEntry& e) const noexcept {
 void NavReplay::rewind() noexcept {
   next_ = 0;
   last_offset_ns_ = 0;
+  anchor_utc_ns_ = t0_utc_ns_;
+  anchor_offset_ns_ = 0;
+  last_t_utc_ns_ = 0;
   if (laps_ > 0) dt_ns_ -= static_cast<std::int64_t>(laps_) * lap_ns_;
   laps_ = 0;
   lap_offset_ns_ = 0;
+}
+
+std::size_t NavReplay::frames_to_send() const noexcept {
+  return static_cast<std::size_t>(
+      std::count_if(log_.entries.begin(), log_.entries.end(), [this](const LogEntry& e) { return wanted(e); }));
 }
 
 std::int64_t NavReplay::duration_ns() const noexcept {
@@ -224,15 +277,26 @@ std::optional<ReplayItem> NavReplay::next() {
     dt_ns_ += lap_ns_;
     if (options_.rate > 0.0)
       lap_offset_ns_ += static_cast<std::int64_t>(static_cast<double>(lap_ns_) / options_.rate);
+    anchor_utc_ns_ = t0_utc_ns_;
+    anchor_offset_ns_ = std::max(lap_offset_ns_, last_offset_ns_);  // a lap never goes back
+    last_t_utc_ns_ = 0;
     while (next_ < log_.entries.size() && !wanted(log_.entries[next_])) ++next_;
     if (next_ >= log_.entries.size()) return std::nullopt;
   }
   const LogEntry& e = log_.entries[next_++];
   std::int64_t offset = last_offset_ns_;
   if (options_.rate > 0.0 && e.t_utc_ns != 0) {
+    // A jump back in log time (more than the jitter of stated times): a new segment starts
+    // here, paced like the rest, instead of everything up to the old time going at once.
+    constexpr std::int64_t kBackwardJumpNs = kNsPerSecondI;
+    if (last_t_utc_ns_ != 0 && e.t_utc_ns < last_t_utc_ns_ - kBackwardJumpNs) {
+      anchor_utc_ns_ = e.t_utc_ns;
+      anchor_offset_ns_ = last_offset_ns_;
+    }
+    last_t_utc_ns_ = e.t_utc_ns;
     const auto scaled =
-        static_cast<std::int64_t>(static_cast<double>(e.t_utc_ns - t0_utc_ns_) / options_.rate) +
-        lap_offset_ns_;
+        static_cast<std::int64_t>(static_cast<double>(e.t_utc_ns - anchor_utc_ns_) / options_.rate) +
+        anchor_offset_ns_;
     offset = std::max(offset, scaled);
   }
   last_offset_ns_ = offset;

@@ -8,8 +8,10 @@
 // frame's arrival time. Times of samples: see NavDecoder (ZDA/RMC/logger stamp, never the time
 // the file was read). Before decoding, the log is scanned for its first full date (ZDA, RMC) so
 // that sentences before it get the right day. Binary logs (EM3000/KMB byte streams) are read as
-// one stream.
+// one stream. A gzip-compressed file (by its magic bytes) is read through zlib.
 //
+// Replay keeps the log's pacing across a backward jump of its times (more than 1 s): the
+// timeline is re-anchored at the frame after the jump, so nothing is sent in a burst.
 // NavLog is a plain value; NavReplay reads one NavLog (keep it alive) and is not thread safe.
 
 #include <cstdint>
@@ -68,7 +70,8 @@ struct NavLogOptions {
 /// Decodes a whole log held in memory. Never throws for bad content (it is counted).
 [[nodiscard]] NavLog parse_nav_log(std::string_view content, std::string source,
                                    const NavLogOptions& options = {});
-/// Reads and decodes a log file; throws model::ConfigError when the file cannot be read.
+/// Reads and decodes a log file (gzip-compressed or not); throws model::ConfigError when the
+/// file cannot be read or decompressed.
 [[nodiscard]] NavLog read_nav_log(const std::filesystem::path& path,
                                   const NavLogOptions& options = {});
 
@@ -98,6 +101,10 @@ struct ReplayItem {
   model::UtcNs t_utc_ns = 0;    ///< the entry's log time, moved by time_shift_ns()
 };
 
+/// Throws model::ConfigError (naming the log) when replaying `log` with `options` would send
+/// nothing, or when the log has no time to pace (rate > 0) or to move (start_utc_ns) by.
+void require_replayable(const NavLog& log, const ReplayOptions& options);
+
 class NavReplay {
  public:
   NavReplay(const NavLog& log, ReplayOptions options);
@@ -111,6 +118,11 @@ class NavReplay {
   [[nodiscard]] std::uint64_t laps() const noexcept { return laps_; }
   /// Replay length of one lap at the chosen rate (ns).
   [[nodiscard]] std::int64_t duration_ns() const noexcept;
+  /// Frames the options send (one lap).
+  [[nodiscard]] std::size_t frames_to_send() const noexcept;
+  /// Some frame to send has a time (logger stamp, or a time the stream stated): without one
+  /// there is no timing to replay nor a time to move.
+  [[nodiscard]] bool timed() const noexcept { return t0_utc_ns_ != 0; }
 
  private:
   [[nodiscard]] bool wanted(const LogEntry& e) const noexcept;
@@ -124,6 +136,9 @@ class NavReplay {
   std::int64_t dt_ns_ = 0;
   std::int64_t lap_ns_ = 0;         ///< log time between the starts of two laps
   std::int64_t lap_offset_ns_ = 0;  ///< replay offset of the current lap's start
+  model::UtcNs anchor_utc_ns_ = 0;     ///< log time of the current segment's first frame
+  std::int64_t anchor_offset_ns_ = 0;  ///< its replay offset
+  model::UtcNs last_t_utc_ns_ = 0;     ///< log time of the previous timed frame
   std::uint64_t laps_ = 0;
   std::string scratch_;
 };

@@ -24,6 +24,8 @@ enum class ParseStatus : std::uint8_t {
   bad_field,         ///< a field that does not parse or is out of its range
   bad_frame,         ///< wrong length, bad start or sync bytes, characters outside ASCII
   no_time,           ///< decoded, but no date or time could be attached (decoder level)
+  implausible_time,  ///< decoded, but its time is too far from its arrival (decoder level)
+  rate_limited,      ///< not decoded: over the input's frame rate limit (decoder level)
   count_
 };
 
@@ -33,10 +35,16 @@ constexpr std::size_t kParseStatusCount = static_cast<std::size_t>(ParseStatus::
 [[nodiscard]] std::string_view to_string(ParseStatus s) noexcept;
 
 /// True when the frame itself was intact (its checksum or framing passed), whether or not we
-/// decode its type: ok, no_data, unsupported, no_time.
+/// decode its type: ok, no_data, unsupported, no_time, implausible_time.
 [[nodiscard]] constexpr bool frame_intact(ParseStatus s) noexcept {
   return s == ParseStatus::ok || s == ParseStatus::no_data || s == ParseStatus::unsupported ||
-         s == ParseStatus::no_time;
+         s == ParseStatus::no_time || s == ParseStatus::implausible_time;
+}
+
+/// True for the intact frames an input ignores by design rather than rejects: the sensor said
+/// it has no data (a no-fix GGA, an empty HDT), or a type we do not decode.
+[[nodiscard]] constexpr bool frame_ignored(ParseStatus s) noexcept {
+  return s == ParseStatus::no_data || s == ParseStatus::unsupported;
 }
 
 /// The message types the parsers decode (plus `other` for intact frames of other types).

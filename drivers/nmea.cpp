@@ -16,6 +16,8 @@ std::string_view to_string(ParseStatus s) noexcept {
     case ParseStatus::bad_field: return "bad_field";
     case ParseStatus::bad_frame: return "bad_frame";
     case ParseStatus::no_time: return "no_time";
+    case ParseStatus::implausible_time: return "implausible_time";
+    case ParseStatus::rate_limited: return "rate_limited";
     case ParseStatus::count_: break;
   }
   return "?";

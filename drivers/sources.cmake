@@ -4,6 +4,7 @@ list(APPEND MBEMU_DRIVERS_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/attitude_binary.cpp
   ${CMAKE_CURRENT_LIST_DIR}/lexer.cpp
   ${CMAKE_CURRENT_LIST_DIR}/nav_decoder.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/time_gate.cpp
   ${CMAKE_CURRENT_LIST_DIR}/nav_format.cpp
   ${CMAKE_CURRENT_LIST_DIR}/nav_log.cpp
   ${CMAKE_CURRENT_LIST_DIR}/nav_generator.cpp

@@ -71,7 +71,7 @@ class SerialInput {
 };
 
 struct UdpInputOptions {
-  std::string bind_address = "0.0.0.0";  ///< local address (IPv4)
+  std::string bind_address = "127.0.0.1";  ///< local address (IPv4); like every listener, loopback by default
   std::uint16_t port = 0;                ///< 0 = any free port (see local_port())
   std::string multicast_group;           ///< joined when not empty (e.g. 239.1.1.1)
   std::string multicast_interface;       ///< local interface address for the join; empty = any

@@ -3,7 +3,8 @@
 // original timing, N times faster, or as fast as possible; optionally moved so that its first
 // position lands on a chosen origin (positions in GGA/RMC/GLL/GNS/KMB are shifted, checksums
 // recomputed) and, with --start, moved in time (sentence times and dates rewritten). Prints the log's counters when done.
-// Exit 0 on success, 1 when the log cannot be read, 2 on bad usage.
+// Exit 0 on success, 1 when the log cannot be read or cannot be replayed (nothing to send, or no
+// times to pace it by without --fast), 2 on bad usage.
 
 #include <chrono>
 #include <iostream>
@@ -14,6 +15,7 @@
 
 #include "drivers/nav_log.hpp"
 #include "drivers/transports.hpp"
+#include "src/model/config_error.hpp"
 #include "tools/cli.hpp"
 
 namespace mbemu::tools {
@@ -72,6 +74,12 @@ int run_replay(const Args& args) {
 
   boost::asio::io_context io;
   drivers::UdpOutput out(io, args.get_or("host", "127.0.0.1"), static_cast<std::uint16_t>(port));
+  try {
+    drivers::require_replayable(log, ro);
+  } catch (const model::ConfigError& e) {
+    std::cerr << "replay: " << e.what() << (ro.rate > 0.0 ? " (--fast sends it untimed)" : "") << '\n';
+    return 1;
+  }
   drivers::NavReplay replay(log, ro);
   const bool quiet = args.flag("quiet");
   if (!quiet)

@@ -20,7 +20,7 @@ packages=(
   g++ cmake ninja-build ccache pkg-config
   libeigen3-dev libgdal-dev libgeographiclib-dev libnanoflann-dev
   libyaml-cpp-dev libboost-dev libmodbus-dev catch2
-  socat iproute2
+  socat iproute2 zlib1g-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -194,6 +194,7 @@ InputConfig read_input(MapReader m, const std::string& base_dir) {
   const std::string type = m.choice("type", {"builtin", "udp", "tcp", "serial", "file"});
   in.max_line_bytes =
       static_cast<std::uint32_t>(m.integer("max_line_bytes", in.max_line_bytes, 16, 1 << 20));
+  in.max_frames_per_s = m.number("max_frames_per_s", in.max_frames_per_s, 0.0, 1e6);
   if (const YAML::Node formats = m.child("formats")) {
     if (!formats.IsSequence() || formats.size() == 0)
       m.fail("formats", formats, "expected a list of nmea, tss1, em3000, kmb");
@@ -217,6 +218,10 @@ InputConfig read_input(MapReader m, const std::string& base_dir) {
     in.type = InputType::udp;
     in.listen = read_endpoint(m, "listen_address", "listen_port", {"127.0.0.1", 0});
     in.multicast_group = m.text("multicast_group", "");
+    in.multicast_interface_address = m.text("multicast_interface_address", "");
+    if (!in.multicast_interface_address.empty() && in.multicast_group.empty())
+      m.fail("multicast_interface_address", m.child("multicast_interface_address"),
+             "an interface is for joining a multicast_group");
   } else if (type == "tcp") {
     in.type = InputType::tcp;
     in.connect = read_endpoint(m, "connect_address", "connect_port", {"127.0.0.1", 0});
@@ -311,6 +316,7 @@ DaemonConfig read_root(const YAML::Node& root, const std::string& name, const st
     c.navigation.stale_after_s = m.number("stale_after_s", 1.0, 0.01, 3600.0);
     c.navigation.on_stale = m.choice("on_stale", {"stop", "flag"}) == "stop" ? OnStale::stop
                                                                              : OnStale::flag;
+    c.navigation.max_time_offset_s = m.number("max_time_offset_s", 5.0, 0.0, 86400.0);
     const YAML::Node inputs = m.child("inputs");
     if (!inputs || !inputs.IsSequence() || inputs.size() == 0)
       m.fail("inputs", inputs, "expected a list of at least one input");
@@ -318,6 +324,7 @@ DaemonConfig read_root(const YAML::Node& root, const std::string& name, const st
     for (std::size_t i = 0; i < inputs.size(); ++i) {
       const std::string path = m.key_path("inputs") + "[" + std::to_string(i) + "]";
       InputConfig in = read_input(MapReader(inputs[i], name, path, line_of(inputs)), base);
+      in.max_time_offset_s = c.navigation.max_time_offset_s;
       if (!names.insert(in.name).second)
         throw ConfigError(name, in.line, path + ".name", "duplicate input name '" + in.name + "'");
       c.navigation.inputs.push_back(std::move(in));

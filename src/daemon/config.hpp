@@ -49,6 +49,7 @@ struct InputConfig {
   // udp: the local socket it listens on (address may be a multicast group with `group`).
   Endpoint listen;
   std::string multicast_group;   ///< udp: join this IPv4 group on `listen.port` ("" = unicast)
+  std::string multicast_interface_address;  ///< udp: join on this local interface ("" = any)
   // tcp: the server it connects to, reconnecting after a loss.
   Endpoint connect;
   double reconnect_interval_s = 2.0;
@@ -73,6 +74,10 @@ struct InputConfig {
   bool em3000 = false;           ///< Kongsberg EM attitude 3000 binary
   bool kmb = false;              ///< Kongsberg KM binary #KMB
   std::uint32_t max_line_bytes = 512;  ///< longer text lines are dropped (counted)
+  double max_frames_per_s = 2000.0;    ///< frames decoded per second at most (0 = no limit)
+  /// From navigation.max_time_offset_s: samples stating a time farther than this (s) from their
+  /// arrival are dropped (0 = no check).
+  double max_time_offset_s = 5.0;
   bool operator==(const InputConfig&) const = default;
 };
 
@@ -117,6 +122,9 @@ struct PingConfig {
 struct NavigationConfig {
   double stale_after_s = 1.0;    ///< an input older than this is stale
   OnStale on_stale = OnStale::stop;
+  /// A sample whose stated time is farther than this (s) from the sonar clock at its arrival is
+  /// rejected (implausible_time), until the source's jump is confirmed; 0 = no check.
+  double max_time_offset_s = 5.0;
   std::vector<InputConfig> inputs;
   bool operator==(const NavigationConfig&) const = default;
 };

@@ -132,12 +132,9 @@ void Daemon::start_pinging() {
 }
 
 double Daemon::nav_age_s(model::UtcNs t_utc_ns) const {
-  const model::UtcNs pos = nav_->position_newest_utc_ns();
-  const model::UtcNs att = nav_->attitude_newest_utc_ns();
-  // Two samples of each are needed to interpolate (NavBuffer does not use a single sample).
-  if (nav_->position_count() < 2 || nav_->attitude_count() < 2) return -1.0;
-  // A sample stamped after t (an input clock slightly ahead of ours) is fresh, not stale.
-  return std::max(0.0, model::seconds_between(std::min(pos, att), t_utc_ns));
+  // The one rule of usable navigation (sim::nav_usability), with config's stale_after_s.
+  nav_->set_limits(sim::NavLimits{config_.navigation.stale_after_s});
+  return nav_->check(t_utc_ns).age_s;
 }
 
 void Daemon::on_deadline() {
@@ -151,7 +148,7 @@ void Daemon::on_deadline() {
   ping_timer_->wait_until(scheduler_.deadline_utc_ns(), [this] { on_deadline(); });
 
   const double age_s = nav_age_s(tick.ping_utc_ns);
-  const bool stale = age_s < 0.0 || age_s > config_.navigation.stale_after_s;
+  const bool stale = nav_->check(tick.ping_utc_ns).usability != sim::NavUsability::usable;
   if (stale != nav_stale_ || counters_.deadlines == 1) {
     // Logged on transitions only (and at the first deadline), never per ping.
     if (stale)
@@ -287,6 +284,14 @@ void Daemon::heading(model::UtcNs t_utc_ns, double heading_deg) {
   a.t_utc_ns = t_utc_ns;
   a.heading_deg = heading_deg;
   if (!nav_->push(a)) ++counters_.nav_out_of_order;
+}
+
+void Daemon::time_jump(const std::string& input_name) {
+  if (shutting_down_) return;
+  ++counters_.nav_restarts;
+  nav_->clear();
+  newest_attitude_full_utc_ns_ = 0;
+  MBEMU_LOG(LogLevel::info, "navigation restarts: the time of input " << input_name << " jumped");
 }
 
 void Daemon::clock(const model::ClockSample& c, const std::string& input_name) {
@@ -600,6 +605,9 @@ void Daemon::on_status() {
       os << " | in " << in->name() << (ic.connected ? "" : " (disconnected)") << ": "
          << ic.accepted << " ok, " << ic.rejected << " rejected";
       for (const NamedCount& r : ic.rejected_by_reason) os << ' ' << r.name << '=' << r.count;
+      os << ", " << ic.ignored << " ignored";
+      for (const NamedCount& r : ic.ignored_by_reason) os << ' ' << r.name << '=' << r.count;
+      if (ic.time_jumps) os << ", " << ic.time_jumps << " time jumps";
     }
     for (const auto& o : outputs_) {
       const OutputCounters oc = o->counters();

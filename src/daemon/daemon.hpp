@@ -47,6 +47,7 @@ class Daemon final : public NavSink {
     std::uint64_t nav_invalid = 0;     ///< pings the engine computed without usable navigation
     std::uint64_t nav_dropped_fault = 0;  ///< samples dropped by the nav_dropout fault
     std::uint64_t nav_out_of_order = 0;   ///< samples not newer than the newest held
+    std::uint64_t nav_restarts = 0;       ///< navigation buffer cleared: an input's time jumped
     std::uint64_t positions = 0;
     std::uint64_t attitudes = 0;
     std::uint64_t headings = 0;
@@ -118,6 +119,8 @@ class Daemon final : public NavSink {
   void heading(model::UtcNs t_utc_ns, double heading_deg) override;
   void clock(const model::ClockSample& clock, const std::string& input_name) override;
   void pps_edge(model::UtcNs t_local_utc_ns, const std::string& input_name) override;
+  /// Starts the navigation buffer again (the jumped input's samples no longer order with it).
+  void time_jump(const std::string& input_name) override;
   /// 1PPS on the ZDA input sets the offset now (fresh edges paired with ZDA).
   [[nodiscard]] bool pps_in_use() const noexcept { return pps_in_use_; }
 

@@ -33,11 +33,21 @@ class DecoderInput final : public NavInput {
     o.lexer.em3000 = c.em3000;
     o.lexer.kmb = c.kmb;
     o.lexer.max_line_bytes = c.max_line_bytes;
+    o.time_gate.max_offset_s = c.max_time_offset_s;
+    o.max_frames_per_s = c.max_frames_per_s;
     drivers::NavHandlers h;
     h.position = [&sink](const model::PositionSample& p) { sink.position(p); };
     h.attitude = [&sink](const model::AttitudeSample& a) { sink.attitude(a); };
     h.heading = [&sink](const drivers::HeadingSample& s) { sink.heading(s.t_utc_ns, s.heading_deg); };
     h.clock = [&sink, this](const model::ClockSample& s) { sink.clock(s, name_); };
+    h.time_jump = [&sink, this](model::UtcNs t_stated_utc_ns, std::int64_t offset_ns) {
+      ++time_jumps_;
+      MBEMU_LOG(LogLevel::warning, "input " << name_ << ": its time jumped (confirmed): now "
+                                            << model::to_iso8601(t_stated_utc_ns) << ", "
+                                            << model::seconds_between(0, offset_ns)
+                                            << " s from the sonar clock; navigation restarts");
+      sink.time_jump(name_);
+    };
     decoder_ = std::make_unique<drivers::NavDecoder>(o, std::move(h));
   }
   ~DecoderInput() override { close(); }
@@ -71,6 +81,7 @@ class DecoderInput final : public NavInput {
     o.bind_address = c.listen.address;
     o.port = c.listen.port;
     o.multicast_group = c.multicast_group;
+    o.multicast_interface = c.multicast_interface_address;
     udp_ = std::make_unique<drivers::UdpInput>(io, o, *decoder_, stamp_clock());
     udp_->start();
   }
@@ -99,6 +110,7 @@ class DecoderInput final : public NavInput {
       ro.origin_lat_deg = c.translate_to_deg->first;
       ro.origin_lon_deg = c.translate_to_deg->second;
     }
+    drivers::require_replayable(*log_, ro);
     replay_ = std::make_unique<drivers::FileReplayInput>(io, *log_, ro, *decoder_, true,
                                                          stamp_clock());
     replay_->start([name = name_] { MBEMU_LOG(LogLevel::info, "input " << name << ": replay ended"); });
@@ -112,10 +124,17 @@ class DecoderInput final : public NavInput {
     ic.accepted = n.count(drivers::ParseStatus::ok);
     for (std::size_t s = 0; s < drivers::kParseStatusCount; ++s) {
       const auto st = static_cast<drivers::ParseStatus>(s);
-      if (drivers::frame_intact(st) || n.by_status[s] == 0) continue;
-      ic.rejected += n.by_status[s];
-      ic.rejected_by_reason.push_back({drivers::to_string(st), n.by_status[s]});
+      if (st == drivers::ParseStatus::ok || n.by_status[s] == 0) continue;
+      const NamedCount reason{drivers::to_string(st), n.by_status[s]};
+      if (drivers::frame_ignored(st)) {
+        ic.ignored += reason.count;
+        ic.ignored_by_reason.push_back(reason);
+      } else {
+        ic.rejected += reason.count;
+        ic.rejected_by_reason.push_back(reason);
+      }
     }
+    ic.time_jumps = time_jumps_;
     const drivers::LexerCounters& l = decoder_->lexer_counters();
     const std::pair<std::string_view, std::uint64_t> lexer[] = {
         {"garbage_bytes", l.garbage_bytes}, {"interrupted", l.interrupted},
@@ -150,6 +169,7 @@ class DecoderInput final : public NavInput {
   std::unique_ptr<drivers::TcpClientInput> tcp_;
   std::unique_ptr<drivers::FileReplayInput> replay_;
   std::unique_ptr<PpsWatch> pps_;
+  std::uint64_t time_jumps_ = 0;
 };
 
 /// The built-in navigation source sampled on absolute deadlines of the daemon clock.

@@ -69,7 +69,7 @@ Mbemud::Mbemud(boost::asio::io_context& io, Clock& clock, DaemonConfig config) {
   } catch (const std::exception& e) {
     throw ConfigError(config.file, 0, "terrain.file", e.what());
   }
-  auto nav = std::make_shared<sim::NavBuffer>(8192, 1.0);
+  auto nav = std::make_shared<sim::NavBuffer>(8192, sim::NavLimits{config.navigation.stale_after_s});
   auto engine = std::make_unique<SimEngine>(env_.sonar, tracer, env_.terrain,
                                             geo::to_layers(env_.svp), nav);
   const std::string file = config.file;

@@ -33,6 +33,9 @@ class NavSink {
   /// A rising 1PPS edge on the input named `input_name`, stamped on the local clock (the sonar
   /// clock's base, without its offset) when the edge was seen.
   virtual void pps_edge(model::UtcNs t_local_utc_ns, const std::string& input_name) = 0;
+  /// The input named `input_name` confirmed a jump of its source's time: the samples held from
+  /// before it no longer order with the new ones (the navigation buffer starts again).
+  virtual void time_jump(const std::string& /*input_name*/) {}
 };
 
 /// One named count ("bad_checksum": 3).
@@ -41,10 +44,15 @@ struct NamedCount {
   std::uint64_t count = 0;
 };
 
+/// Every frame an input reads ends in exactly one of accepted, rejected or ignored.
 struct InputCounters {
   std::uint64_t accepted = 0;                ///< frames decoded into samples
   std::uint64_t rejected = 0;                ///< frames dropped (sum of the reasons)
-  std::vector<NamedCount> rejected_by_reason;  ///< nonzero reasons only
+  std::vector<NamedCount> rejected_by_reason;  ///< nonzero reasons only (garbage_bytes: bytes,
+                                               ///< listed but not in `rejected`)
+  std::uint64_t ignored = 0;                 ///< intact frames without use: no_data, unsupported
+  std::vector<NamedCount> ignored_by_reason;   ///< nonzero reasons only
+  std::uint64_t time_jumps = 0;              ///< confirmed jumps of the source's time
   bool connected = true;                     ///< TCP: connected now; others: open
 };
 

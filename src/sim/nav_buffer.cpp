@@ -8,29 +8,78 @@
 namespace mbemu::sim {
 
 template <typename S>
-void NavBuffer::Ring<S>::push(const S& s) {
+bool NavBuffer::Ring<S>::push(const S& s, std::int64_t retain_ns) {
   if (count < data.size()) {
     data[(head + count) % data.size()] = s;
     ++count;
-  } else {
-    data[head] = s;
-    head = (head + 1) % data.size();
+    return true;
   }
+  if (s.t - data[head].t < retain_ns) {
+    // Every sample held is still needed: keep them, the newest becomes this one.
+    data[(head + count - 1) % data.size()] = s;
+    return false;
+  }
+  data[head] = s;
+  head = (head + 1) % data.size();
+  return true;
 }
 
-NavBuffer::NavBuffer(std::size_t capacity, double max_extrapolation_s)
-    : max_extrapolation_s_(std::max(0.0, max_extrapolation_s)) {
+NavCheck nav_usability(const NavPosition& position, const NavAttitude& attitude,
+                       const NavLimits& limits) noexcept {
+  NavCheck c;
+  if (!position.usable() || !attitude.usable()) {
+    if (position.status != NavStatus::empty && attitude.status != NavStatus::empty)
+      c.age_s = std::max({0.0, position.age_s, attitude.age_s});
+    return c;
+  }
+  // A sample stated after the ping (an input clock slightly ahead) is fresh: age 0.
+  c.age_s = std::max({0.0, position.age_s, attitude.age_s});
+  c.usability = c.age_s > limits.stale_after_s ? NavUsability::stale : NavUsability::usable;
+  return c;
+}
+
+NavBuffer::NavBuffer(std::size_t capacity, NavLimits limits) {
+  limits.stale_after_s = std::max(0.0, limits.stale_after_s);
+  limits_ = limits;
   capacity = std::max<std::size_t>(capacity, 2);
   pos_.data.resize(capacity);
   att_.data.resize(capacity);
+}
+
+NavCheck NavBuffer::check(model::UtcNs t_utc_ns) const {
+  const std::lock_guard lock(mutex_);
+  return nav_usability(position_locked(t_utc_ns), attitude_locked(t_utc_ns), limits_);
+}
+
+void NavBuffer::set_limits(const NavLimits& limits) {
+  const std::lock_guard lock(mutex_);
+  limits_ = limits;
+  limits_.stale_after_s = std::max(0.0, limits.stale_after_s);
+}
+
+NavLimits NavBuffer::limits() const {
+  const std::lock_guard lock(mutex_);
+  return limits_;
+}
+
+double NavBuffer::max_extrapolation_s() const {
+  const std::lock_guard lock(mutex_);
+  return limits_.max_extrapolation_s();
+}
+
+std::uint64_t NavBuffer::replaced_newest() const {
+  const std::lock_guard lock(mutex_);
+  return replaced_newest_;
 }
 
 bool NavBuffer::push(const model::PositionSample& fix) {
   const std::lock_guard lock(mutex_);
   if (pos_.count > 0 && fix.t_utc_ns <= pos_.at(pos_.count - 1).t) return false;
   if (!std::isfinite(fix.lat_deg) || !std::isfinite(fix.lon_deg)) return false;
-  pos_.push(Pos{fix.t_utc_ns, fix.lat_deg, wrap_180_deg(fix.lon_deg), fix.ellipsoid_height_m,
-                static_cast<double>(fix.sog_m_s), static_cast<double>(fix.cog_deg)});
+  if (!pos_.push(Pos{fix.t_utc_ns, fix.lat_deg, wrap_180_deg(fix.lon_deg), fix.ellipsoid_height_m,
+                     static_cast<double>(fix.sog_m_s), static_cast<double>(fix.cog_deg)},
+                 model::seconds_to_ns(limits_.retain_s)))
+    ++replaced_newest_;
   return true;
 }
 
@@ -40,8 +89,10 @@ bool NavBuffer::push(const model::AttitudeSample& att) {
   if (!std::isfinite(att.roll_deg) || !std::isfinite(att.pitch_deg) ||
       !std::isfinite(att.heading_deg) || !std::isfinite(att.heave_up_m))
     return false;
-  att_.push(Att{att.t_utc_ns, att.roll_deg, att.pitch_deg, wrap_360_deg(att.heading_deg),
-                att.heave_up_m});
+  if (!att_.push(Att{att.t_utc_ns, att.roll_deg, att.pitch_deg, wrap_360_deg(att.heading_deg),
+                     att.heave_up_m},
+                 model::seconds_to_ns(limits_.retain_s)))
+    ++replaced_newest_;
   return true;
 }
 
@@ -54,7 +105,7 @@ void NavBuffer::clear() {
 template <typename S>
 bool NavBuffer::bracket(const Ring<S>& r, model::UtcNs t, double max_extra_s, std::size_t& k0,
                         std::size_t& k1, NavStatus& status) {
-  if (r.count == 0) {
+  if (r.count < 2) {  // one sample gives no rate and no interval: nothing to answer with
     status = NavStatus::empty;
     return false;
   }
@@ -69,7 +120,7 @@ bool NavBuffer::bracket(const Ring<S>& r, model::UtcNs t, double max_extra_s, st
       k0 = k1 = r.count - 1;
       return true;
     }
-    if (model::seconds_between(newest, t) > max_extra_s || r.count < 2) {
+    if (model::seconds_between(newest, t) > max_extra_s) {
       status = NavStatus::too_new;
       return false;
     }
@@ -102,9 +153,13 @@ double fraction(model::UtcNs t0, model::UtcNs t1, model::UtcNs t) {
 
 NavPosition NavBuffer::position_at(model::UtcNs t_utc_ns) const {
   const std::lock_guard lock(mutex_);
+  return position_locked(t_utc_ns);
+}
+
+NavPosition NavBuffer::position_locked(model::UtcNs t_utc_ns) const {
   NavPosition out;
   std::size_t k0 = 0, k1 = 0;
-  if (!bracket(pos_, t_utc_ns, max_extrapolation_s_, k0, k1, out.status)) {
+  if (!bracket(pos_, t_utc_ns, limits_.max_extrapolation_s(), k0, k1, out.status)) {
     if (pos_.count > 0) out.age_s = model::seconds_between(pos_.at(pos_.count - 1).t, t_utc_ns);
     return out;
   }
@@ -133,9 +188,13 @@ NavPosition NavBuffer::position_at(model::UtcNs t_utc_ns) const {
 
 NavAttitude NavBuffer::attitude_at(model::UtcNs t_utc_ns) const {
   const std::lock_guard lock(mutex_);
+  return attitude_locked(t_utc_ns);
+}
+
+NavAttitude NavBuffer::attitude_locked(model::UtcNs t_utc_ns) const {
   NavAttitude out;
   std::size_t k0 = 0, k1 = 0;
-  if (!bracket(att_, t_utc_ns, max_extrapolation_s_, k0, k1, out.status)) {
+  if (!bracket(att_, t_utc_ns, limits_.max_extrapolation_s(), k0, k1, out.status)) {
     if (att_.count > 0) out.age_s = model::seconds_between(att_.at(att_.count - 1).t, t_utc_ns);
     return out;
   }

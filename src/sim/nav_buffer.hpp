@@ -4,13 +4,19 @@
 // samples (ring buffers preallocated at construction: pushing and querying never allocate) and
 // interpolates linearly between them: latitude/longitude (longitude across the antimeridian),
 // heading across 0/360, roll, pitch, heave. Past the newest sample it extrapolates with the rate
-// of the last two samples for at most `max_extrapolation_s`; before the oldest it does not
-// extrapolate. Queries report the staleness age (query time minus the newest sample time).
+// of the last two samples for at most NavLimits::max_extrapolation_s(); before the oldest it does
+// not extrapolate; with fewer than two samples it answers nothing. Queries report the staleness
+// age (query time minus the newest sample time).
+// Usable navigation (one rule, for the daemon's scheduler and the sonar): nav_usability() below.
+// A full ring overwrites its oldest sample only when that sample is older than
+// NavLimits::retain_s before the newest; otherwise (a flood) the newest sample is replaced, so
+// the samples pings in flight still need stay (counted: replaced_newest()).
 // Times: model::UtcNs. Angles degrees (model::AttitudeSample conventions), heave metres up.
 // Thread safety: push and queries lock an internal mutex, so the daemon's I/O thread may push
 // while a worker thread queries.
 
 #include <cstddef>
+#include <cstdint>
 #include <mutex>
 #include <vector>
 
@@ -24,7 +30,26 @@ enum class NavStatus : std::uint8_t {
   extrapolated,   ///< past the newest sample, within max_extrapolation_s
   too_old,        ///< before the oldest sample held
   too_new,        ///< past the newest sample by more than max_extrapolation_s
-  empty,          ///< no sample yet
+  empty,          ///< fewer than two samples yet
+};
+
+/// The limits of usable navigation, from config `navigation.stale_after_s`.
+struct NavLimits {
+  /// Navigation older than this (s) at a ping is stale (0.01 .. 3600).
+  double stale_after_s = 0.5;
+  /// Samples younger than this (s) before the newest are never overwritten by a full ring:
+  /// pings in flight look back at most their latency plus the queue of jobs.
+  double retain_s = 10.0;
+  /// How far past the newest sample (s) the buffer extrapolates: twice stale_after_s, so a
+  /// stale ping (on_stale: flag) and each beam's receive time up to it still have motion.
+  [[nodiscard]] double max_extrapolation_s() const noexcept { return 2.0 * stale_after_s; }
+};
+
+/// What navigation a ping has at its time.
+enum class NavUsability : std::uint8_t {
+  usable = 0,  ///< position and attitude, neither older than stale_after_s
+  stale,       ///< both extrapolable, but one is older than stale_after_s
+  none,        ///< no position or no attitude (empty, before the oldest, past extrapolation)
 };
 
 /// Position of the reference point at a time.
@@ -54,16 +79,39 @@ struct NavAttitude {
   }
 };
 
+/// The navigation a ping has: usability and age (s; the older of position and attitude, 0 when
+/// the newest samples are after the ping, -1 when there is none).
+struct NavCheck {
+  NavUsability usability = NavUsability::none;
+  double age_s = -1.0;
+};
+
+/// The one rule of usable navigation: position and attitude queried at the same time.
+[[nodiscard]] NavCheck nav_usability(const NavPosition& position, const NavAttitude& attitude,
+                                     const NavLimits& limits) noexcept;
+
 class NavBuffer {
  public:
-  /// capacity >= 2 samples per ring; max_extrapolation_s >= 0.
-  explicit NavBuffer(std::size_t capacity = 4096, double max_extrapolation_s = 1.0);
+  /// capacity >= 2 samples per ring; limits.stale_after_s >= 0.
+  explicit NavBuffer(std::size_t capacity = 4096, NavLimits limits = {});
+  /// Limits of this stale_after_s (s), retain_s the default.
+  NavBuffer(std::size_t capacity, double stale_after_s)
+      : NavBuffer(capacity, NavLimits{stale_after_s}) {}
 
   /// Appends a fix. Samples must come in time order: one not newer than the newest is dropped
-  /// (returns false). A full ring overwrites its oldest sample.
+  /// (returns false). A full ring overwrites its oldest sample, or, when that one is younger
+  /// than retain_s before the newest, replaces the newest.
   bool push(const model::PositionSample& fix);
   bool push(const model::AttitudeSample& att);
   void clear();
+
+  /// nav_usability() of the position and attitude at t.
+  [[nodiscard]] NavCheck check(model::UtcNs t_utc_ns) const;
+  /// New limits (a configuration reload); thread safe like push.
+  void set_limits(const NavLimits& limits);
+  [[nodiscard]] NavLimits limits() const;
+  /// Samples that replaced the newest because the ring was full of needed ones (a flood).
+  [[nodiscard]] std::uint64_t replaced_newest() const;
 
   [[nodiscard]] NavPosition position_at(model::UtcNs t_utc_ns) const;
   [[nodiscard]] NavAttitude attitude_at(model::UtcNs t_utc_ns) const;
@@ -72,7 +120,7 @@ class NavBuffer {
   /// Time of the newest sample held (0 when empty).
   [[nodiscard]] model::UtcNs position_newest_utc_ns() const;
   [[nodiscard]] model::UtcNs attitude_newest_utc_ns() const;
-  [[nodiscard]] double max_extrapolation_s() const noexcept { return max_extrapolation_s_; }
+  [[nodiscard]] double max_extrapolation_s() const;
 
  private:
   struct Pos {
@@ -89,17 +137,22 @@ class NavBuffer {
     std::size_t head = 0;   // index of the oldest
     std::size_t count = 0;
     [[nodiscard]] const S& at(std::size_t k) const { return data[(head + k) % data.size()]; }
-    void push(const S& s);
+    /// Appends s; a full ring drops its oldest unless that is within retain_ns of s (then s
+    /// replaces the newest; returns false).
+    bool push(const S& s, std::int64_t retain_ns);
   };
   /// Finds the samples around t: index k with at(k).t <= t < at(k+1).t; fills status.
   template <typename S>
   static bool bracket(const Ring<S>& r, model::UtcNs t, double max_extra_s, std::size_t& k0,
                       std::size_t& k1, NavStatus& status);
+  [[nodiscard]] NavPosition position_locked(model::UtcNs t_utc_ns) const;
+  [[nodiscard]] NavAttitude attitude_locked(model::UtcNs t_utc_ns) const;
 
   mutable std::mutex mutex_;
   Ring<Pos> pos_;
   Ring<Att> att_;
-  double max_extrapolation_s_ = 1.0;
+  NavLimits limits_;
+  std::uint64_t replaced_newest_ = 0;
 };
 
 }  // namespace mbemu::sim

@@ -213,12 +213,14 @@ PingStatus Sonar::ping(model::UtcNs t_tx, const NavBuffer& nav, model::Ping& out
       truth_[b] = BeamTruth{};
     }
   };
-  if (!pos_true.usable() || !att_true.usable() || !pos_meas.usable() || !att_meas.usable()) {
+  const NavLimits nav_limits = nav.limits();
+  if (nav_usability(pos_true, att_true, nav_limits).usability == NavUsability::none ||
+      nav_usability(pos_meas, att_meas, nav_limits).usability == NavUsability::none) {
     out.position_status = 1;
     out.attitude_status = 1;
     invalidate_all(model::InvalidReason::nav_invalid);
-    next_interval_s_ = std::max(1.0 / p.max_ping_rate_hz, p.ping_overhead_s + 2.0 * p.max_range_m / 1500.0) /
-                       static_cast<double>(p.swaths_per_ping);
+    // Nothing was learnt about the depth: the interval stays the previous ping's (the first
+    // ping's is the one of the maximum range).
     out.ping_rate_hz = static_cast<float>(1.0 / next_interval_s_);
     return PingStatus::nav_invalid;
   }

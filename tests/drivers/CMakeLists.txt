@@ -1,3 +1,4 @@
 mbemu_add_test(test_drivers
   SOURCES test_parsers.cpp test_lexer.cpp test_nav_log.cpp test_nav_generator.cpp test_transports.cpp
-  LIBS mbemu::drivers)
+    test_nav_time.cpp
+  LIBS mbemu::drivers ZLIB::ZLIB)

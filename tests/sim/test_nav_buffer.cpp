@@ -24,7 +24,7 @@ model::PositionSample pos(model::UtcNs t, double lat, double lon) {
 }  // namespace
 
 TEST_CASE("Attitude interpolates linearly and heading wraps through north", "[sim]") {
-  sim::NavBuffer nav(16, 0.5);
+  sim::NavBuffer nav(16, 0.25);
   REQUIRE(nav.push(att(10 * kS, 1.0, 358.0)));
   REQUIRE(nav.push(att(11 * kS, 3.0, 2.0)));
   const sim::NavAttitude a = nav.attitude_at(10 * kS + kS / 4);
@@ -37,7 +37,7 @@ TEST_CASE("Attitude interpolates linearly and heading wraps through north", "[si
 }
 
 TEST_CASE("Queries past the newest sample extrapolate for a bounded time only", "[sim]") {
-  sim::NavBuffer nav(16, 0.5);
+  sim::NavBuffer nav(16, 0.25);  // stale after 0.25 s: extrapolation to 0.5 s
   nav.push(att(10 * kS, 1.0, 10.0));
   nav.push(att(11 * kS, 2.0, 20.0));
   const sim::NavAttitude e = nav.attitude_at(11 * kS + kS / 2);
@@ -64,11 +64,74 @@ TEST_CASE("Positions interpolate across the antimeridian and give speed and cour
 }
 
 TEST_CASE("Out-of-order samples are dropped and a full ring keeps the newest", "[sim]") {
-  sim::NavBuffer nav(4, 1.0);
+  sim::NavBuffer nav(4, sim::NavLimits{1.0, 2.0});  // samples older than 2 s may go
   for (int k = 0; k < 10; ++k) REQUIRE(nav.push(att(k * kS, k, 0.0)));
   CHECK_FALSE(nav.push(att(5 * kS, 0.0, 0.0)));
   CHECK(nav.attitude_count() == 4);
   CHECK(nav.attitude_at(5 * kS).status == sim::NavStatus::too_old);
   CHECK(nav.attitude_at(7 * kS + kS / 2).roll_deg == Approx(7.5));
   CHECK(nav.attitude_newest_utc_ns() == 9 * kS);
+}
+
+TEST_CASE("One sample gives no navigation", "[sim]") {
+  sim::NavBuffer nav(16, 0.5);
+  REQUIRE(nav.push(att(10 * kS, 1.0, 0.0)));
+  CHECK(nav.attitude_at(10 * kS).status == sim::NavStatus::empty);
+  REQUIRE(nav.push(att(11 * kS, 1.0, 0.0)));
+  CHECK(nav.attitude_at(10 * kS).status == sim::NavStatus::ok);
+}
+
+TEST_CASE("Usable navigation is one rule: fresh, stale but extrapolable, or none", "[sim]") {
+  // stale_after_s 1.2 (a 1 Hz GNSS): extrapolation to 2.4 s, so every ping the scheduler finds
+  // fresh is computable by the sonar.
+  sim::NavBuffer nav(16, 1.2);
+  CHECK(nav.max_extrapolation_s() == Approx(2.4));
+  CHECK(nav.check(10 * kS).usability == sim::NavUsability::none);
+  CHECK(nav.check(10 * kS).age_s == -1.0);
+  for (int k = 0; k < 3; ++k) {
+    REQUIRE(nav.push(pos(k * kS, 60.0 + k * 1e-5, 5.0)));
+    REQUIRE(nav.push(att(k * kS, 1.0, 10.0)));
+  }
+  const double age_s = GENERATE(0.5, 1.1, 1.19, 1.21, 2.39, 2.41);
+  const model::UtcNs t = 2 * kS + model::seconds_to_ns(age_s);
+  const sim::NavCheck c = nav.check(t);
+  const sim::NavUsability expected = age_s <= 1.2   ? sim::NavUsability::usable
+                                     : age_s <= 2.4 ? sim::NavUsability::stale
+                                                    : sim::NavUsability::none;
+  CHECK(c.usability == expected);
+  CHECK(c.age_s == Approx(age_s));
+  // The same rule on the samples themselves (what the sonar asks).
+  CHECK(sim::nav_usability(nav.position_at(t), nav.attitude_at(t), nav.limits()).usability ==
+        expected);
+  // A sample stated after the ping (the input's clock slightly ahead) is fresh.
+  CHECK(nav.check(kS).usability == sim::NavUsability::usable);
+  CHECK(nav.check(kS).age_s == 0.0);
+}
+
+TEST_CASE("A new stale_after_s moves the extrapolation limit", "[sim]") {
+  sim::NavBuffer nav(16, 0.5);
+  REQUIRE(nav.push(att(0, 1.0, 10.0)));
+  REQUIRE(nav.push(att(kS, 1.0, 10.0)));
+  CHECK(nav.attitude_at(kS + 1500 * kS / 1000).status == sim::NavStatus::too_new);
+  nav.set_limits(sim::NavLimits{1.0});
+  CHECK(nav.attitude_at(kS + 1500 * kS / 1000).status == sim::NavStatus::extrapolated);
+}
+
+TEST_CASE("A flood does not push out the samples pings in flight still need", "[sim]") {
+  // A ring of 8 keeping 10 s: 1 Hz samples at 0..3 s, then a flood of 100 samples 1 ms apart.
+  sim::NavBuffer nav(8, sim::NavLimits{1.0, 10.0});
+  for (int k = 0; k < 4; ++k) REQUIRE(nav.push(att(k * kS, k, 0.0)));
+  const model::UtcNs flood0 = 3 * kS;
+  for (int k = 1; k <= 100; ++k) REQUIRE(nav.push(att(flood0 + k * kS / 1000, 3.0, 0.0)));
+  // A ping at 0.5 s still interpolates between the samples at 0 and 1 s.
+  const sim::NavAttitude a = nav.attitude_at(kS / 2);
+  CHECK(a.status == sim::NavStatus::ok);
+  CHECK(a.roll_deg == Approx(0.5));
+  // The newest is the flood's last; the ones between were replaced (counted).
+  CHECK(nav.attitude_newest_utc_ns() == flood0 + 100 * kS / 1000);
+  CHECK(nav.attitude_count() == 8);
+  CHECK(nav.replaced_newest() == 96);
+  // Once the oldest is more than retain_s old, the ring moves on as before.
+  REQUIRE(nav.push(att(11 * kS, 11.0, 0.0)));
+  CHECK(nav.attitude_at(kS / 2).status == sim::NavStatus::too_old);
 }
