@@ -176,7 +176,9 @@ std::string read_gzip(const std::filesystem::path& path) {
     if (n == 0) break;
     content.append(chunk.data(), static_cast<std::size_t>(n));
   }
-  gzclose(gz);
+  // A file cut inside a gzip member reads to its end without error; closing says so.
+  if (gzclose(gz) != Z_OK)
+    throw model::ConfigError(path.string(), 0, "", "cannot decompress navigation log: truncated");
   return content;
 }
 

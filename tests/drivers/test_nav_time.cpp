@@ -101,8 +101,10 @@ TEST_CASE("An RMC dated 2099 is implausible and later fixes keep today's date", 
     CHECK(feed_line(d, gga(t), t + 100'000'000).status == ParseStatus::ok);
   }
   REQUIRE(fed.positions.size() == 6);  // RMC at t0 (no GGA yet), then the GGAs
-  for (std::size_t k = 1; k < fed.positions.size(); ++k)
-    CHECK(fed.positions[k].t_utc_ns - fed.positions[k - 1].t_utc_ns <= kNsPerSecond);
+  for (const auto& p : fed.positions) {  // all on 1 Aug 2014 (the RMC's date stayed the reference)
+    CHECK(p.t_utc_ns >= t0);
+    CHECK(p.t_utc_ns <= t0 + 5 * kNsPerSecond);
+  }
   CHECK(fed.positions.back().t_utc_ns == t0 + 5 * kNsPerSecond);
   CHECK(fed.jumps.empty());
   CHECK(d.counters().count(ParseStatus::implausible_time) == 1);
