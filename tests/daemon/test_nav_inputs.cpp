@@ -15,8 +15,6 @@
 #include <boost/asio/ip/multicast.hpp>
 
 #include <sched.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cstdlib>
 #include <memory>
@@ -30,6 +28,7 @@
 #include "src/daemon/log.hpp"
 #include "src/daemon/sim_engine.hpp"
 #include "src/model/config_error.hpp"
+#include "tests/child_process.hpp"
 #include "tests/daemon/doubles.hpp"
 #include "tests/daemon/e2e_support.hpp"
 #include "tests/sim/sim_fixtures.hpp"
@@ -323,14 +322,9 @@ int multicast_interface_child() {
 }  // namespace
 
 TEST_CASE("A UDP input joins its multicast group on the chosen interface", "[daemon]") {
-  const pid_t pid = ::fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) ::_exit(multicast_interface_child());
-  int status = 0;
-  REQUIRE(::waitpid(pid, &status, 0) == pid);
-  REQUIRE(WIFEXITED(status));
-  if (WEXITSTATUS(status) == kSkipExit) {
+  const int status = test::exit_status_in_child(multicast_interface_child);
+  if (status == kSkipExit) {
     MBEMU_SKIP("network namespaces or veth pairs are not available here");
   }
-  CHECK(WEXITSTATUS(status) == 0);
+  CHECK(status == 0);
 }

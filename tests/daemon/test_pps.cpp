@@ -471,8 +471,12 @@ TEST_CASE("pps: dcd on a pty (no modem lines) is logged as unavailable and the l
   // ZDA over the line still sets the clock (from its arrival).
   const int fd = ::open(b.c_str(), O_WRONLY | O_NOCTTY);
   REQUIRE(fd >= 0);
-  const std::string zda = test::nmea("GPZDA," + test::nmea_time(test::system_utc_ns()) +
-                                     ",12,12,2026,00,00");
+  // Today's date: a ZDA far from the sonar clock would be implausible (navigation.max_time_offset_s).
+  const mbemu::model::UtcNs now = test::system_utc_ns();
+  const mbemu::model::CivilTime today = mbemu::model::to_civil(now);
+  char date[16];
+  std::snprintf(date, sizeof date, ",%02d,%02d,%04d", today.day, today.month, today.year);
+  const std::string zda = test::nmea("GPZDA," + test::nmea_time(now) + date + ",00,00");
   REQUIRE(::write(fd, zda.data(), zda.size()) == static_cast<ssize_t>(zda.size()));
   for (int i = 0; i < 200 && daemon.counters().zda_used == 0; ++i)
     io.run_for(std::chrono::milliseconds(10));
