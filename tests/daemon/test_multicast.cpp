@@ -25,7 +25,6 @@
 #include "src/daemon/daemon.hpp"
 #include "src/daemon/log.hpp"
 #include "src/daemon/outputs.hpp"
-#include "tests/child_process.hpp"
 #include "tests/daemon/doubles.hpp"
 #include "tests/daemon/e2e_support.hpp"
 
@@ -93,10 +92,15 @@ int multicast_child() {
 
 TEST_CASE("KMALL reaches a multicast group listener, inside a private network namespace",
           "[daemon]") {
-  const int status = mbemu::test::exit_status_in_child(multicast_child);
-  if (status == kSkip) {
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) ::_exit(multicast_child());
+  int status = 0;
+  REQUIRE(::waitpid(pid, &status, 0) == pid);
+  REQUIRE(WIFEXITED(status));
+  if (WEXITSTATUS(status) == kSkip) {
     WARN("skipped: network namespaces are not available here");
     return;
   }
-  CHECK(status == 0);
+  CHECK(WEXITSTATUS(status) == 0);
 }
