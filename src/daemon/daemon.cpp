@@ -37,7 +37,7 @@ Daemon::Daemon(boost::asio::io_context& io, Clock& clock, DaemonConfig config,
                                             r.svp = svp_;
                                             r.svp_version = svp_version_;
                                           });
-  ping_loop_->set_navigation(config_.navigation.stale_after_s, config_.navigation.on_stale);
+  apply_navigation_settings();
   ping_loop_->set_physics_interval_s(engine_->initial_interval_s());
   fanout_ = std::make_unique<NavFanout>(clock_, clock_.make_timer(io_), outputs_, counters_,
                                         config_.outputs.position_rate_hz,
@@ -203,6 +203,21 @@ void Daemon::heading(model::UtcNs t_utc_ns, double heading_deg) {
   if (!nav_->push(a)) ++counters_.nav_out_of_order;
 }
 
+void Daemon::apply_navigation_settings() {
+  // The one rule of usable navigation (sim::nav_usability) takes its limits from the buffer,
+  // which the sonar reads too; the ping loop only decides what a stale deadline does.
+  nav_->set_limits(sim::NavLimits{config_.navigation.stale_after_s});
+  ping_loop_->set_on_stale(config_.navigation.on_stale);
+}
+
+void Daemon::time_jump(const std::string& input_name) {
+  if (shutting_down_) return;
+  ++counters_.nav_restarts;
+  nav_->clear();
+  newest_attitude_full_utc_ns_ = 0;
+  MBEMU_LOG(LogLevel::info, "navigation restarts: the time of input " << input_name << " jumped");
+}
+
 void Daemon::clock(const model::ClockSample& c, const std::string& input_name) {
   MBEMU_LOG(LogLevel::debug, "clock message from " << input_name << ": stated "
                                                    << model::to_iso8601(c.t_utc_ns) << ", arrived "
@@ -254,9 +269,10 @@ StatusSnapshot Daemon::status() const {
   StatusSnapshot s;
   s.ping_count = counters_.pings_out;
   s.ping_rate_hz = rate_.rate_hz();
-  s.nav_age_s = navigation_age_s(*nav_, clock_.now_utc_ns());
+  const sim::NavCheck nav = nav_->check(clock_.now_utc_ns());
+  s.nav_age_s = nav.age_s;
   s.nav_seen = s.nav_age_s >= 0.0;
-  s.nav_stale = navigation_stale(s.nav_age_s, config_.navigation.stale_after_s);
+  s.nav_stale = navigation_stale(nav);
   s.last_depth_m = last_depth_m_;
   s.pinging = control_.state().pinging && !shutting_down_;
   s.fault_active = any_fault(control_.state().faults);
@@ -325,7 +341,7 @@ void Daemon::reload(const DaemonConfig& fresh) {
   config_.faults = fresh.faults;
   config_.navigation.stale_after_s = fresh.navigation.stale_after_s;
   config_.navigation.on_stale = fresh.navigation.on_stale;
-  ping_loop_->set_navigation(config_.navigation.stale_after_s, config_.navigation.on_stale);
+  apply_navigation_settings();
   config_.status = fresh.status;
   LogLevel level = LogLevel::info;
   if (parse_log_level(fresh.status.log_level, level)) set_log_level(level);

@@ -103,6 +103,8 @@ class Daemon final : public NavSink {
   void heading(model::UtcNs t_utc_ns, double heading_deg) override;
   void clock(const model::ClockSample& clock, const std::string& input_name) override;
   void pps_edge(model::UtcNs t_local_utc_ns, const std::string& input_name) override;
+  /// Starts the navigation buffer again (the jumped input's samples no longer order with it).
+  void time_jump(const std::string& input_name) override;
   /// 1PPS on the ZDA input sets the offset now (fresh edges paired with ZDA).
   [[nodiscard]] bool pps_in_use() const noexcept { return discipline_ && discipline_->pps_in_use(); }
   /// The clock discipline (clock.source zda), or nullptr (system).
@@ -117,6 +119,8 @@ class Daemon final : public NavSink {
 
  private:
   void on_controls(const ControlState& before, const ControlState& after);
+  /// navigation.stale_after_s and on_stale (start and SIGHUP) to the buffer and the ping loop.
+  void apply_navigation_settings();
   void on_done(PingJob& job);
   void on_status();
   void maybe_finish_shutdown();

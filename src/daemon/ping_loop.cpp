@@ -8,14 +8,6 @@
 
 namespace mbemu::daemon {
 
-double navigation_age_s(const sim::NavBuffer& nav, model::UtcNs t_utc_ns) {
-  // Two samples of each are needed to interpolate (NavBuffer does not use a single sample).
-  if (nav.position_count() < 2 || nav.attitude_count() < 2) return -1.0;
-  const model::UtcNs oldest_newest =
-      std::min(nav.position_newest_utc_ns(), nav.attitude_newest_utc_ns());
-  return std::max(0.0, model::seconds_between(oldest_newest, t_utc_ns));
-}
-
 PingLoop::PingLoop(Clock& clock, std::unique_ptr<Timer> timer, PingWorker& worker,
                    const sim::NavBuffer& nav, const ControlModel& controls,
                    DaemonCounters& counters, TimingStats& timing, Prepare prepare)
@@ -58,8 +50,9 @@ void PingLoop::on_deadline() {
   timing_.wake_jitter.add(tick.lateness_ns);
   timer_->wait_until(scheduler_.deadline_utc_ns(), [this] { on_deadline(); });
 
-  const double age_s = navigation_age_s(nav_, tick.ping_utc_ns);
-  const bool stale = navigation_stale(age_s, stale_after_s_);
+  const sim::NavCheck nav = nav_.check(tick.ping_utc_ns);
+  const double age_s = nav.age_s;
+  const bool stale = navigation_stale(nav);
   if (stale != nav_stale_ || counters_.deadlines == 1) {
     // Logged on transitions only (and at the first deadline), never per ping.
     if (stale)

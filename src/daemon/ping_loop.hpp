@@ -23,14 +23,10 @@
 
 namespace mbemu::daemon {
 
-/// Age (s) at t_utc_ns of the older of the newest position and the newest attitude; < 0 while
-/// the buffer cannot interpolate (fewer than two samples of either). A sample stamped after t is
-/// fresh (0), not stale.
-[[nodiscard]] double navigation_age_s(const sim::NavBuffer& nav, model::UtcNs t_utc_ns);
-/// The stale rule (the single place it is decided in the daemon): no usable navigation, or older
-/// than stale_after_s.
-[[nodiscard]] inline bool navigation_stale(double age_s, double stale_after_s) noexcept {
-  return age_s < 0.0 || age_s > stale_after_s;
+/// The stale rule of the daemon: the navigation buffer's one rule of usable navigation
+/// (sim::nav_usability, the same the sonar applies), at the ping's time.
+[[nodiscard]] inline bool navigation_stale(const sim::NavCheck& check) noexcept {
+  return check.usability != sim::NavUsability::usable;
 }
 
 class PingLoop {
@@ -41,11 +37,9 @@ class PingLoop {
            const sim::NavBuffer& nav, const ControlModel& controls, DaemonCounters& counters,
            TimingStats& timing, Prepare prepare);
 
-  /// Navigation staleness settings (SIGHUP may change them).
-  void set_navigation(double stale_after_s, OnStale on_stale) noexcept {
-    stale_after_s_ = stale_after_s;
-    on_stale_ = on_stale;
-  }
+  /// What a stale deadline does (SIGHUP may change it); staleness itself is the navigation
+  /// buffer's rule, with the limits the daemon sets on the buffer.
+  void set_on_stale(OnStale on_stale) noexcept { on_stale_ = on_stale; }
   /// The sonar's physical interval after the last ping (s): ignored unless finite and > 0.
   void set_physics_interval_s(double s) noexcept;
   /// Starts the grid at now rounded up to the next whole millisecond. No-op while running.
@@ -71,7 +65,6 @@ class PingLoop {
   Prepare prepare_;
   PingScheduler scheduler_;
   double physics_interval_s_ = 1.0;
-  double stale_after_s_ = 1.0;
   OnStale on_stale_ = OnStale::stop;
   bool nav_stale_ = false;
   std::uint64_t sequence_ = 0;

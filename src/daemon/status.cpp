@@ -88,6 +88,9 @@ std::string format_status_log(const StatusView& v) {
     os << " | in " << in->name() << (ic.connected ? "" : " (disconnected)") << ": "
        << ic.accepted << " ok, " << ic.rejected << " rejected";
     for (const NamedCount& r : ic.rejected_by_reason) os << ' ' << r.name << '=' << r.count;
+    os << ", " << ic.ignored << " ignored";
+    for (const NamedCount& r : ic.ignored_by_reason) os << ' ' << r.name << '=' << r.count;
+    if (ic.time_jumps) os << ", " << ic.time_jumps << " time jumps";
   }
   for (const auto& o : v.outputs) {
     const OutputCounters oc = o->counters();

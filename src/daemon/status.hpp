@@ -30,6 +30,7 @@ struct DaemonCounters {
   std::uint64_t nav_invalid = 0;     ///< pings the engine computed without usable navigation
   std::uint64_t nav_dropped_fault = 0;  ///< samples dropped by the nav_dropout fault
   std::uint64_t nav_out_of_order = 0;   ///< samples not newer than the newest held
+  std::uint64_t nav_restarts = 0;       ///< navigation buffer cleared: an input's time jumped
   std::uint64_t positions = 0;
   std::uint64_t attitudes = 0;
   std::uint64_t headings = 0;
