@@ -8,4 +8,6 @@ list(APPEND MBEMU_DRIVERS_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/nav_log.cpp
   ${CMAKE_CURRENT_LIST_DIR}/nav_generator.cpp
   ${CMAKE_CURRENT_LIST_DIR}/transports.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/kongsberg_svp.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/kctrl_command.cpp
 )
