@@ -246,11 +246,14 @@ InputConfig read_input(MapReader m, const std::string& base_dir) {
   return in;
 }
 
-UdpOutputConfig read_udp_output(MapReader m, UdpOutputConfig d) {
+UdpOutputConfig read_udp_output(MapReader m, UdpOutputConfig d, bool kmall) {
   d.enabled = m.scalar<bool>("enabled", d.enabled);
   d.destination = read_endpoint(m, "destination_address", "destination_port", d.destination);
   d.multicast_ttl = static_cast<int>(m.integer("multicast_ttl", d.multicast_ttl, 0, 255));
   d.multicast_interface_address = m.text("multicast_interface_address", "");
+  if (kmall)
+    d.installation_interval_s =
+        m.number("installation_interval_s", d.installation_interval_s, 0.0, 86'400.0);
   m.finish();
   return d;
 }
@@ -326,8 +329,8 @@ DaemonConfig read_root(const YAML::Node& root, const std::string& name, const st
   }
   {
     MapReader m = top.map("outputs");
-    c.outputs.kmall_udp = read_udp_output(m.map("kmall_udp"), c.outputs.kmall_udp);
-    c.outputs.all_udp = read_udp_output(m.map("all_udp"), c.outputs.all_udp);
+    c.outputs.kmall_udp = read_udp_output(m.map("kmall_udp"), c.outputs.kmall_udp, true);
+    c.outputs.all_udp = read_udp_output(m.map("all_udp"), c.outputs.all_udp, false);
     {
       MapReader s = m.map("s7k_server");
       c.outputs.s7k_server.enabled = s.scalar<bool>("enabled", false);
@@ -364,6 +367,19 @@ DaemonConfig read_root(const YAML::Node& root, const std::string& name, const st
     c.modbus.enabled = m.scalar<bool>("enabled", false);
     c.modbus.bind = read_endpoint(m, "bind_address", "port", c.modbus.bind);
     c.modbus.max_clients = static_cast<int>(m.integer("max_clients", 4, 1, 64));
+    m.finish();
+  }
+  {
+    MapReader m = top.map("kcontroller");
+    auto& k = c.kcontroller;
+    k.enabled = m.scalar<bool>("enabled", k.enabled);
+    k.bind.address = m.text("bind_address", k.bind.address);
+    if (k.bind.address.empty()) m.fail("bind_address", m.child("bind_address"), "address is empty");
+    k.bind.port = static_cast<std::uint16_t>(m.integer("port", k.bind.port, 0, 65535));
+    k.reply_port = static_cast<std::uint16_t>(m.integer("reply_port", 0, 0, 65535));
+    k.sounder_name = m.text("sounder_name", "");
+    if (k.sounder_name.find_first_of(",*$\r\n") != std::string::npos)
+      m.fail("sounder_name", m.child("sounder_name"), "no ',', '*', '$' or line breaks");
     m.finish();
   }
   {

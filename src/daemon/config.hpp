@@ -101,7 +101,9 @@ struct SoundVelocityConfig {
   double constant_speed_m_s = 1500.0;
   std::string watch_file;          ///< re-read when it changes ("" = no watch)
   double watch_interval_s = 1.0;
-  std::optional<Endpoint> udp_listen;  ///< profiles received as datagrams (ASVP/CSV text)
+  /// profiles received as datagrams: ASVP/CSV text or Kongsberg S00/S01/S10/S12 sentences (the
+  /// SIS 4 profile input; SIS 4's own port is 4001), and SIS 4's $SMR20 profile request
+  std::optional<Endpoint> udp_listen;
   bool operator==(const SoundVelocityConfig&) const = default;
 };
 
@@ -126,6 +128,9 @@ struct UdpOutputConfig {
   Endpoint destination;
   int multicast_ttl = 1;          ///< used when destination is a multicast group
   std::string multicast_interface_address;  ///< "" = the system's default
+  /// KMALL only: #IIP and #IOP again every this many seconds (0 = only at start, on request
+  /// and on a runtime change), so a listener that joins late learns the installation.
+  double installation_interval_s = 10.0;
   bool operator==(const UdpOutputConfig&) const = default;
 };
 
@@ -160,6 +165,16 @@ struct ModbusConfig {
   Endpoint bind{"127.0.0.1", 1502};
   int max_clients = 4;
   bool operator==(const ModbusConfig&) const = default;
+};
+
+/// The K-Controller-style control port (docs/kcontroller.md): $KSSIS commands and Kongsberg
+/// profile sentences over UDP, replies to the sender.
+struct KControllerConfig {
+  bool enabled = true;
+  Endpoint bind{"127.0.0.1", 14002};  ///< port 0 = any free port (tests)
+  std::uint16_t reply_port = 0;       ///< replies to the sender's port when 0, else to this port
+  std::string sounder_name;           ///< "" = EM<model number>_<system id>, e.g. EM2040_1
+  bool operator==(const KControllerConfig&) const = default;
 };
 
 /// Faults that can also be switched at run time through Modbus.
@@ -207,6 +222,7 @@ struct DaemonConfig {
   NavigationConfig navigation;
   OutputsConfig outputs;
   ModbusConfig modbus;
+  KControllerConfig kcontroller;
   FaultConfig faults;
   StatusConfig status;
   ClockConfig clock;

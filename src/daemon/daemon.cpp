@@ -90,10 +90,7 @@ void Daemon::start() {
     dated.t_utc_ns = now;
     svp_ = std::make_shared<const model::SoundVelocityProfile>(std::move(dated));
   }
-  for (auto& o : outputs_) {
-    o->installation(installation_);
-    o->svp(*svp_);
-  }
+  announce();
   last_status_utc_ns_ = now;
   status_deadline_utc_ns_ = now + model::seconds_to_ns(config_.status.log_interval_s);
   status_timer_->wait_until(status_deadline_utc_ns_, [this] { on_status(); });
@@ -498,6 +495,13 @@ void Daemon::set_svp(model::SoundVelocityProfile profile, const std::string& sou
                                                            << " m/s; used from the next ping");
 }
 
+void Daemon::announce() {
+  for (auto& o : outputs_) {
+    o->installation(installation_);
+    o->svp(*svp_);
+  }
+}
+
 void Daemon::reload(const DaemonConfig& fresh) {
   ++counters_.reloads;
   ControlState c = controls_from(fresh, controls_.pinging);
@@ -530,6 +534,7 @@ void Daemon::reload(const DaemonConfig& fresh) {
   if (!(fresh.navigation.inputs == config_.navigation.inputs)) restart += " navigation.inputs";
   if (!(fresh.outputs == config_.outputs)) restart += " outputs";
   if (!(fresh.modbus == config_.modbus)) restart += " modbus";
+  if (!(fresh.kcontroller == config_.kcontroller)) restart += " kcontroller";
   ClockConfig ka = fresh.clock;
   ClockConfig kb = config_.clock;
   ka.line = kb.line = 0;

@@ -95,6 +95,9 @@ class Daemon final : public NavSink {
   /// A new profile for the sonar (file watch, UDP, SIGHUP). `source` names it in the log.
   void set_svp(model::SoundVelocityProfile profile, const std::string& source);
   void count_svp_rejected() noexcept { ++counters_.svp_rejected; }
+  /// Sends the installation and the current profile to every output again, as a sonar does on
+  /// request (K-Controller 454, SIS 4 $SMR20): KMALL #IIP/#IOP/#SVP, .all installation and 'U'.
+  void announce();
   /// Applies what can change at run time from a freshly read configuration (SIGHUP) and logs
   /// what needs a restart.
   void reload(const DaemonConfig& fresh);

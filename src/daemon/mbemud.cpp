@@ -61,6 +61,34 @@ Environment load_environment(const DaemonConfig& c) {
   return env;
 }
 
+std::unique_ptr<KongsbergCommands> make_kongsberg_commands(const DaemonConfig& cfg,
+                                                           const model::Installation& inst,
+                                                           Daemon& d) {
+  KControllerHooks h;
+  h.set_pinging = [&d](bool on) {
+    ControlState c = d.controls();
+    c.pinging = on;
+    d.apply_controls(c);
+  };
+  h.pinging = [&d] { return d.controls().pinging; };
+  h.push_svp = [&d](model::SoundVelocityProfile p, const std::string& source) {
+    d.set_svp(std::move(p), source);
+  };
+  h.svp_rejected = [&d] { d.count_svp_rejected(); };
+  h.resend_installation_and_svp = [&d] { d.announce(); };
+  // Recording and water column cannot be switched at run time yet: 473/460/461 not_emulated.
+  h.data_destination = cfg.outputs.kmall_udp.destination;
+  SounderIdentity who;
+  who.type = "EM" + std::to_string(inst.model_number);
+  who.name = cfg.kcontroller.sounder_name.empty()
+                 ? who.type + "_" + std::to_string(inst.system_id)
+                 : cfg.kcontroller.sounder_name;
+  who.model_number = inst.model_number;
+  who.system_id = inst.system_id;
+  who.description = inst.model_name + " (mbemu)";
+  return std::make_unique<KongsbergCommands>(std::move(h), std::move(who));
+}
+
 Mbemud::Mbemud(boost::asio::io_context& io, Clock& clock, DaemonConfig config) {
   env_ = load_environment(config);
   std::shared_ptr<const core::Tracer> tracer;
@@ -97,18 +125,26 @@ Mbemud::Mbemud(boost::asio::io_context& io, Clock& clock, DaemonConfig config) {
   if (!cfg.sound_velocity.watch_file.empty())
     svp_watch_ = std::make_unique<SvpFileWatch>(io, sonar, cfg.sound_velocity.watch_file,
                                                 cfg.sound_velocity.watch_interval_s, *daemon_);
+  kongsberg_ = make_kongsberg_commands(cfg, env_.sonar.installation, *daemon_);
   if (cfg.sound_velocity.udp_listen)
-    svp_udp_ = std::make_unique<SvpUdpListener>(io, *cfg.sound_velocity.udp_listen, *daemon_, file);
+    svp_udp_ = std::make_unique<SvpUdpListener>(io, *cfg.sound_velocity.udp_listen, *daemon_, file,
+                                                kongsberg_.get());
+  if (cfg.kcontroller.enabled) {
+    kcontroller_ = std::make_unique<KControllerServer>(io, cfg.kcontroller, *kongsberg_, file);
+    kongsberg_->set_command_port(kcontroller_->port());
+  }
 }
 
 Mbemud::~Mbemud() {
   if (svp_watch_) svp_watch_->stop();
   if (svp_udp_) svp_udp_->stop();
+  if (kcontroller_) kcontroller_->stop();
 }
 
 void Mbemud::shutdown(std::function<void()> done) {
   if (svp_watch_) svp_watch_->stop();
   if (svp_udp_) svp_udp_->stop();
+  if (kcontroller_) kcontroller_->stop();
   daemon_->shutdown(std::move(done));
 }
 

@@ -13,6 +13,7 @@
 #include "src/daemon/clock.hpp"
 #include "src/daemon/config.hpp"
 #include "src/daemon/daemon.hpp"
+#include "src/daemon/kcontroller.hpp"
 #include "src/daemon/svp_sources.hpp"
 #include "src/model/installation.hpp"
 #include "src/model/svp.hpp"
@@ -31,6 +32,14 @@ struct Environment {
 /// Loads terrain, profile and sonar preset/simulation files. Throws model::ConfigError.
 [[nodiscard]] Environment load_environment(const DaemonConfig& config);
 
+/// The Kongsberg text handler of the K-Controller and profile ports, its hooks wired to today's
+/// Daemon API (to be re-pointed at the control model): 458/457 toggle ControlState::pinging,
+/// profiles go to set_svp, 454/$SMR20 to announce(); recording and water column are not
+/// switchable at run time yet. The sounder is named by kcontroller.sounder_name or
+/// EM<model>_<system id>.
+[[nodiscard]] std::unique_ptr<KongsbergCommands> make_kongsberg_commands(
+    const DaemonConfig& config, const model::Installation& installation, Daemon& daemon);
+
 class Mbemud {
  public:
   /// Builds everything and opens every socket, port and file; call start() to run.
@@ -47,12 +56,20 @@ class Mbemud {
   [[nodiscard]] std::uint16_t svp_udp_port() const noexcept {
     return svp_udp_ ? svp_udp_->port() : 0;
   }
+  /// The K-Controller port as bound (0 when disabled).
+  [[nodiscard]] std::uint16_t kcontroller_port() const noexcept {
+    return kcontroller_ ? kcontroller_->port() : 0;
+  }
+  /// What the K-Controller and profile ports did with Kongsberg text.
+  [[nodiscard]] const KongsbergCommands& kongsberg() const noexcept { return *kongsberg_; }
 
  private:
   Environment env_;
   std::unique_ptr<Daemon> daemon_;
   std::unique_ptr<SvpFileWatch> svp_watch_;
+  std::unique_ptr<KongsbergCommands> kongsberg_;
   std::unique_ptr<SvpUdpListener> svp_udp_;
+  std::unique_ptr<KControllerServer> kcontroller_;
 };
 
 }  // namespace mbemu::daemon

@@ -38,18 +38,28 @@ auto with_key(const std::string& file, const std::string& section, F&& make) {
 class KmallUdpOutput final : public Output {
  public:
   KmallUdpOutput(boost::asio::io_context& io, const protocols::kmall::UdpSenderConfig& c,
-                 Clock& clock)
-      : sender_(io, c), clock_(clock) {
+                 Clock& clock, double installation_interval_s)
+      : sender_(io, c), clock_(clock), timer_(clock.make_timer(io)),
+        interval_ns_(model::seconds_to_ns(installation_interval_s)) {
     buf_.reserve(1 << 16);
+    settings_.tx_sectors.resize(1);
   }
+  ~KmallUdpOutput() override { timer_->cancel(); }
   [[nodiscard]] const std::string& name() const noexcept override { return name_; }
+  /// At start and on request: #IIP, and #IOP once a ping has told the runtime settings.
   void installation(const model::Installation& inst) override {
+    inst_ = inst;
     id_ = protocols::kmall::identity_of(inst);
-    buf_.clear();
-    protocols::kmall::encode_iip(inst, clock_.now_utc_ns(), buf_);
-    (void)sender_.send(buf_);
+    send_installation();
+    if (interval_ns_ > 0 && !periodic_) {
+      periodic_ = true;
+      next_utc_ns_ = clock_.now_utc_ns() + interval_ns_;
+      timer_->wait_until(next_utc_ns_, [this] { on_interval(); });
+    }
   }
   void ping(const model::Ping& p) override {
+    // A runtime setting changed (or the first ping): the listeners get #IIP and #IOP again.
+    if (keep_settings(p)) send_installation();
     buf_.clear();
     protocols::kmall::encode_mrz(swaths_.refer(p), buf_);
     (void)sender_.send(buf_);
@@ -87,12 +97,68 @@ class KmallUdpOutput final : public Output {
     c.bytes = s.bytes_sent;
     return c;
   }
-  void close() noexcept override {}
+  void close() noexcept override {
+    closed_ = true;
+    timer_->cancel();
+  }
 
  private:
+  void send_installation() {
+    const model::UtcNs now = clock_.now_utc_ns();
+    buf_.clear();
+    protocols::kmall::encode_iip(inst_, now, buf_);
+    (void)sender_.send(buf_);
+    if (!have_settings_) return;
+    buf_.clear();
+    protocols::kmall::encode_iop(settings_, now, buf_);
+    (void)sender_.send(buf_);
+  }
+  void on_interval() {
+    if (closed_) return;
+    send_installation();
+    next_utc_ns_ += interval_ns_;  // absolute deadlines; a late wake skips to the next one
+    const model::UtcNs now = clock_.now_utc_ns();
+    if (next_utc_ns_ <= now) next_utc_ns_ = now + interval_ns_;
+    timer_->wait_until(next_utc_ns_, [this] { on_interval(); });
+  }
+  /// Copies what #IOP reports from a ping; true when it differs from what was kept (or none
+  /// was). Ping rate and sound speed at the transducer follow the water, not the operator, so
+  /// they are reported but do not count as a change.
+  bool keep_settings(const model::Ping& p) noexcept {
+    const float f_hz = p.tx_sectors.empty() ? 0.0F : p.tx_sectors.front().centre_frequency_hz;
+    const bool changed = !have_settings_ ||
+                         p.max_coverage_port_deg != settings_.max_coverage_port_deg ||
+                         p.max_coverage_stbd_deg != settings_.max_coverage_stbd_deg ||
+                         p.min_depth_m != settings_.min_depth_m ||
+                         p.max_depth_m != settings_.max_depth_m ||
+                         p.depth_mode != settings_.depth_mode ||
+                         f_hz != settings_.tx_sectors.front().centre_frequency_hz;
+    settings_.system_id = p.system_id;
+    settings_.model_number = p.model_number;
+    settings_.max_coverage_port_deg = p.max_coverage_port_deg;
+    settings_.max_coverage_stbd_deg = p.max_coverage_stbd_deg;
+    settings_.min_depth_m = p.min_depth_m;
+    settings_.max_depth_m = p.max_depth_m;
+    settings_.depth_mode = p.depth_mode;
+    settings_.ping_rate_hz = p.ping_rate_hz;
+    settings_.absorption_db_per_km = p.absorption_db_per_km;
+    settings_.sound_speed_at_tx_m_s = p.sound_speed_at_tx_m_s;
+    settings_.tx_sectors.front().centre_frequency_hz = f_hz;
+    have_settings_ = true;
+    return changed;
+  }
+
   std::string name_ = "kmall_udp";
   protocols::kmall::UdpSender sender_;
   Clock& clock_;
+  std::unique_ptr<Timer> timer_;
+  std::int64_t interval_ns_;
+  model::UtcNs next_utc_ns_ = 0;
+  bool periodic_ = false;
+  bool closed_ = false;
+  model::Installation inst_;
+  model::Ping settings_;  ///< the runtime settings of the newest ping (one tx sector, no beams)
+  bool have_settings_ = false;
   protocols::kmall::Identity id_;
   protocols::SwathReferencer swaths_;  // later swaths of a ping re its first, as a PU sends them
   std::vector<std::uint8_t> buf_;
@@ -441,8 +507,9 @@ std::unique_ptr<Output> make_kmall_udp_output(boost::asio::io_context& io,
   c.port = config.destination.port;
   c.multicast_ttl = config.multicast_ttl;
   c.multicast_interface = config.multicast_interface_address;
-  return with_key(config_file, "outputs.kmall_udp",
-                  [&] { return std::make_unique<KmallUdpOutput>(io, c, clock); });
+  return with_key(config_file, "outputs.kmall_udp", [&] {
+    return std::make_unique<KmallUdpOutput>(io, c, clock, config.installation_interval_s);
+  });
 }
 
 std::unique_ptr<Output> make_all_udp_output(boost::asio::io_context& io,

@@ -18,8 +18,12 @@
 
 namespace mbemu::daemon {
 
-/// KMALL over UDP: #IIP at start, #MRZ per ping, #SPO per position, #SKM per attitude batch,
-/// #SVP per profile. Throws model::ConfigError (outputs.kmall_udp.*) for a bad address.
+/// KMALL over UDP: #MRZ per ping, #SPO per position, #SKM per attitude batch, #SVP per profile;
+/// #IIP at start and on every installation() call (start, K-Controller 454), each followed by
+/// #IOP once a ping has given the runtime settings; both again with the first ping, whenever a
+/// runtime setting changes (swath limits, depth range, depth mode, frequency) and every
+/// config.installation_interval_s (0 = never) on `clock`.
+/// Throws model::ConfigError (outputs.kmall_udp.*) for a bad address.
 [[nodiscard]] std::unique_ptr<Output> make_kmall_udp_output(boost::asio::io_context& io,
                                                             const UdpOutputConfig& config,
                                                             Clock& clock,

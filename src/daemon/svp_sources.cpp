@@ -4,6 +4,7 @@
 #include <string_view>
 
 #include "src/daemon/daemon.hpp"
+#include "src/daemon/kcontroller.hpp"
 #include "src/daemon/log.hpp"
 #include "src/geo/svp_file.hpp"
 #include "src/model/config_error.hpp"
@@ -66,21 +67,11 @@ void SvpFileWatch::check() {
 }
 
 SvpUdpListener::SvpUdpListener(boost::asio::io_context& io, const Endpoint& listen,
-                               Daemon& daemon, const std::string& config_file)
-    : socket_(io), daemon_(daemon) {
-  boost::system::error_code ec;
-  const auto addr = boost::asio::ip::make_address(listen.address, ec);
-  if (ec)
-    throw model::ConfigError(config_file, 0, "sound_velocity.udp_listen_address",
-                             "'" + listen.address + "' is not an IP address");
-  const boost::asio::ip::udp::endpoint ep(addr, listen.port);
-  socket_.open(ep.protocol(), ec);
-  if (!ec) socket_.bind(ep, ec);
-  if (ec)
-    throw model::ConfigError(config_file, 0, "sound_velocity.udp_listen_port",
-                             "cannot bind " + listen.address + ":" + std::to_string(listen.port) +
-                                 ": " + ec.message());
-  port_ = socket_.local_endpoint().port();
+                               Daemon& daemon, const std::string& config_file,
+                               KongsbergCommands* kongsberg)
+    : socket_(io), daemon_(daemon), kongsberg_(kongsberg) {
+  port_ = bind_udp_listener(socket_, listen, config_file, "sound_velocity.udp_listen_address",
+                            "sound_velocity.udp_listen_port");
   receive();
 }
 
@@ -97,11 +88,15 @@ void SvpUdpListener::receive() {
         if (!ec) {
           const std::string name = "udp:" + sender_.address().to_string() + ":" +
                                    std::to_string(sender_.port());
-          try {
-            daemon_.set_svp(geo::parse_svp(std::string(buf_.data(), n), name), name);
-          } catch (const std::exception& e) {
-            daemon_.count_svp_rejected();
-            MBEMU_LOG(LogLevel::warning, "sound velocity: datagram rejected: " << e.what());
+          const std::string_view text(buf_.data(), n);
+          // Kongsberg text is acted on and counted there (nothing on this port replies).
+          if (kongsberg_ == nullptr || !kongsberg_->handle(text, name, reply_)) {
+            try {
+              daemon_.set_svp(geo::parse_svp(std::string(text), name), name);
+            } catch (const std::exception& e) {
+              daemon_.count_svp_rejected();
+              MBEMU_LOG(LogLevel::warning, "sound velocity: datagram rejected: " << e.what());
+            }
           }
         }
         receive();

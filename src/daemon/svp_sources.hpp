@@ -4,7 +4,9 @@
 //    when its modification time or size changes, and the change is at least one interval old
 //    (so a file being written is not read half way), it is read and handed to the daemon;
 //  - SvpUdpListener: one profile per UDP datagram, as the text of such a file (an SVP editor
-//    sending a cast to SIS sends the .asvp text).
+//    sending a cast to SIS sends the .asvp text), or Kongsberg text handed to KongsbergCommands
+//    (S00/S01/S10/S12 profile sentences as Sound Speed Manager sends them to SIS 4, and SIS 4's
+//    $SMR20 profile request).
 // A profile that does not load is logged with file and line, counted, and the previous profile
 // stays in use. Thread safety: io thread only.
 
@@ -19,6 +21,7 @@
 namespace mbemu::daemon {
 
 class Daemon;
+class KongsbergCommands;
 
 class SvpFileWatch {
  public:
@@ -44,8 +47,9 @@ class SvpFileWatch {
 class SvpUdpListener {
  public:
   /// Throws model::ConfigError (key sound_velocity.udp_listen_address) when it cannot bind.
+  /// Datagrams starting with '$' go to `kongsberg` when given.
   SvpUdpListener(boost::asio::io_context& io, const Endpoint& listen, Daemon& daemon,
-                 const std::string& config_file);
+                 const std::string& config_file, KongsbergCommands* kongsberg = nullptr);
   void stop() noexcept;
   [[nodiscard]] std::uint16_t port() const noexcept { return port_; }
 
@@ -54,7 +58,9 @@ class SvpUdpListener {
   boost::asio::ip::udp::socket socket_;
   boost::asio::ip::udp::endpoint sender_;
   std::array<char, 65536> buf_{};
+  std::string reply_;
   Daemon& daemon_;
+  KongsbergCommands* kongsberg_;
   std::uint16_t port_ = 0;
 };
 

@@ -11,5 +11,6 @@ mbemu_add_test(test_daemon
     test_multicast.cpp
     test_clock.cpp
     test_pps.cpp
+    test_kcontroller.cpp
   LIBS mbemu::daemon mbemu_modbus)
 add_dependencies(test_daemon mbemud)  # the SIGTERM test runs the executable

@@ -70,7 +70,8 @@ TEST_CASE("NMEA over UDP drives pings; 7k subscribers, recordings and bad input 
   const std::uint16_t kmall_port = kmall_rx.local_endpoint().port();
 
   std::ostringstream cfg;
-  cfg << "sonar: {preset: em2040, ship_name: E2E}\n"
+  cfg << "kcontroller: {port: 0}\n"  // the default 14002 would collide between parallel tests
+      << "sonar: {preset: em2040, ship_name: E2E}\n"
       << "terrain: {file: " << bag.string() << "}\n"
       << "ping: {max_rate_hz: 10}\n"
       << "navigation:\n  stale_after_s: 1.0\n  inputs:\n"
@@ -310,7 +311,8 @@ TEST_CASE("SIGTERM stops the mbemud executable with complete recordings", "[daem
   REQUIRE(std::filesystem::exists(exe));
   const auto dir = test::temp_dir("mbemud-term");
   std::ostringstream cfg;
-  cfg << "sonar: {preset: em2040}\n"
+  cfg << "kcontroller: {port: 0}\n"  // the default 14002 would collide between parallel tests
+      << "sonar: {preset: em2040}\n"
       << "terrain: {file: " << bag.string() << "}\n"
       << "navigation:\n  inputs:\n    - name: nav\n      type: builtin\n      builtin:\n"
       << "        waypoints_deg: [[65.3083176, -168.4078415], [65.3076116, -168.3671228]]\n"
@@ -400,7 +402,8 @@ TEST_CASE("NMEA over a serial line (a socat pty pair) drives pings at the input 
   const std::string& b = pty.b();
 
   std::ostringstream cfg;
-  cfg << "sonar: {preset: em2040}\n"
+  cfg << "kcontroller: {port: 0}\n"  // the default 14002 would collide between parallel tests
+      << "sonar: {preset: em2040}\n"
       << "terrain: {file: " << bag.string() << "}\n"
       << "ping: {max_rate_hz: 10}\n"
       << "navigation:\n  inputs:\n"
@@ -490,7 +493,8 @@ TEST_CASE("A TCP navigation input reconnects after the server drops it; pinging 
   asio::io_context io;
   tcp::acceptor server(io, {asio::ip::make_address("127.0.0.1"), 0});
   std::ostringstream cfg;
-  cfg << "sonar: {preset: em2040}\n"
+  cfg << "kcontroller: {port: 0}\n"  // the default 14002 would collide between parallel tests
+      << "sonar: {preset: em2040}\n"
       << "terrain: {file: " << bag.string() << "}\n"
       << "ping: {max_rate_hz: 10}\n"
       << "navigation:\n  stale_after_s: 0.5\n  inputs:\n"
@@ -554,7 +558,8 @@ TEST_CASE("A replayed Seapath log, moved onto the survey, drives pings along its
   mbemu::daemon::set_log_level(mbemu::daemon::LogLevel::error);
   const auto dir = test::temp_dir("mbemud-replay");
   std::ostringstream cfg;
-  cfg << "sonar: {preset: em2040}\n"
+  cfg << "kcontroller: {port: 0}\n"  // the default 14002 would collide between parallel tests
+      << "sonar: {preset: em2040}\n"
       << "terrain: {file: " << bag.string() << "}\n"
       << "ping: {max_rate_hz: 10}\n"
       << "navigation:\n  inputs:\n"

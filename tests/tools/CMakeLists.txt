@@ -2,3 +2,13 @@
 mbemu_add_test(test_tools SOURCES test_trace_cli.cpp LIBS mbemu::model)
 add_dependencies(test_tools mbemu)
 target_compile_definitions(test_tools PRIVATE MBEMU_TOOL="$<TARGET_FILE:mbemu>")
+
+# Sound Speed Manager (its own library, ../shared/tools/ssm) against the mbemud executable.
+foreach(mode sis5 sis4)
+  add_test(NAME ssm_${mode}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ssm_check.sh ${mode} $<TARGET_FILE:mbemud>
+      ${PROJECT_SOURCE_DIR}/../shared/tools/ssm
+      ${PROJECT_SOURCE_DIR}/../shared/data/terrain/JD211_public_Release_1-4_UTM.bag)
+  set_tests_properties(ssm_${mode} PROPERTIES SKIP_REGULAR_EXPRESSION "MBEMU-SKIPPED:" TIMEOUT 180
+    LABELS slow)
+endforeach()
