@@ -21,6 +21,7 @@ packages=(
   libeigen3-dev libgdal-dev libgeographiclib-dev libnanoflann-dev
   libyaml-cpp-dev libboost-dev libmodbus-dev catch2
   socat iproute2
+  python3-bs4  # Sound Speed Manager's library imports it (tests ssm_*; its other packages: run.sh)
 )
 missing=()
 for p in "${packages[@]}"; do

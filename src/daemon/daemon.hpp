@@ -96,7 +96,8 @@ class Daemon final : public NavSink {
   void set_svp(model::SoundVelocityProfile profile, const std::string& source);
   void count_svp_rejected() noexcept { ++counters_.svp_rejected; }
   /// Sends the installation and the current profile to every output again, as a sonar does on
-  /// request (K-Controller 454, SIS 4 $SMR20): KMALL #IIP/#IOP/#SVP, .all installation and 'U'.
+  /// request (K-Controller 454, SIS 4 $SMR20): KMALL #IIP/#IOP/#SVP, .all 'U'
+  /// (its encoder writes the installation datagram once), 7k 7001/7030/1010.
   void announce();
   /// Applies what can change at run time from a freshly read configuration (SIGHUP) and logs
   /// what needs a restart.

@@ -8,6 +8,7 @@
 # no listener error in its RESULT line. Prints CTest's skip marker when SSM or the data is absent.
 set -euo pipefail
 mode=$1 mbemud=$2 ssm=$3 bag=$4
+bag=$(realpath -m "$bag")
 skip() { echo "MBEMU-SKIPPED: $*"; exit 0; }
 [[ -x "$ssm/run.sh" ]] || skip "Sound Speed Manager is not in $ssm"
 [[ -f "$bag" ]] || skip "data file $bag is missing"
