@@ -6,25 +6,17 @@
 namespace mbemu::drivers {
 namespace {
 
-bool blank(char c) noexcept { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
-
-std::string_view trim(std::string_view s) noexcept {
-  while (!s.empty() && blank(s.front())) s.remove_prefix(1);
-  while (!s.empty() && blank(s.back())) s.remove_suffix(1);
-  return s;
-}
-
 bool letter(char c) noexcept { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z'); }
 
 }  // namespace
 
 bool looks_like_kssis(std::string_view text) noexcept {
-  return trim(text).substr(0, 7) == "$KSSIS,";
+  return trim_blanks(text).substr(0, 7) == "$KSSIS,";
 }
 
 ParseStatus parse_kssis(std::string_view text, KssisCommand& out) noexcept {
   out = KssisCommand{};
-  text = trim(text);
+  text = trim_blanks(text);
   if (!looks_like_kssis(text)) return ParseStatus::bad_frame;
   std::string_view body = text.substr(1);
   if (text.find('*') != std::string_view::npos) {
@@ -34,7 +26,7 @@ ParseStatus parse_kssis(std::string_view text, KssisCommand& out) noexcept {
   std::size_t field = 0;
   while (true) {
     const std::size_t comma = body.find(',');
-    const std::string_view f = trim(body.substr(0, comma));
+    const std::string_view f = trim_blanks(body.substr(0, comma));
     if (field == 0) {
       if (f.empty()) return ParseStatus::too_few_fields;
       const auto code = nmea::parse_int(f);
@@ -53,7 +45,7 @@ ParseStatus parse_kssis(std::string_view text, KssisCommand& out) noexcept {
 }
 
 bool looks_like_r20(std::string_view text) noexcept {
-  text = trim(text);
+  text = trim_blanks(text);
   return text.size() >= 7 && text[0] == '$' && letter(text[1]) && letter(text[2]) &&
          text.substr(3, 4) == "R20,";
 }
@@ -67,7 +59,7 @@ ParseStatus parse_r20(std::string_view text, int& model_number) noexcept {
   if (at == std::string_view::npos) return ParseStatus::bad_field;
   std::string_view v = body.substr(at + 4);
   v = v.substr(0, v.find(','));
-  const auto n = nmea::parse_int(trim(v));
+  const auto n = nmea::parse_int(trim_blanks(v));
   if (!n || *n <= 0 || *n > 99'999) return ParseStatus::bad_field;
   model_number = static_cast<int>(*n);
   return ParseStatus::ok;

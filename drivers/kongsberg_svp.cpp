@@ -10,19 +10,6 @@ namespace {
 
 bool blank(char c) noexcept { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
 
-std::string_view trim(std::string_view s) noexcept {
-  while (!s.empty() && blank(s.front())) s.remove_prefix(1);
-  while (!s.empty() && blank(s.back())) s.remove_suffix(1);
-  return s;
-}
-
-int hex_digit(char c) noexcept {
-  if (c >= '0' && c <= '9') return c - '0';
-  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-  return -1;
-}
-
 bool digit(char c) noexcept { return c >= '0' && c <= '9'; }
 
 /// Walks the comma-separated fields of a body, each trimmed of blanks and line breaks.
@@ -34,10 +21,10 @@ class FieldCursor {
     if (done_) return false;
     const std::size_t comma = rest_.find(',');
     if (comma == std::string_view::npos) {
-      field = trim(rest_);
+      field = trim_blanks(rest_);
       done_ = true;
     } else {
-      field = trim(rest_.substr(0, comma));
+      field = trim_blanks(rest_.substr(0, comma));
       rest_.remove_prefix(comma + 1);
     }
     return true;
@@ -62,20 +49,26 @@ bool optional_number(std::string_view f, double& out) noexcept {
 
 }  // namespace
 
+std::string_view trim_blanks(std::string_view s) noexcept {
+  while (!s.empty() && blank(s.front())) s.remove_prefix(1);
+  while (!s.empty() && blank(s.back())) s.remove_suffix(1);
+  return s;
+}
+
 bool looks_like_kongsberg_svp(std::string_view t) noexcept {
-  t = trim(t);
+  t = trim_blanks(t);
   return t.size() >= 7 && t[0] == '$' && t[3] == 'S' && digit(t[4]) && digit(t[5]) && t[6] == ',';
 }
 
 ParseStatus check_kongsberg_sentence(std::string_view text, std::string_view& body) noexcept {
-  text = trim(text);
+  text = trim_blanks(text);
   if (text.size() < 2 || text.front() != '$') return ParseStatus::bad_frame;
   const std::size_t star = text.rfind('*');
   if (star == std::string_view::npos) return ParseStatus::missing_checksum;
   std::string_view tail = text.substr(star + 1);
   if (tail.size() < 2) return ParseStatus::missing_checksum;
-  const int hi = hex_digit(tail[0]);
-  const int lo = hex_digit(tail[1]);
+  const int hi = nmea::hex_digit(tail[0]);
+  const int lo = nmea::hex_digit(tail[1]);
   if (hi < 0 || lo < 0) return ParseStatus::missing_checksum;
   for (char c : tail.substr(2))
     if (c != '\\' && !blank(c)) return ParseStatus::bad_frame;

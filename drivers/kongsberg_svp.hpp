@@ -42,6 +42,9 @@ struct KongsbergSvp {
 /// fields than nnnn points need) or bad_field (a number, date or position that does not parse).
 [[nodiscard]] ParseStatus parse_kongsberg_svp(std::string_view text, KongsbergSvp& out) noexcept;
 
+/// `text` without leading and trailing blanks, tabs, CR and LF.
+[[nodiscard]] std::string_view trim_blanks(std::string_view text) noexcept;
+
 /// Checks "$<body>*hh" framing of a Kongsberg text sentence with the trailer rules above; on ok
 /// `body` is the text between '$' and '*'.
 [[nodiscard]] ParseStatus check_kongsberg_sentence(std::string_view text,

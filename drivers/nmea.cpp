@@ -47,13 +47,6 @@ std::string_view to_string(MessageType t) noexcept {
 namespace nmea {
 namespace {
 
-int hex_digit(char c) noexcept {
-  if (c >= '0' && c <= '9') return c - '0';
-  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-  return -1;
-}
-
 bool is_digit(char c) noexcept { return c >= '0' && c <= '9'; }
 
 /// Two decimal digits at s[i], or -1.

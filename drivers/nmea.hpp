@@ -28,6 +28,14 @@ constexpr std::size_t kMaxFields = 40;
   return c;
 }
 
+/// The value of one hex digit of either case, or -1.
+[[nodiscard]] constexpr int hex_digit(char c) noexcept {
+  if (c >= '0' && c <= '9') return c - '0';
+  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+  return -1;
+}
+
 /// A sentence split into its fields: fields[0] is the tag ("GPGGA", "PSXN"), no '$', no checksum.
 struct Fields {
   std::array<std::string_view, kMaxFields> f{};

@@ -52,11 +52,8 @@ KongsbergCommands::KongsbergCommands(KControllerHooks hooks, SounderIdentity ide
 bool KongsbergCommands::handle(std::string_view text, const std::string& source,
                                std::string& reply) {
   reply.clear();
-  std::size_t start = 0;
-  while (start < text.size() && (text[start] == ' ' || text[start] == '\r' || text[start] == '\n' ||
-                                 text[start] == '\t'))
-    ++start;
-  if (start == text.size() || text[start] != '$') return false;
+  const std::string_view t = drivers::trim_blanks(text);
+  if (t.empty() || t.front() != '$') return false;
   if (drivers::looks_like_kssis(text)) command(text, reply);
   else if (drivers::looks_like_kongsberg_svp(text)) profile(text, source);
   else if (drivers::looks_like_r20(text)) profile_request(text);
@@ -206,58 +203,13 @@ InputCounters KongsbergCommands::counters() const {
   return c;
 }
 
-std::uint16_t bind_udp_listener(boost::asio::ip::udp::socket& socket, const Endpoint& listen,
-                                const std::string& config_file, const std::string& address_key,
-                                const std::string& port_key) {
-  boost::system::error_code ec;
-  const auto addr = boost::asio::ip::make_address(listen.address, ec);
-  if (ec)
-    throw model::ConfigError(config_file, 0, address_key,
-                             "'" + listen.address + "' is not an IP address");
-  const boost::asio::ip::udp::endpoint ep(addr, listen.port);
-  socket.open(ep.protocol(), ec);
-  if (!ec) socket.bind(ep, ec);
-  if (ec)
-    throw model::ConfigError(config_file, 0, port_key,
-                             "cannot bind " + listen.address + ":" + std::to_string(listen.port) +
-                                 ": " + ec.message());
-  return socket.local_endpoint().port();
-}
-
 KControllerServer::KControllerServer(boost::asio::io_context& io, const KControllerConfig& config,
                                      KongsbergCommands& commands, const std::string& config_file)
-    : socket_(io), commands_(commands), reply_port_(config.reply_port) {
-  port_ = bind_udp_listener(socket_, config.bind, config_file, "kcontroller.bind_address",
-                            "kcontroller.port");
-  reply_.reserve(1024);
-  receive();
-}
-
-void KControllerServer::stop() noexcept {
-  boost::system::error_code ignored;
-  socket_.close(ignored);
-}
-
-void KControllerServer::receive() {
-  socket_.async_receive_from(
-      boost::asio::buffer(buf_), sender_,
-      [this](const boost::system::error_code& ec, std::size_t n) {
-        if (ec == boost::asio::error::operation_aborted || !socket_.is_open()) return;
-        if (!ec) {
-          const std::string source = "kcontroller:" + sender_.address().to_string() + ":" +
-                                     std::to_string(sender_.port());
-          commands_.handle_only(std::string_view(buf_.data(), n), source, reply_);
-          if (!reply_.empty()) {
-            boost::asio::ip::udp::endpoint to = sender_;
-            if (reply_port_ != 0) to.port(reply_port_);
-            boost::system::error_code send_ec;
-            socket_.send_to(boost::asio::buffer(reply_), to, 0, send_ec);
-            if (send_ec)
-              MBEMU_LOG(LogLevel::debug, "kcontroller: reply not sent: " << send_ec.message());
-          }
-        }
-        receive();
-      });
-}
+    : port_(io, config.bind, config_file, "kcontroller.bind_address", "kcontroller.port",
+            "kcontroller",
+            [&commands](std::string_view text, const std::string& source, std::string& reply) {
+              commands.handle_only(text, source, reply);
+            },
+            config.reply_port) {}
 
 }  // namespace mbemu::daemon

@@ -22,6 +22,7 @@
 #include "src/daemon/asio.hpp"
 #include "src/daemon/config.hpp"
 #include "src/daemon/ports.hpp"
+#include "src/daemon/udp_text_port.hpp"
 #include "src/model/svp.hpp"
 
 namespace mbemu::daemon {
@@ -112,24 +113,11 @@ class KControllerServer {
   /// Throws model::ConfigError (kcontroller.bind_address / kcontroller.port) when it cannot bind.
   KControllerServer(boost::asio::io_context& io, const KControllerConfig& config,
                     KongsbergCommands& commands, const std::string& config_file);
-  void stop() noexcept;
-  [[nodiscard]] std::uint16_t port() const noexcept { return port_; }
+  void stop() noexcept { port_.stop(); }
+  [[nodiscard]] std::uint16_t port() const noexcept { return port_.port(); }
 
  private:
-  void receive();
-  boost::asio::ip::udp::socket socket_;
-  boost::asio::ip::udp::endpoint sender_;
-  std::array<char, 65536> buf_{};
-  std::string reply_;
-  KongsbergCommands& commands_;
-  std::uint16_t reply_port_ = 0;
-  std::uint16_t port_ = 0;
+  UdpTextPort port_;
 };
-
-/// Binds a UDP socket for a listener; throws model::ConfigError naming `address_key` for a bad
-/// address and `port_key` when the bind fails. Returns the bound port.
-std::uint16_t bind_udp_listener(boost::asio::ip::udp::socket& socket, const Endpoint& listen,
-                                const std::string& config_file, const std::string& address_key,
-                                const std::string& port_key);
 
 }  // namespace mbemu::daemon

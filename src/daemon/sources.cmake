@@ -13,6 +13,7 @@ set(MBEMU_DAEMON_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/outputs.cpp
   ${CMAKE_CURRENT_LIST_DIR}/sim_engine.cpp
   ${CMAKE_CURRENT_LIST_DIR}/inputs.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/udp_text_port.cpp
   ${CMAKE_CURRENT_LIST_DIR}/kcontroller.cpp
   ${CMAKE_CURRENT_LIST_DIR}/svp_sources.cpp
   ${CMAKE_CURRENT_LIST_DIR}/mbemud.cpp

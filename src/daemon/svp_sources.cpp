@@ -69,38 +69,26 @@ void SvpFileWatch::check() {
 SvpUdpListener::SvpUdpListener(boost::asio::io_context& io, const Endpoint& listen,
                                Daemon& daemon, const std::string& config_file,
                                KongsbergCommands* kongsberg)
-    : socket_(io), daemon_(daemon), kongsberg_(kongsberg) {
-  port_ = bind_udp_listener(socket_, listen, config_file, "sound_velocity.udp_listen_address",
-                            "sound_velocity.udp_listen_port");
-  receive();
-}
+    : daemon_(daemon), kongsberg_(kongsberg),
+      port_(io, listen, config_file, "sound_velocity.udp_listen_address",
+            "sound_velocity.udp_listen_port", "udp",
+            [this](std::string_view text, const std::string& source, std::string& reply) {
+              on_text(text, source, reply);
+            }) {}
 
-void SvpUdpListener::stop() noexcept {
-  boost::system::error_code ignored;
-  socket_.close(ignored);
-}
-
-void SvpUdpListener::receive() {
-  socket_.async_receive_from(
-      boost::asio::buffer(buf_), sender_,
-      [this](const boost::system::error_code& ec, std::size_t n) {
-        if (ec == boost::asio::error::operation_aborted || !socket_.is_open()) return;
-        if (!ec) {
-          const std::string name = "udp:" + sender_.address().to_string() + ":" +
-                                   std::to_string(sender_.port());
-          const std::string_view text(buf_.data(), n);
-          // Kongsberg text is acted on and counted there (nothing on this port replies).
-          if (kongsberg_ == nullptr || !kongsberg_->handle(text, name, reply_)) {
-            try {
-              daemon_.set_svp(geo::parse_svp(std::string(text), name), name);
-            } catch (const std::exception& e) {
-              daemon_.count_svp_rejected();
-              MBEMU_LOG(LogLevel::warning, "sound velocity: datagram rejected: " << e.what());
-            }
-          }
-        }
-        receive();
-      });
+void SvpUdpListener::on_text(std::string_view text, const std::string& source,
+                             std::string& reply) {
+  // Kongsberg text is acted on and counted there (nothing on this port replies).
+  if (kongsberg_ != nullptr && kongsberg_->handle(text, source, reply)) {
+    reply.clear();
+    return;
+  }
+  try {
+    daemon_.set_svp(geo::parse_svp(std::string(text), source), source);
+  } catch (const std::exception& e) {
+    daemon_.count_svp_rejected();
+    MBEMU_LOG(LogLevel::warning, "sound velocity: datagram rejected: " << e.what());
+  }
 }
 
 }  // namespace mbemu::daemon

@@ -10,13 +10,13 @@
 // A profile that does not load is logged with file and line, counted, and the previous profile
 // stays in use. Thread safety: io thread only.
 
-#include <array>
 #include <memory>
 #include <string>
 
 #include "src/daemon/asio.hpp"
 #include "src/daemon/clock.hpp"
 #include "src/daemon/config.hpp"
+#include "src/daemon/udp_text_port.hpp"
 
 namespace mbemu::daemon {
 
@@ -50,18 +50,14 @@ class SvpUdpListener {
   /// Datagrams starting with '$' go to `kongsberg` when given.
   SvpUdpListener(boost::asio::io_context& io, const Endpoint& listen, Daemon& daemon,
                  const std::string& config_file, KongsbergCommands* kongsberg = nullptr);
-  void stop() noexcept;
-  [[nodiscard]] std::uint16_t port() const noexcept { return port_; }
+  void stop() noexcept { port_.stop(); }
+  [[nodiscard]] std::uint16_t port() const noexcept { return port_.port(); }
 
  private:
-  void receive();
-  boost::asio::ip::udp::socket socket_;
-  boost::asio::ip::udp::endpoint sender_;
-  std::array<char, 65536> buf_{};
-  std::string reply_;
+  void on_text(std::string_view text, const std::string& source, std::string& reply);
   Daemon& daemon_;
   KongsbergCommands* kongsberg_;
-  std::uint16_t port_ = 0;
+  UdpTextPort port_;  // last: its handler uses the members above
 };
 
 }  // namespace mbemu::daemon
