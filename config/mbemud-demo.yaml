@@ -70,6 +70,12 @@ modbus:
   bind_address: 127.0.0.1
   port: 1502
 
+# $KSSIS commands and Sound Speed Manager's S01 profiles (docs/kcontroller.md).
+kcontroller:
+  enabled: true
+  bind_address: 127.0.0.1
+  port: 14002
+
 status:
   log_interval_s: 1.0
   console_status: true

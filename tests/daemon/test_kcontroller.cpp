@@ -24,6 +24,7 @@
 #include "src/daemon/mbemud.hpp"
 #include "src/daemon/outputs.hpp"
 #include "src/daemon/svp_sources.hpp"
+#include "tests/daemon/config_support.hpp"
 #include "tests/daemon/doubles.hpp"
 #include "tests/daemon/e2e_support.hpp"
 
@@ -350,4 +351,36 @@ TEST_CASE("S01 on the profile port is used from the next ping and comes back as 
   CHECK(daemon.counters().svp_loads == 1);
   listener.stop();
   server.stop();
+}
+
+TEST_CASE("The kcontroller section defaults to 127.0.0.1:14002 and bad keys name file, line and key",
+          "[daemon]") {
+  const std::string base =
+      "terrain: {file: t.tif}\nnavigation:\n  inputs: [{name: a, type: udp, listen_port: 5000}]\n";
+  const auto d = mbemu::daemon::parse_config(base, "kc.yaml", "/etc/mbemu");
+  CHECK(d.kcontroller.enabled);
+  CHECK(d.kcontroller.bind.address == "127.0.0.1");
+  CHECK(d.kcontroller.bind.port == 14002);
+  CHECK(d.kcontroller.reply_port == 0);
+  CHECK(d.outputs.kmall_udp.installation_interval_s == 10.0);
+  const auto c = mbemu::daemon::parse_config(
+      base + "kcontroller: {port: 0, reply_port: 4002, sounder_name: EM2040_40}\n"
+             "outputs:\n  kmall_udp: {installation_interval_s: 2.5}\n",
+      "kc.yaml", "/etc/mbemu");
+  CHECK(c.kcontroller.bind.port == 0);
+  CHECK(c.kcontroller.reply_port == 4002);
+  CHECK(c.kcontroller.sounder_name == "EM2040_40");
+  CHECK(c.outputs.kmall_udp.installation_interval_s == 2.5);
+
+  const auto e = test::config_rejection(base + "kcontroller:\n  enabled: true\n  prot: 14002\n", "kc.yaml");
+  CHECK(e.line() == 6);
+  CHECK(e.key() == "kcontroller.prot");
+  const auto f = test::config_rejection(base + "kcontroller: {port: 70000}\n", "kc.yaml");
+  CHECK(f.key() == "kcontroller.port");
+  const auto g = test::config_rejection(base + "kcontroller: {sounder_name: 'EM,1'}\n", "kc.yaml");
+  CHECK(g.key() == "kcontroller.sounder_name");
+  // The interval is KMALL's: the .all output has none.
+  const auto h = test::config_rejection(base + "outputs:\n  all_udp: {installation_interval_s: 1}\n",
+                                        "kc.yaml");
+  CHECK(h.key() == "outputs.all_udp.installation_interval_s");
 }
