@@ -226,7 +226,7 @@ TEST_CASE("KMALL UDP sends #IIP and #IOP at start, with the first ping, on a run
   out->close();
 }
 
-TEST_CASE("S01 on the profile port is used from the next ping and comes back as #SVP and 'U'; "
+TEST_CASE("S01 on the profile port is used from the next ping and comes back as #SVP and 'U', and "
           "K-Controller stops and starts pinging", "[daemon]") {
   const Quiet quiet;
   asio::io_context io;
