@@ -55,10 +55,10 @@ trap cleanup EXIT
 trap 'exit 130' INT TERM
 
 # ---- Free loopback ports and the configuration ------------------------------------------------
-read -r nav_port svp_port kmall_port all_port s7k_port modbus_port < <(python3 - <<'PY'
+read -r nav_port svp_port kmall_port all_port s7k_port modbus_port kctrl_port < <(python3 - <<'PY'
 import socket
 socks = []
-for kind in ("udp", "udp", "udp", "udp", "tcp", "tcp"):
+for kind in ("udp", "udp", "udp", "udp", "tcp", "tcp", "udp"):
     s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM if kind == "udp" else socket.SOCK_STREAM)
     s.bind(("127.0.0.1", 0)); socks.append(s)
 print(" ".join(str(s.getsockname()[1]) for s in socks))
@@ -66,14 +66,14 @@ PY
 )
 sed -e "s|@REPO@|$repo|g" -e "s|@WORK@|$work|g" -e "s|@NAV_PORT@|$nav_port|" \
     -e "s|@SVP_PORT@|$svp_port|" -e "s|@KMALL_PORT@|$kmall_port|" -e "s|@ALL_PORT@|$all_port|" \
-    -e "s|@S7K_PORT@|$s7k_port|" -e "s|@MODBUS_PORT@|$modbus_port|" -e "s|@ROTATE_S@|$rotate_s|" \
+    -e "s|@S7K_PORT@|$s7k_port|" -e "s|@MODBUS_PORT@|$modbus_port|" -e "s|@KCTRL_PORT@|$kctrl_port|" -e "s|@ROTATE_S@|$rotate_s|" \
     "$repo/tools/soak/mbemud-soak.yaml.in" > "$work/mbemud-soak.yaml"
 "$build_dir/mbemud" --config "$work/mbemud-soak.yaml" --check-config > "$work/check-config.log" 2>&1 \
   || { cat "$work/check-config.log" >&2; exit 2; }
 "$build_dir/mbemu" s7k-client --request-out "$work/s7k-request.bin"
 
 echo "soak: ${duration_s} s in $work (nav udp $nav_port, svp udp $svp_port, kmall udp $kmall_port," \
-     "all udp $all_port, 7k tcp $s7k_port, modbus tcp $modbus_port)"
+     "all udp $all_port, 7k tcp $s7k_port, modbus tcp $modbus_port, k-controller udp $kctrl_port)"
 
 # ---- The run -----------------------------------------------------------------------------------
 waypoints="65.3083176,-168.4078415;65.3076116,-168.3671228;65.3058190,-168.3673018;65.3065249,-168.4080178"
@@ -82,7 +82,7 @@ waypoints="65.3083176,-168.4078415;65.3076116,-168.3671228;65.3058190,-168.36730
 pids+=($!)
 python3 "$repo/tools/soak/soak_peer.py" --nav-port "$nav_port" --svp-port "$svp_port" \
   --s7k-port "$s7k_port" --modbus-port "$modbus_port" --kmall-port "$kmall_port" \
-  --all-port "$all_port" --duration-s "$duration_s" --hostile-hz "$hostile_hz" \
+  --all-port "$all_port" --kctrl-port "$kctrl_port" --duration-s "$duration_s" --hostile-hz "$hostile_hz" \
   --s7k-request "$work/s7k-request.bin" --csv-out "$work/modbus.csv" \
   --summary-out "$work/peer.json" > "$work/peer.log" 2>&1 &
 peer_pid=$!; pids+=($peer_pid)

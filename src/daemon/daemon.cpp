@@ -75,10 +75,7 @@ void Daemon::start() {
     dated.t_utc_ns = now;
     svp_ = std::make_shared<const model::SoundVelocityProfile>(std::move(dated));
   }
-  for (auto& o : outputs_) {
-    o->installation(installation_);
-    o->svp(*svp_);
-  }
+  announce();
   rate_.reset(now, counters_.pings_out);
   status_deadline_utc_ns_ = now + model::seconds_to_ns(config_.status.log_interval_s);
   status_timer_->wait_until(status_deadline_utc_ns_, [this] { on_status(); });
@@ -324,6 +321,13 @@ void Daemon::set_svp(model::SoundVelocityProfile profile, const std::string& sou
                                                            << " m/s; used from the next ping");
 }
 
+void Daemon::announce() {
+  for (auto& o : outputs_) {
+    o->installation(installation_);
+    o->svp(*svp_);
+  }
+}
+
 void Daemon::reload(const DaemonConfig& fresh) {
   ++counters_.reloads;
   // Controls: only the keys changed in the file since it was last loaded (a Modbus-set value
@@ -363,6 +367,7 @@ void Daemon::reload(const DaemonConfig& fresh) {
   if (!(fresh.navigation.inputs == config_.navigation.inputs)) restart += " navigation.inputs";
   if (!(fresh.outputs == config_.outputs)) restart += " outputs";
   if (!(fresh.modbus == config_.modbus)) restart += " modbus";
+  if (!(fresh.kcontroller == config_.kcontroller)) restart += " kcontroller";
   ClockConfig ka = fresh.clock;
   ClockConfig kb = config_.clock;
   ka.line = kb.line = 0;

@@ -78,6 +78,10 @@ class Daemon final : public NavSink {
   /// A new profile for the sonar (file watch, UDP, SIGHUP). `source` names it in the log.
   void set_svp(model::SoundVelocityProfile profile, const std::string& source);
   void count_svp_rejected() noexcept { ++counters_.svp_rejected; }
+  /// Sends the installation and the current profile to every output again, as a sonar does on
+  /// request (K-Controller 454, SIS 4 $SMR20): KMALL #IIP/#IOP/#SVP, .all 'U'
+  /// (its encoder writes the installation datagram once), 7k 7001/7030/1010.
+  void announce();
   /// SIGHUP: applies the controls whose keys changed in the file since it was last loaded
   /// (control_model.hpp), the other run-time settings, and logs what needs a restart.
   void reload(const DaemonConfig& fresh);

@@ -18,5 +18,6 @@ mbemu_add_test(test_daemon
     test_control_model.cpp
     test_daemon_parts.cpp
     test_nav_inputs.cpp
+    test_kcontroller.cpp
   LIBS mbemu::daemon mbemu_modbus)
 add_dependencies(test_daemon mbemud)  # the SIGTERM test runs the executable

@@ -158,6 +158,7 @@ struct Daemon {
         << "  s7k_server: {enabled: true, bind_address: 127.0.0.1, port: " << port << "}\n"
         << "  recording: {enabled: true, directory: " << (dir / "rec").string()
         << ", formats: [s7k]}\n"
+        << "kcontroller: {port: 0}\n"  // the default 14002 would collide between parallel tests
         << "status: {log_level: info}\n";
     mbemu::test::write_file(dir / "mbemud.yaml", cfg.str());
     const fs::path exe = fs::path(MBEMU_BUILD_DIR) / "mbemud";

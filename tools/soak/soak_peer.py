@@ -141,7 +141,7 @@ class Hostile(threading.Thread):
         super().__init__(daemon=True)
         self.args, self.deadline = args, deadline
         self.rng = random.Random(args.seed)
-        self.sent = {"nav": 0, "svp": 0, "s7k": 0, "modbus": 0}
+        self.sent = {"nav": 0, "svp": 0, "s7k": 0, "modbus": 0, "kctrl": 0}
         self.modbus_answered = 0
         self.modbus_closed = 0
         self.s7k_request = b""
@@ -176,6 +176,20 @@ class Hostile(threading.Thread):
         if kind == 1:
             return b"depth_m,speed_m_s\n0,abc\n-5,99999\n"
         return b""
+
+    def kctrl_item(self):
+        # Never a well-formed command: 457 (stop pinging) or a good profile would change the run.
+        kind = self.rng.randrange(5)
+        if kind == 0:
+            return self.junk()
+        if kind == 1:  # an unknown code
+            return b"$KSSIS,%d,EM2040_1\r\n" % self.rng.randint(1000, 99999)
+        if kind == 2:  # a code without its sounder
+            return b"$KSSIS,458"
+        if kind == 3:  # an S01 profile with a wrong checksum
+            return (b"$MVS01,00000,0002,120000,17,12,2026,\r\n0.00,1500.0,10.00,35.00,\r\n"
+                    b"50.00,1490.0,8.00,35.00,\r\n6518.50,N,16824.47,W,0.0,,soak,*00\\\r\n")
+        return b"$KSSIS," + b"9" * 3000
 
     def s7k_item(self):
         kind = self.rng.randrange(4)
@@ -232,13 +246,15 @@ class Hostile(threading.Thread):
         nxt = time.monotonic()
         while time.monotonic() < self.deadline:
             nxt += period
-            target = ("nav", "svp", "s7k", "modbus")[k % 4]
+            target = ("nav", "svp", "s7k", "modbus", "kctrl")[k % 5]
             k += 1
             try:
                 if target == "nav":
                     self.udp.sendto(self.nav_item(), (LOCAL, a.nav_port))
                 elif target == "svp":
                     self.udp.sendto(self.svp_item(), (LOCAL, a.svp_port))
+                elif target == "kctrl":
+                    self.udp.sendto(self.kctrl_item(), (LOCAL, a.kctrl_port))
                 elif target == "s7k":
                     self.tcp_send(a.s7k_port, self.s7k_item(), False)
                 else:
@@ -251,7 +267,8 @@ class Hostile(threading.Thread):
 
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    for name in ("nav-port", "svp-port", "s7k-port", "modbus-port", "kmall-port", "all-port"):
+    for name in ("nav-port", "svp-port", "s7k-port", "modbus-port", "kmall-port", "all-port",
+                 "kctrl-port"):
         p.add_argument("--" + name, type=int, required=True)
     p.add_argument("--duration-s", type=float, required=True)
     p.add_argument("--hostile-hz", type=float, default=8.0)
