@@ -151,6 +151,15 @@ DecodeStatus decode_mrz(std::span<const std::uint8_t> d, const Header& h, model:
     s.invalid_reason = !invalid ? model::InvalidReason::none
                        : rejection >= 1 && rejection <= 7 ? static_cast<model::InvalidReason>(rejection)
                                                           : model::InvalidReason::no_bottom;
+    s.vendor.from_sonar = true;
+    s.vendor.rejection_info1 = rejection;
+    s.vendor.rejection_info2 = r.peek_at<std::uint8_t>(o + 6);
+    s.vendor.post_processing_info = r.peek_at<std::uint8_t>(o + 7);
+    s.vendor.detection_class = r.peek_at<std::uint8_t>(o + 8);
+    s.vendor.confidence_level = r.peek_at<std::uint8_t>(o + 9);
+    s.vendor.spare = r.peek_at<std::uint16_t>(o + 10);
+    s.vendor.range_factor = r.peek_at<float>(o + 12);
+    s.vendor.real_time_clean_info = r.peek_at<std::uint16_t>(o + 112);
     s.quality_factor = r.peek_at<float>(o + 16);
     s.uncertainty_vertical_m = r.peek_at<float>(o + 20);
     s.uncertainty_horizontal_m = r.peek_at<float>(o + 24);

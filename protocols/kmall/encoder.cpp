@@ -218,13 +218,17 @@ void encode_mrz(const model::Ping& ping, std::vector<std::uint8_t>& out) {
                             ? static_cast<std::uint8_t>(s.detection_type)
                             : static_cast<std::uint8_t>(model::DetectionType::rejected));
     w.put<std::uint8_t>(valid ? static_cast<std::uint8_t>(s.detection_method) : 0);
-    w.put<std::uint8_t>(static_cast<std::uint8_t>(s.invalid_reason));  // rejectionInfo1
-    w.put<std::uint8_t>(0);  // rejectionInfo2
-    w.put<std::uint8_t>(0);  // postProcessingInfo
-    w.put<std::uint8_t>(0);  // detectionClass
-    w.put<std::uint8_t>(valid ? 100 : 0);  // detectionConfidenceLevel
-    w.put<std::uint16_t>(0);
-    w.put<float>(100.0F);  // rangeFactor: main detection
+    // The sonar's own detection detail when the sounding was read from one (so a conversion
+    // keeps what readers see, MB-System's beam edits in the spare u16 included); else derived.
+    const model::VendorDetection& v = s.vendor;
+    w.put<std::uint8_t>(v.from_sonar ? v.rejection_info1
+                                     : static_cast<std::uint8_t>(s.invalid_reason));  // rejectionInfo1
+    w.put<std::uint8_t>(v.rejection_info2);
+    w.put<std::uint8_t>(v.post_processing_info);
+    w.put<std::uint8_t>(v.detection_class);
+    w.put<std::uint8_t>(v.from_sonar ? v.confidence_level : (valid ? 100 : 0));
+    w.put<std::uint16_t>(v.spare);
+    w.put<float>(v.range_factor);
     w.put<float>(s.quality_factor);
     w.put<float>(s.uncertainty_vertical_m);
     w.put<float>(s.uncertainty_horizontal_m);
@@ -251,7 +255,7 @@ void encode_mrz(const model::Ping& ping, std::vector<std::uint8_t>& out) {
     w.put<float>(s.y_m);
     w.put<float>(s.x_m);
     w.put<float>(0.0F);  // beamIncAngleAdj_deg
-    w.put<std::uint16_t>(0);  // realTimeCleanInfo
+    w.put<std::uint16_t>(v.real_time_clean_info);
     w.put<std::uint16_t>(clamp_u16(static_cast<double>(s.twtt_s) *
                                    static_cast<double>(ping.si_sample_rate_hz) -
                                    static_cast<double>(s.si_centre_sample)));  // SIstartRange_samples

@@ -41,6 +41,22 @@ struct TxSector {
   std::uint8_t waveform = 0;              ///< 0 CW, 1 FM up, 2 FM down
 };
 
+/// A detection's detail as a Kongsberg sonar wrote it in a KMALL #MRZ sounding, kept so that a
+/// conversion changes nothing a reader sees (MB-System, for one, keeps its beam edits in `spare`).
+/// from_sonar false (simulated pings): the encoder derives every field from the Sounding.
+struct VendorDetection {
+  bool from_sonar = false;
+  std::uint8_t rejection_info1 = 0;    ///< rejectionInfo1 bits
+  std::uint8_t rejection_info2 = 0;    ///< rejectionInfo2 bits
+  std::uint8_t post_processing_info = 0;
+  std::uint8_t detection_class = 0;
+  std::uint8_t confidence_level = 0;   ///< detectionConfidenceLevel
+  std::uint16_t spare = 0;             ///< the sounding's spare u16: MB-System writes its beam flag
+                                       ///< here (low byte 1 = flag set, high byte = the flag)
+  float range_factor = 100.0F;         ///< rangeFactor (100 = main detection)
+  std::uint16_t real_time_clean_info = 0;
+};
+
 struct Sounding {
   std::uint16_t beam_index = 0;
   std::uint8_t tx_sector = 0;
@@ -66,6 +82,7 @@ struct Sounding {
   std::uint32_t si_first_sample = 0;    ///< index of its first seabed-image sample in Ping::si_samples_cdb
   std::uint16_t si_num_samples = 0;
   std::uint16_t si_centre_sample = 0;   ///< centre sample within its own slice
+  VendorDetection vendor;               ///< as read from a KMALL file (see VendorDetection)
 
   [[nodiscard]] bool valid() const noexcept {
     return invalid_reason == InvalidReason::none && detection_type != DetectionType::rejected;

@@ -18,6 +18,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -154,9 +155,11 @@ fs::path temp_dir() {
 }
 
 /// Compares what mblist listed with the reference ping: the listed beams are exactly the valid
-/// ones, each depth within 1 mm (mblist prints 0.1 mm) and position within `horizontal_m`.
-void check_listing(const std::map<int, Listed>& listed, const model::Ping& ref, double horizontal_m) {
-  CHECK(listed.size() == ref.valid_soundings());
+/// ones but `flagged` (beams MB-System itself flags), each depth within 1 mm (mblist prints
+/// 0.1 mm) and position within `horizontal_m`.
+void check_listing(const std::map<int, Listed>& listed, const model::Ping& ref, double horizontal_m,
+                   const std::set<int>& flagged = {}) {
+  CHECK(listed.size() == ref.valid_soundings() - flagged.size());
   const double m_per_deg_lat = 111'132.0;
   const double m_per_deg_lon = m_per_deg_lat * std::cos(ref.lat_deg * kPi / 180.0);
   std::size_t compared = 0;
@@ -164,7 +167,7 @@ void check_listing(const std::map<int, Listed>& listed, const model::Ping& ref, 
     const model::Sounding& s = ref.soundings[i];
     const auto it = listed.find(static_cast<int>(i));
     INFO("beam " << i);
-    if (!s.valid()) {
+    if (!s.valid() || flagged.count(static_cast<int>(i)) != 0) {
       CHECK(it == listed.end());
       continue;
     }
@@ -177,7 +180,7 @@ void check_listing(const std::map<int, Listed>& listed, const model::Ping& ref, 
     CHECK(std::fabs(it->second.lon_deg - lon) * m_per_deg_lon < horizontal_m);
     ++compared;
   }
-  CHECK(compared == ref.valid_soundings());
+  CHECK(compared == ref.valid_soundings() - flagged.size());
 }
 
 struct Fixture {
@@ -221,12 +224,14 @@ TEST_CASE("MB-System reads mbemu's .kmall with the sample's beams, depths and po
   CHECK(rc == 0);
   CHECK(info.records == 1);
   CHECK(info.beams == 400);
-  CHECK(info.good == 393);
+  // As MB-System reads the original: 392 good, 7 rejected by the sonar (zero), and beam 104
+  // flagged by the MB-System beam flag the sample holds in that sounding's spare u16.
+  CHECK(info.good == 392);
   CHECK(info.zero == 7);
-  CHECK(info.flagged == 0);
+  CHECK(info.flagged == 1);
   const auto listed = parse_mblist(capture(mb_command(f.bin, "mblist", "-F261 -MA -O#XYz -I \"" + file.string() + "\""), rc));
   CHECK(rc == 0);
-  check_listing(listed, f.ref, 0.002);
+  check_listing(listed, f.ref, 0.002, {104});
   fs::remove_all(dir);
 }
 

@@ -8,6 +8,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <fstream>
 #include <iterator>
 #include <vector>
@@ -154,4 +155,52 @@ TEST_CASE("A real sample re-encoded by mbemu keeps every carried sounding field"
   CHECK(q.si_samples_cdb == p.si_samples_cdb);
   CHECK(q.lat_deg == p.lat_deg);
   CHECK(q.lon_deg == p.lon_deg);
+}
+
+namespace {
+
+/// Offset of the first #MRZ sounding, walked through the numBytes fields (header 20, partition 4,
+/// body, pingInfo, sectors, rxInfo, extra-detection classes) independently of the decoder.
+std::size_t first_sounding_offset(const std::vector<std::uint8_t>& d) {
+  auto u16 = [&](std::size_t at) { return static_cast<std::size_t>(d.at(at) | (d.at(at + 1) << 8U)); };
+  const std::size_t ping_info = 24 + u16(24);
+  const std::size_t rx_info = ping_info + u16(ping_info) + u16(ping_info + 92) * u16(ping_info + 94);
+  return rx_info + u16(rx_info) + u16(rx_info + 28) * u16(rx_info + 30);
+}
+
+}  // namespace
+
+TEST_CASE("The real samples re-encoded keep each sounding's detection detail byte for byte",
+          "[protocol]") {
+  // Sector, detection type and method, rejectionInfo1/2, postProcessingInfo, detectionClass,
+  // detectionConfidenceLevel, the spare u16 (MB-System's beam flag: one beam of version H is
+  // flagged there), rangeFactor, qualityFactor (bytes 2..20), realTimeCleanInfo (112..114).
+  const char* sample = GENERATE("vendor/em2040_MRZ_versionH.kmall", "vendor/em2040_MRZ_versionF.kmall");
+  MBEMU_REQUIRE_DATA(path, sample);
+  const auto bytes = read_file(path);
+  const auto first = decode_all(bytes);
+  REQUIRE(first.size() == 1);
+  const auto& p = std::get<model::Ping>(first[0].record);
+  std::vector<std::uint8_t> again;
+  protocols::kmall::encode_mrz(p, again);
+  const std::size_t at_real = first_sounding_offset(bytes);
+  const std::size_t at_ours = first_sounding_offset(again);
+  REQUIRE(p.soundings.size() == 400);
+  std::size_t differing = 0;
+  for (std::size_t i = 0; i < p.soundings.size(); ++i) {
+    const std::size_t a = at_real + 120 * i;
+    const std::size_t b = at_ours + 120 * i;
+    REQUIRE(b + 120 <= again.size());
+    const bool same = std::equal(bytes.begin() + static_cast<std::ptrdiff_t>(a + 2),
+                                 bytes.begin() + static_cast<std::ptrdiff_t>(a + 20),
+                                 again.begin() + static_cast<std::ptrdiff_t>(b + 2)) &&
+                      std::equal(bytes.begin() + static_cast<std::ptrdiff_t>(a + 112),
+                                 bytes.begin() + static_cast<std::ptrdiff_t>(a + 114),
+                                 again.begin() + static_cast<std::ptrdiff_t>(b + 112));
+    if (!same) {
+      UNSCOPED_INFO("sounding " << i << " differs");
+      ++differing;
+    }
+  }
+  CHECK(differing == 0);
 }
