@@ -3,6 +3,7 @@
 description: Kongsberg EM 2040, 300 kHz, 1 x 1 deg, dual swath
 model_name: EM2040
 model_number: 2040
+vendor: kongsberg
 beams_per_swath: 400
 swaths_per_ping: 2
 swath_deg: 140

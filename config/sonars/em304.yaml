@@ -2,6 +2,7 @@
 description: Kongsberg EM 304, 30 kHz, 1 x 1 deg, dual swath
 model_name: EM304
 model_number: 304
+vendor: kongsberg
 beams_per_swath: 512
 swaths_per_ping: 2
 swath_deg: 140

@@ -2,6 +2,7 @@
 description: Kongsberg EM 712, 70 kHz, 1 x 1 deg, dual swath
 model_name: EM712
 model_number: 712
+vendor: kongsberg
 beams_per_swath: 400
 swaths_per_ping: 2
 swath_deg: 140

@@ -3,6 +3,7 @@
 description: HASRM paper MBES, 128 beams, 120 deg, 1 x 1 deg
 model_name: PAPER128
 model_number: 128
+vendor: kongsberg
 beams_per_swath: 128
 swaths_per_ping: 1
 swath_deg: 120

@@ -2,6 +2,7 @@
 description: Teledyne SeaBat T50, 400 kHz, 1 along x 0.5 across deg, 1024 beams
 model_name: SeaBat T50
 model_number: 50
+vendor: teledyne
 beams_per_swath: 1024
 swaths_per_ping: 1
 swath_deg: 150

@@ -248,6 +248,7 @@ InputConfig read_input(MapReader m, const std::string& base_dir) {
 
 UdpOutputConfig read_udp_output(MapReader m, UdpOutputConfig d) {
   d.enabled = m.scalar<bool>("enabled", d.enabled);
+  d.line = m.line();
   d.destination = read_endpoint(m, "destination_address", "destination_port", d.destination);
   d.multicast_ttl = static_cast<int>(m.integer("multicast_ttl", d.multicast_ttl, 0, 255));
   d.multicast_interface_address = m.text("multicast_interface_address", "");
@@ -339,6 +340,7 @@ DaemonConfig read_root(const YAML::Node& root, const std::string& name, const st
       MapReader r = m.map("recording");
       auto& rec = c.outputs.recording;
       rec.enabled = r.scalar<bool>("enabled", false);
+      rec.line = r.line();
       rec.directory = resolve(base, r.text("directory", rec.directory));
       const YAML::Node formats = r.child("formats");
       if (formats) {

@@ -126,6 +126,7 @@ struct UdpOutputConfig {
   Endpoint destination;
   int multicast_ttl = 1;          ///< used when destination is a multicast group
   std::string multicast_interface_address;  ///< "" = the system's default
+  int line = 0;                   ///< line of the section's first key (for later messages)
   bool operator==(const UdpOutputConfig&) const = default;
 };
 
@@ -144,6 +145,7 @@ struct RecordingConfig {
   bool s7k = false;
   double rotate_after_s = 3600.0;  ///< start a new file after this long (0 = never)
   double rotate_after_mb = 1024.0; ///< or after this size (MB = 10^6 bytes; 0 = never)
+  int line = 0;                    ///< line of the section's first key (for later messages)
   bool operator==(const RecordingConfig&) const = default;
 };
 
@@ -194,7 +196,7 @@ struct ClockConfig {
   int window = 8;                 ///< ZDA messages in the estimate, 1..256
   double max_step_s = 0.5;        ///< larger differences are stepped, 0.001..86400
   double slew_rate_ppm = 500.0;   ///< smaller ones slewed at this rate, 1..100000
-  int line = 0;                   ///< line of the section (for later messages)
+  int line = 0;                   ///< line of the section's first key (for later messages)
   bool operator==(const ClockConfig&) const = default;
 };
 

@@ -24,6 +24,25 @@ model::SoundVelocityProfile constant_profile(double speed_m_s) {
   return p;
 }
 
+// Kongsberg's formats only for Kongsberg sonars (sim::writes_kongsberg_formats): a Teledyne
+// preset with KMALL or .all enabled is a configuration error naming the output's key.
+void check_vendor_formats(const DaemonConfig& c, const sim::SonarPreset& preset,
+                          const std::string& preset_file) {
+  if (sim::writes_kongsberg_formats(preset.vendor)) return;
+  const std::string why = preset.model_name + " (" + preset_file + ") is a " +
+                          sim::to_string(preset.vendor) +
+                          " sonar: Kongsberg's formats (KMALL, .all) are for Kongsberg sonars only; "
+                          "use the 7k outputs (s7k_server, recording format s7k)";
+  const auto& o = c.outputs;
+  if (o.kmall_udp.enabled)
+    throw ConfigError(c.file, o.kmall_udp.line, "outputs.kmall_udp.enabled",
+                      why + " and set outputs.kmall_udp.enabled: false (it is on by default)");
+  if (o.all_udp.enabled) throw ConfigError(c.file, o.all_udp.line, "outputs.all_udp.enabled", why);
+  if (o.recording.enabled && (o.recording.kmall || o.recording.all))
+    throw ConfigError(c.file, o.recording.line, "outputs.recording.formats",
+                      why + " (kmall is the default format)");
+}
+
 }  // namespace
 
 Environment load_environment(const DaemonConfig& c) {
@@ -45,6 +64,7 @@ Environment load_environment(const DaemonConfig& c) {
     env.sonar_source = preset_path;
   }
   env.sonar.installation.ship_name = c.sonar.ship_name;
+  check_vendor_formats(c, env.sonar.preset, env.sonar_source);
 
   // Water.
   if (!c.sound_velocity.profile_file.empty())

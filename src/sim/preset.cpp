@@ -27,6 +27,10 @@ const char* to_string(DetectionMode m) noexcept {
   return "auto";
 }
 
+const char* to_string(Vendor v) noexcept {
+  return v == Vendor::teledyne ? "teledyne" : "kongsberg";
+}
+
 std::string source_config_dir() { return MBEMU_SOURCE_CONFIG_DIR; }
 
 namespace {
@@ -97,6 +101,10 @@ SonarPreset parse_preset(const std::string& text, const std::string& name) {
   p.key = std::filesystem::path(name).stem().string();
   p.model_name = m.text("model_name", p.model_name);
   p.model_number = static_cast<std::uint16_t>(m.integer("model_number", p.model_number, 0, 65535));
+  const std::string vendor = m.text("vendor", to_string(p.vendor));
+  if (vendor == "kongsberg") p.vendor = Vendor::kongsberg;
+  else if (vendor == "teledyne") p.vendor = Vendor::teledyne;
+  else m.fail("vendor", "expected kongsberg or teledyne, got '" + vendor + "'");
   p.beams_per_swath = static_cast<int>(m.integer("beams_per_swath", p.beams_per_swath, 1, 1024));
   p.swaths_per_ping = static_cast<int>(m.integer("swaths_per_ping", p.swaths_per_ping, 1, 2));
   p.swath_deg = m.number("swath_deg", p.swath_deg);
@@ -129,7 +137,7 @@ SonarPreset parse_preset(const std::string& text, const std::string& name) {
   p.bs_normal_db = m.number("bs_normal_db", p.bs_normal_db);
   p.bs_oblique_db = m.number("bs_oblique_db", p.bs_oblique_db);
   p.specular_width_deg = m.number("specular_width_deg", p.specular_width_deg);
-  m.only({"model_name", "model_number", "beams_per_swath", "swaths_per_ping", "swath_deg",
+  m.only({"model_name", "model_number", "vendor", "beams_per_swath", "swaths_per_ping", "swath_deg",
           "beam_width_along_deg", "beam_width_across_deg", "spacing", "frequency_hz",
           "min_frequency_hz", "max_frequency_hz", "bandwidth_hz", "pulse_length_s",
           "source_level_db", "noise_level_db", "detection_threshold_db", "max_ping_rate_hz",

@@ -22,11 +22,22 @@ enum class DetectionMode : std::uint8_t {
   centre_ray,       ///< the beam axis' travel time (phase: the zero crossing on the axis)
 };
 
+/// Who makes the sonar: decides which vendor formats it may be written in. Kongsberg's formats
+/// (KMALL, .all) name the sonar by a Kongsberg model number that readers check (MB-System reads
+/// no .all record of model 50), so a Teledyne sonar is offered only the 7k output.
+enum class Vendor : std::uint8_t { kongsberg, teledyne };
+
+/// True when `v`'s sonars may be written as KMALL and .all (Kongsberg's own formats).
+[[nodiscard]] constexpr bool writes_kongsberg_formats(Vendor v) noexcept {
+  return v == Vendor::kongsberg;
+}
+
 struct SonarPreset {
   std::string key;                    ///< short name (file stem), e.g. "em2040"
   std::string source;                 ///< file it came from ("" when built in code)
   std::string model_name = "EM2040";  ///< as the datagrams name it
   std::uint16_t model_number = 2040;
+  Vendor vendor = Vendor::kongsberg;  ///< `vendor: kongsberg | teledyne`
   int beams_per_swath = 256;          ///< 1 .. 1024
   int swaths_per_ping = 1;            ///< 1 or 2 (dual swath)
   double swath_deg = 130.0;           ///< total opening, symmetric about nadir, (0, 180)
@@ -79,5 +90,6 @@ void validate_preset(const SonarPreset& preset, const std::string& name);
 
 [[nodiscard]] const char* to_string(BeamSpacing s) noexcept;
 [[nodiscard]] const char* to_string(DetectionMode m) noexcept;
+[[nodiscard]] const char* to_string(Vendor v) noexcept;
 
 }  // namespace mbemu::sim

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "src/daemon/config.hpp"
+#include "src/daemon/mbemud.hpp"
 #include "tests/daemon/config_support.hpp"
 #include "src/model/config_error.hpp"
 
@@ -157,4 +158,37 @@ TEST_CASE("A missing configuration file is an error naming the file", "[daemon]"
   } catch (const ConfigError& e) {
     CHECK(e.file() == "/nonexistent/mbemud.yaml");
   }
+}
+
+TEST_CASE("A Teledyne preset with a Kongsberg format enabled is an error naming the output's key",
+          "[daemon]") {
+  // The SeaBat T50 (model number 50, vendor teledyne): MB-System reads no .all record of model 50,
+  // so KMALL and .all are refused at load; the 7k outputs are what it offers.
+  auto outcome = [](const std::string& text) -> std::string {
+    const DaemonConfig c = parse_config(text, "t50.yaml", "/etc/mbemu");
+    try {
+      (void)mbemu::daemon::load_environment(c);
+    } catch (const ConfigError& e) {
+      return e.file() + ":" + std::to_string(e.line()) + ": " + e.key();
+    }
+    return "accepted";
+  };
+  auto edit = [](std::string s, const std::string& from, const std::string& to) {
+    const auto at = s.find(from);
+    REQUIRE(at != std::string::npos);
+    return s.replace(at, from.size(), to);
+  };
+  const std::string t50 = good_with("preset: em2040", "preset: seabat_t50");
+  // kmall_udp is on by default (its section's first key is at line 24).
+  CHECK(outcome(t50) == "t50.yaml:24: outputs.kmall_udp.enabled");
+  const std::string kmall_off = edit(t50, "    destination_port: 6020\n", "    enabled: false\n");
+  // The recording's formats [kmall, s7k] (section from line 26).
+  CHECK(outcome(kmall_off) == "t50.yaml:26: outputs.recording.formats");
+  const std::string only_s7k = edit(kmall_off, "[kmall, s7k]", "[s7k]");
+  // Past the vendor check the next error is this test's missing terrain, not an output.
+  CHECK(outcome(only_s7k).find("outputs.") == std::string::npos);
+  CHECK(outcome(edit(only_s7k, "  recording:\n", "  all_udp:\n    enabled: true\n  recording:\n")) ==
+        "t50.yaml:26: outputs.all_udp.enabled");
+  // An EM 2040 with the same outputs is not refused for its formats.
+  CHECK(outcome(kGood).find("outputs.") == std::string::npos);
 }
