@@ -7,6 +7,7 @@
 #include "protocols/swath_reference.hpp"
 #include "protocols/kmall/decoder.hpp"
 #include "protocols/kmall/encoder.hpp"
+#include "protocols/kmall/file_writer.hpp"
 #include "protocols/kmall/format.hpp"
 
 namespace mbemu::protocols {
@@ -22,9 +23,9 @@ using model::UtcNs;
 class KmallFileWriter final : public RecordSink {
  public:
   KmallFileWriter(std::function<void(std::span<const std::uint8_t>)> out,
-                  model::Installation installation)
+                  model::Installation installation, kmall::Revision revision)
       : out_(std::move(out)), installation_(std::move(installation)),
-        id_(kmall::identity_of(installation_)) {
+        id_(kmall::identity_of(installation_)), revision_(revision) {
     buf_.reserve(1U << 16U);
     attitude_.reserve(kmall::kMaxSkmSamples);
   }
@@ -46,7 +47,7 @@ class KmallFileWriter final : public RecordSink {
         emit();
         iop_written_ = true;
       }
-      kmall::encode_mrz(swaths_.refer(*ping), buf_);
+      kmall::encode_mrz(swaths_.refer(*ping), buf_, revision_);
     } else if (const auto* fix = std::get_if<model::PositionSample>(&record)) {
       kmall::encode_spo(*fix, id_, buf_);
     } else if (const auto* block = std::get_if<AttitudeBlock>(&record)) {
@@ -91,7 +92,7 @@ class KmallFileWriter final : public RecordSink {
   }
 
   void emit_iip(UtcNs t) {
-    kmall::encode_iip(installation_, t, buf_);
+    kmall::encode_iip(installation_, t, buf_, revision_);
     emit();
     started_ = true;
   }
@@ -111,6 +112,7 @@ class KmallFileWriter final : public RecordSink {
   std::function<void(std::span<const std::uint8_t>)> out_;
   model::Installation installation_;
   kmall::Identity id_;
+  kmall::Revision revision_;
   SwathReferencer swaths_;  // later swaths of a ping re its first (as a PU writes them)
   std::vector<std::uint8_t> buf_;
   std::vector<model::AttitudeSample> attitude_;
@@ -129,10 +131,16 @@ void decode_kmall(std::span<const std::uint8_t> bytes,
 
 std::unique_ptr<RecordSink> make_kmall_writer(std::function<void(std::span<const std::uint8_t>)> out,
                                               const model::Installation& installation) {
-  return std::make_unique<KmallFileWriter>(std::move(out), installation);
+  return std::make_unique<KmallFileWriter>(std::move(out), installation, kmall::kDefaultRevision);
 }
 
 }  // namespace
+
+std::unique_ptr<RecordSink> kmall::make_file_writer(
+    std::function<void(std::span<const std::uint8_t>)> out, const model::Installation& installation,
+    Revision revision) {
+  return std::make_unique<KmallFileWriter>(std::move(out), installation, revision);
+}
 
 const Codec& kmall_codec() {
   static const Codec codec{Format::kmall, ".kmall", &sniff_kmall, &decode_kmall, &make_kmall_writer};

@@ -60,9 +60,11 @@ Identity identity_of(const model::Installation& installation) noexcept {
   return {installation.system_id, installation.model_number};
 }
 
-void encode_mrz(const model::Ping& ping, std::vector<std::uint8_t>& out) {
+void encode_mrz(const model::Ping& ping, std::vector<std::uint8_t>& out, Revision revision) {
   ByteWriter w(out);
-  const std::size_t start = begin_datagram(w, "#MRZ", kMrzVersion, ping.system_id,
+  const std::uint8_t version = mrz_version(revision);
+  const bool v0 = version == 0;  // rev F: the shorter pingInfo and tx sectors
+  const std::size_t start = begin_datagram(w, "#MRZ", version, ping.system_id,
                                            ping.model_number, ping.t_utc_ns);
   // Per-ping summaries the pingInfo reports.
   std::size_t n_main = 0;
@@ -112,8 +114,8 @@ void encode_mrz(const model::Ping& ping, std::vector<std::uint8_t>& out) {
   w.put<std::uint8_t>(1);  // numRxTransducers
   w.put<std::uint8_t>(0);  // algorithmType
 
-  // pingInfo (rev H/I, 152 bytes).
-  w.put<std::uint16_t>(kPingInfoBytes);
+  // pingInfo (152 bytes; 144 in rev F).
+  w.put<std::uint16_t>(v0 ? kPingInfoBytesV0 : kPingInfoBytes);
   w.put<std::uint16_t>(0);
   w.put<float>(ping.ping_rate_hz);
   w.put<std::uint8_t>(1);  // beamSpacing: equiangle
@@ -147,7 +149,7 @@ void encode_mrz(const model::Ping& ping, std::vector<std::uint8_t>& out) {
   w.put<std::uint16_t>(0);
   w.put<float>(0.0F);                   // yawAngle_deg
   w.put<std::uint16_t>(static_cast<std::uint16_t>(ping.tx_sectors.size()));
-  w.put<std::uint16_t>(kTxSectorBytes);
+  w.put<std::uint16_t>(v0 ? kTxSectorBytesV0 : kTxSectorBytes);
   w.put<float>(ping.heading_deg);
   w.put<float>(ping.sound_speed_at_tx_m_s);
   w.put<float>(ping.tx_transducer_depth_m);
@@ -161,10 +163,12 @@ void encode_mrz(const model::Ping& ping, std::vector<std::uint8_t>& out) {
   w.put<double>(ping.lat_deg);
   w.put<double>(ping.lon_deg);
   w.put<float>(ping.ellipsoid_height_m);
-  w.put<float>(0.0F);       // bsCorrectionOffset_dB
-  w.put<std::uint8_t>(0);   // lambertsLawApplied
-  w.put<std::uint8_t>(0);   // iceWindow
-  w.put<std::uint16_t>(0);  // activeModes
+  if (!v0) {
+    w.put<float>(0.0F);       // bsCorrectionOffset_dB
+    w.put<std::uint8_t>(0);   // lambertsLawApplied
+    w.put<std::uint8_t>(0);   // iceWindow
+    w.put<std::uint16_t>(0);  // activeModes (rev H; padding in rev G)
+  }
 
   // txSectorInfo.
   for (const model::TxSector& t : ping.tx_sectors) {
@@ -182,6 +186,7 @@ void encode_mrz(const model::Ping& ping, std::vector<std::uint8_t>& out) {
     w.put<std::uint8_t>(0);  // pulseShading (%)
     w.put<std::uint8_t>(t.waveform);
     w.put<std::uint16_t>(0);
+    if (v0) continue;
     w.put<float>(0.0F);  // highVoltageLevel_dB
     w.put<float>(0.0F);  // sectorTrackingCorr_dB
     w.put<float>(t.effective_signal_length_s);
@@ -419,7 +424,7 @@ void encode_scl(const model::ClockSample& clock, Identity id, std::vector<std::u
   end_datagram(w, start);
 }
 
-std::string installation_text(const model::Installation& in) {
+std::string installation_text(const model::Installation& in, Revision revision) {
   auto offsets = [](const model::Offsets& o) {
     return "X=" + fmt(o.x_m, 3) + ";Y=" + fmt(o.y_m, 3) + ";Z=" + fmt(o.z_m, 3) +
            ";R=" + fmt(o.roll_deg, 3) + ";P=" + fmt(o.pitch_deg, 3) + ";H=" + fmt(o.heading_deg, 3);
@@ -436,7 +441,7 @@ std::string installation_text(const model::Installation& in) {
   t += "UDP=1997,\n";
   t += "TYPE=mbemu,\n";
   t += "DCL:" + in.software_version + ",\n";
-  t += "KMALL:Rev I,\n";
+  t += std::string("KMALL:Rev ") + revision_letter(revision) + ",\n";
   t += "SYSTEM:" + in.model_name + "_" + std::to_string(in.system_id) + ",\n";
   t += "EMXI:SWLZ=" + fmt(in.waterline_z_m, 3) + ",\n";
   t += "VERSIONS:,\n";
@@ -460,11 +465,11 @@ std::string installation_text(const model::Installation& in) {
 }
 
 void encode_iip(const model::Installation& installation, model::UtcNs t_utc_ns,
-                std::vector<std::uint8_t>& out) {
+                std::vector<std::uint8_t>& out, Revision revision) {
   ByteWriter w(out);
   const std::size_t start = begin_datagram(w, "#IIP", kIipVersion, installation.system_id,
                                            installation.model_number, t_utc_ns);
-  put_text_block(w, installation_text(installation));
+  put_text_block(w, installation_text(installation, revision));
   end_datagram(w, start);
 }
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "protocols/kmall/format.hpp"
 #include "src/model/installation.hpp"
 #include "src/model/nav.hpp"
 #include "src/model/ping.hpp"
@@ -23,12 +24,15 @@ struct Identity {
 };
 [[nodiscard]] Identity identity_of(const model::Installation& installation) noexcept;
 
-/// #MRZ version 3: pingInfo (152 B), tx sectors (48 B each), rxInfo, one extra-detection class
+/// #MRZ of the revision's version (format.hpp Revision: I = version 3, the default; rev F =
+/// version 0 with the 144-byte pingInfo and 36-byte tx sectors): pingInfo (152 B), tx sectors
+/// (48 B each), rxInfo, one extra-detection class
 /// when the ping has extra detections, soundings (120 B each; main soundings first, then extra
 /// detections), seabed-image samples in sounding order. Header time = ping time (midpoint of the
 /// first transmit pulse); partition 1 of 1. Invalid soundings are written as rejected with
 /// detection method 0 and the model's InvalidReason in rejectionInfo1.
-void encode_mrz(const model::Ping& ping, std::vector<std::uint8_t>& out);
+void encode_mrz(const model::Ping& ping, std::vector<std::uint8_t>& out,
+                Revision revision = kDefaultRevision);
 
 /// #SPO: header time = time received (t_received_utc_ns, or the fix time when 0), sensor time =
 /// fix time; corrected lat/lon = the fix; raw sentence (no CRLF) as posDataFromSensor.
@@ -54,7 +58,7 @@ void encode_scl(const model::ClockSample& clock, Identity id, std::vector<std::u
 /// #IIP: the installation as the comma/newline separated text SIS writes (keys in
 /// installation_text()). Header time as given.
 void encode_iip(const model::Installation& installation, model::UtcNs t_utc_ns,
-                std::vector<std::uint8_t>& out);
+                std::vector<std::uint8_t>& out, Revision revision = kDefaultRevision);
 
 /// #IOP: the operator runtime parameters as text, derived from a ping's sonar settings.
 void encode_iop(const model::Ping& settings, model::UtcNs t_utc_ns, std::vector<std::uint8_t>& out);
@@ -63,7 +67,9 @@ void encode_iop(const model::Ping& settings, model::UtcNs t_utc_ns, std::vector<
 /// "EMXI:SWLZ=<waterline z>", VERSIONS/SERIALno sections, then one line per sensor with
 /// ';'-separated KEY=value fields: TRAI_TX1, TRAI_RX1 (N serial, X/Y/Z m, R/P/H deg),
 /// ATTI_1 (X/Y/Z, R/P/H, D latency s, F format, U ACTIVE), POSI_1 (X/Y/Z, D, G datum, F, U), CLCK.
-[[nodiscard]] std::string installation_text(const model::Installation& installation);
+/// "KMALL:Rev <letter>" names the revision written.
+[[nodiscard]] std::string installation_text(const model::Installation& installation,
+                                            Revision revision = kDefaultRevision);
 
 /// The runtime text of encode_iop.
 [[nodiscard]] std::string runtime_text(const model::Ping& settings);

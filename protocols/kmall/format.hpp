@@ -33,6 +33,29 @@ inline constexpr std::size_t kPartitionOffset = kHeaderBytes;
 /// Offset of the M body (EMdgmMbody) and so of everything a partition slices.
 inline constexpr std::size_t kMBodyOffset = kHeaderBytes + 4;
 
+/// The KMALL format revision written (EMdgmFormat.h "Rev F" .. "Rev I"); readers such as Qinsy
+/// gate on it. Only #MRZ changes between them as mbemu writes it: version 0 (rev F: pingInfo 144
+/// bytes, tx sector 36), 1 (G), 2 (H) and 3 (I), the last three with pingInfo 152 and tx sector
+/// 48. The other datagrams are written at the versions below for every revision.
+enum class Revision : std::uint8_t { F, G, H, I };
+/// The newest revision that MB-System (format 261) and kmall.py both read: the default.
+inline constexpr Revision kDefaultRevision = Revision::I;
+
+/// #MRZ dgmVersion of a revision (F 0, G 1, H 2, I 3).
+[[nodiscard]] constexpr std::uint8_t mrz_version(Revision r) noexcept {
+  return static_cast<std::uint8_t>(r);
+}
+/// The revision's letter, e.g. 'I'.
+[[nodiscard]] constexpr char revision_letter(Revision r) noexcept {
+  return static_cast<char>('F' + static_cast<int>(r));
+}
+/// Parses "F", "G", "H" or "I"; false for anything else (out unchanged).
+[[nodiscard]] constexpr bool parse_revision(std::string_view text, Revision& out) noexcept {
+  if (text.size() != 1 || text[0] < 'F' || text[0] > 'I') return false;
+  out = static_cast<Revision>(text[0] - 'F');
+  return true;
+}
+
 // Datagram versions mbemu writes (rev I numbering).
 inline constexpr std::uint8_t kIipVersion = 0;
 inline constexpr std::uint8_t kIopVersion = 0;
@@ -41,12 +64,14 @@ inline constexpr std::uint8_t kSkmVersion = 1;
 inline constexpr std::uint8_t kSvpVersion = 1;
 inline constexpr std::uint8_t kSvtVersion = 0;
 inline constexpr std::uint8_t kSclVersion = 0;
-inline constexpr std::uint8_t kMrzVersion = 3;  ///< same struct sizes as version 2 (rev H)
+inline constexpr std::uint8_t kMrzVersion = mrz_version(kDefaultRevision);
 
 // Struct sizes of the versions written (the numBytes... fields; decoders honour the fields).
 inline constexpr std::uint16_t kMBodyBytes = 12;
-inline constexpr std::uint16_t kPingInfoBytes = 152;     ///< MRZ v1+ (144 in v0)
-inline constexpr std::uint16_t kTxSectorBytes = 48;      ///< MRZ v1+ (36 in v0)
+inline constexpr std::uint16_t kPingInfoBytes = 152;     ///< MRZ v1+
+inline constexpr std::uint16_t kPingInfoBytesV0 = 144;   ///< MRZ v0 (rev F)
+inline constexpr std::uint16_t kTxSectorBytes = 48;      ///< MRZ v1+
+inline constexpr std::uint16_t kTxSectorBytesV0 = 36;    ///< MRZ v0 (rev F)
 inline constexpr std::uint16_t kRxInfoBytes = 32;
 inline constexpr std::uint16_t kExtraDetClassBytes = 4;
 inline constexpr std::uint16_t kSoundingBytes = 120;

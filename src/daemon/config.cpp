@@ -246,12 +246,20 @@ InputConfig read_input(MapReader m, const std::string& base_dir) {
   return in;
 }
 
-UdpOutputConfig read_udp_output(MapReader m, UdpOutputConfig d) {
+// `kmall_revision: F|G|H|I` (default I, the newest MB-System and kmall.py read).
+protocols::kmall::Revision read_kmall_revision(MapReader& m) {
+  protocols::kmall::Revision r = protocols::kmall::kDefaultRevision;
+  (void)protocols::kmall::parse_revision(m.choice("kmall_revision", {"I", "F", "G", "H"}), r);
+  return r;
+}
+
+UdpOutputConfig read_udp_output(MapReader m, UdpOutputConfig d, bool kmall) {
   d.enabled = m.scalar<bool>("enabled", d.enabled);
   d.line = m.line();
   d.destination = read_endpoint(m, "destination_address", "destination_port", d.destination);
   d.multicast_ttl = static_cast<int>(m.integer("multicast_ttl", d.multicast_ttl, 0, 255));
   d.multicast_interface_address = m.text("multicast_interface_address", "");
+  if (kmall) d.kmall_revision = read_kmall_revision(m);
   m.finish();
   return d;
 }
@@ -327,8 +335,8 @@ DaemonConfig read_root(const YAML::Node& root, const std::string& name, const st
   }
   {
     MapReader m = top.map("outputs");
-    c.outputs.kmall_udp = read_udp_output(m.map("kmall_udp"), c.outputs.kmall_udp);
-    c.outputs.all_udp = read_udp_output(m.map("all_udp"), c.outputs.all_udp);
+    c.outputs.kmall_udp = read_udp_output(m.map("kmall_udp"), c.outputs.kmall_udp, true);
+    c.outputs.all_udp = read_udp_output(m.map("all_udp"), c.outputs.all_udp, false);
     {
       MapReader s = m.map("s7k_server");
       c.outputs.s7k_server.enabled = s.scalar<bool>("enabled", false);
@@ -357,6 +365,7 @@ DaemonConfig read_root(const YAML::Node& root, const std::string& name, const st
       }
       rec.rotate_after_s = r.number("rotate_after_s", rec.rotate_after_s, 0.0, 1e7);
       rec.rotate_after_mb = r.number("rotate_after_mb", rec.rotate_after_mb, 0.0, 1e6);
+      rec.kmall_revision = read_kmall_revision(r);
       r.finish();
     }
     m.finish();

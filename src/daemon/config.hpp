@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "protocols/kmall/format.hpp"
+
 namespace mbemu::daemon {
 
 struct Endpoint {
@@ -126,6 +128,8 @@ struct UdpOutputConfig {
   Endpoint destination;
   int multicast_ttl = 1;          ///< used when destination is a multicast group
   std::string multicast_interface_address;  ///< "" = the system's default
+  /// KMALL format revision (kmall_udp only; `kmall_revision: F|G|H|I`).
+  protocols::kmall::Revision kmall_revision = protocols::kmall::kDefaultRevision;
   int line = 0;                   ///< line of the section's first key (for later messages)
   bool operator==(const UdpOutputConfig&) const = default;
 };
@@ -145,6 +149,8 @@ struct RecordingConfig {
   bool s7k = false;
   double rotate_after_s = 3600.0;  ///< start a new file after this long (0 = never)
   double rotate_after_mb = 1024.0; ///< or after this size (MB = 10^6 bytes; 0 = never)
+  /// KMALL format revision of .kmall files (`kmall_revision: F|G|H|I`).
+  protocols::kmall::Revision kmall_revision = protocols::kmall::kDefaultRevision;
   int line = 0;                    ///< line of the section's first key (for later messages)
   bool operator==(const RecordingConfig&) const = default;
 };

@@ -10,6 +10,7 @@
 #include "protocols/swath_reference.hpp"
 #include "protocols/all/udp_sender.hpp"
 #include "protocols/kmall/encoder.hpp"
+#include "protocols/kmall/file_writer.hpp"
 #include "protocols/kmall/format.hpp"
 #include "protocols/kmall/udp_sender.hpp"
 #include "protocols/s7k/records.hpp"
@@ -38,20 +39,20 @@ auto with_key(const std::string& file, const std::string& section, F&& make) {
 class KmallUdpOutput final : public Output {
  public:
   KmallUdpOutput(boost::asio::io_context& io, const protocols::kmall::UdpSenderConfig& c,
-                 Clock& clock)
-      : sender_(io, c), clock_(clock) {
+                 Clock& clock, protocols::kmall::Revision revision)
+      : sender_(io, c), clock_(clock), revision_(revision) {
     buf_.reserve(1 << 16);
   }
   [[nodiscard]] const std::string& name() const noexcept override { return name_; }
   void installation(const model::Installation& inst) override {
     id_ = protocols::kmall::identity_of(inst);
     buf_.clear();
-    protocols::kmall::encode_iip(inst, clock_.now_utc_ns(), buf_);
+    protocols::kmall::encode_iip(inst, clock_.now_utc_ns(), buf_, revision_);
     (void)sender_.send(buf_);
   }
   void ping(const model::Ping& p) override {
     buf_.clear();
-    protocols::kmall::encode_mrz(swaths_.refer(p), buf_);
+    protocols::kmall::encode_mrz(swaths_.refer(p), buf_, revision_);
     (void)sender_.send(buf_);
   }
   void position(const model::PositionSample& f) override {
@@ -93,6 +94,7 @@ class KmallUdpOutput final : public Output {
   std::string name_ = "kmall_udp";
   protocols::kmall::UdpSender sender_;
   Clock& clock_;
+  protocols::kmall::Revision revision_;
   protocols::kmall::Identity id_;
   protocols::SwathReferencer swaths_;  // later swaths of a ping re its first, as a PU sends them
   std::vector<std::uint8_t> buf_;
@@ -347,13 +349,14 @@ class RecordingOutput final : public Output {
     std::setvbuf(file_, nullptr, _IOFBF, 1 << 20);
     current_ = path.string();
     file_bytes_ = 0;
-    writer_ = codec_.make_writer(
-        [this](std::span<const std::uint8_t> b) {
-          if (std::fwrite(b.data(), 1, b.size(), file_) != b.size()) ++write_errors_;
-          file_bytes_ += b.size();
-          bytes_total_ += b.size();
-        },
-        inst_);
+    auto sink = [this](std::span<const std::uint8_t> b) {
+      if (std::fwrite(b.data(), 1, b.size(), file_) != b.size()) ++write_errors_;
+      file_bytes_ += b.size();
+      bytes_total_ += b.size();
+    };
+    writer_ = codec_.format == protocols::Format::kmall
+                  ? protocols::kmall::make_file_writer(sink, inst_, config_.kmall_revision)
+                  : codec_.make_writer(sink, inst_);
     MBEMU_LOG(LogLevel::info, name_ << ": recording to " << current_);
     if (have_svp_) {
       rec_ = last_svp_;
@@ -442,7 +445,7 @@ std::unique_ptr<Output> make_kmall_udp_output(boost::asio::io_context& io,
   c.multicast_ttl = config.multicast_ttl;
   c.multicast_interface = config.multicast_interface_address;
   return with_key(config_file, "outputs.kmall_udp",
-                  [&] { return std::make_unique<KmallUdpOutput>(io, c, clock); });
+                  [&] { return std::make_unique<KmallUdpOutput>(io, c, clock, config.kmall_revision); });
 }
 
 std::unique_ptr<Output> make_all_udp_output(boost::asio::io_context& io,

@@ -192,3 +192,24 @@ TEST_CASE("A Teledyne preset with a Kongsberg format enabled is an error naming 
   // An EM 2040 with the same outputs is not refused for its formats.
   CHECK(outcome(kGood).find("outputs.") == std::string::npos);
 }
+
+TEST_CASE("outputs kmall_revision chooses the KMALL revision, I by default", "[daemon]") {
+  const DaemonConfig d = parse_config(kGood, "good.yaml", "/etc/mbemu");
+  CHECK(d.outputs.kmall_udp.kmall_revision == mbemu::protocols::kmall::Revision::I);
+  CHECK(d.outputs.recording.kmall_revision == mbemu::protocols::kmall::Revision::I);
+  const DaemonConfig f = parse_config(
+      good_with("    destination_port: 6020\n", "    destination_port: 6020\n    kmall_revision: F\n"),
+      "good.yaml", "/etc/mbemu");
+  CHECK(f.outputs.kmall_udp.kmall_revision == mbemu::protocols::kmall::Revision::F);
+  const DaemonConfig h = parse_config(
+      good_with("    enabled: true\n", "    enabled: true\n    kmall_revision: H\n"), "good.yaml",
+      "/etc/mbemu");
+  CHECK(h.outputs.recording.kmall_revision == mbemu::protocols::kmall::Revision::H);
+  const auto bad = reject(good_with("    destination_port: 6020\n",
+                                    "    destination_port: 6020\n    kmall_revision: E\n"));
+  CHECK(bad.key() == "outputs.kmall_udp.kmall_revision");
+  CHECK(bad.line() == 25);
+  // .all has no KMALL revision.
+  const auto all = reject(std::string(kGood) + "  all_udp:\n    kmall_revision: I\n");
+  CHECK(all.key() == "outputs.all_udp.kmall_revision");
+}

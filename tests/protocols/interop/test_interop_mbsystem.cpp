@@ -26,6 +26,7 @@
 #include <unistd.h>
 
 #include "protocols/codec.hpp"
+#include "protocols/kmall/file_writer.hpp"
 #include "tests/test_data.hpp"
 
 namespace {
@@ -232,6 +233,38 @@ TEST_CASE("MB-System reads mbemu's .kmall with the sample's beams, depths and po
   const auto listed = parse_mblist(capture(mb_command(f.bin, "mblist", "-F261 -MA -O#XYz -I \"" + file.string() + "\""), rc));
   CHECK(rc == 0);
   check_listing(listed, f.ref, 0.002, {104});
+  fs::remove_all(dir);
+}
+
+TEST_CASE("MB-System reads mbemu's .kmall of every KMALL revision alike", "[protocol][interop]") {
+  // kmall_revision F, G, H, I (#MRZ versions 0..3): the same beams for each, so the default (I,
+  // the newest) costs a reader nothing.
+  Fixture f;
+  if (!setup(f)) return;
+  const fs::path dir = temp_dir();
+  for (const char* letter : {"F", "G", "H", "I"}) {
+    INFO("revision " << letter);
+    protocols::kmall::Revision rev = protocols::kmall::Revision::I;
+    REQUIRE(protocols::kmall::parse_revision(letter, rev));
+    const fs::path file = dir / (std::string("rev") + letter + ".kmall");
+    {
+      std::ofstream out(file, std::ios::binary);
+      auto sink = protocols::kmall::make_file_writer(
+          [&](std::span<const std::uint8_t> b) {
+            out.write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
+          },
+          model::Installation{}, rev);
+      sink->write(protocols::Record{f.ref});
+      sink->finish();
+    }
+    int rc = 0;
+    const auto info = parse_mbinfo(capture(mb_command(f.bin, "mbinfo", "-F261 -I \"" + file.string() + "\""), rc));
+    CHECK(rc == 0);
+    CHECK(info.records == 1);
+    CHECK(info.beams == 400);
+    CHECK(info.good == 392);
+    CHECK(info.flagged == 1);
+  }
   fs::remove_all(dir);
 }
 

@@ -487,3 +487,42 @@ TEST_CASE("Re-encoding into a cleared buffer reuses its storage", "[protocol]") 
   }
   CHECK(buf == first);
 }
+
+TEST_CASE("Each KMALL revision writes its MRZ version and struct sizes and decodes to the same ping",
+          "[protocol]") {
+  // Rev F: #MRZ version 0, pingInfo 144 bytes, tx sectors 36 (no effective signal length);
+  // G, H, I: versions 1, 2, 3 with pingInfo 152 and tx sectors 48. The #IIP names the revision.
+  struct Case {
+    const char* letter;
+    std::uint8_t version;
+    std::uint16_t ping_info_bytes;
+    std::uint16_t sector_bytes;
+  };
+  const Case c = GENERATE(Case{"F", 0, 144, 36}, Case{"G", 1, 152, 48}, Case{"H", 2, 152, 48},
+                          Case{"I", 3, 152, 48});
+  INFO("revision " << c.letter);
+  km::Revision rev = km::Revision::I;
+  REQUIRE(km::parse_revision(c.letter, rev));
+  const model::Ping ping = test::make_ping(40, 3);
+  std::vector<std::uint8_t> d;
+  km::encode_mrz(ping, d, rev);
+  REQUIRE(d.size() > 40);
+  CHECK(d[8] == c.version);                                            // header dgmVersion
+  const std::size_t pi = 24 + 12;                                      // after partition + body
+  CHECK((d[pi] | (d[pi + 1] << 8U)) == c.ping_info_bytes);             // numBytesInfoData
+  CHECK((d[pi + 94] | (d[pi + 95] << 8U)) == c.sector_bytes);          // numBytesPerTxSector
+  const auto decoded = km::decode_datagram(d, 0);
+  REQUIRE(decoded.info.status == protocols::DecodeStatus::ok);
+  const auto& q = std::get<model::Ping>(decoded.record);
+  REQUIRE(q.soundings.size() == ping.soundings.size());
+  for (std::size_t i = 0; i < q.soundings.size(); ++i) {
+    CHECK(q.soundings[i].twtt_s == ping.soundings[i].twtt_s);
+    CHECK(q.soundings[i].z_m == ping.soundings[i].z_m);
+  }
+  REQUIRE(q.tx_sectors.size() == ping.tx_sectors.size());
+  CHECK(q.tx_sectors[1].tilt_deg == ping.tx_sectors[1].tilt_deg);
+  CHECK(q.si_samples_cdb == ping.si_samples_cdb);
+  const std::string text = km::installation_text(test::make_installation(), rev);
+  CHECK(text.find(std::string("KMALL:Rev ") + c.letter + ",") != std::string::npos);
+  CHECK_FALSE(km::parse_revision("J", rev));
+}
