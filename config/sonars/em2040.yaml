@@ -27,7 +27,7 @@ rays_per_beam: 25
 detection: auto
 phase_detection_from_deg: 35
 sample_rate_hz: 40000
-si_sample_rate_hz: 40000
+si_sample_rate_hz: 15318.6
 max_si_samples_per_beam: 32
 bs_normal_db: -15
 bs_oblique_db: -30

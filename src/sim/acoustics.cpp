@@ -95,4 +95,13 @@ void speckle_db(std::mt19937_64& engine, std::span<float> out) noexcept {
   speckle_from_uniform(out.data(), out.size());
 }
 
+int si_samples_per_beam(double twtt_s, double incidence_rad, double beam_spacing_rad,
+                        double si_sample_rate_hz, int max_samples) noexcept {
+  if (max_samples <= 0) return 0;
+  const double extent_s = twtt_s * std::tan(std::clamp(incidence_rad, 0.0, 1.396)) * beam_spacing_rad;
+  const double n = extent_s * si_sample_rate_hz;
+  const int samples = std::isfinite(n) && n < 1e6 ? static_cast<int>(std::lround(n)) : max_samples;
+  return std::clamp(samples, std::min(kMinSiSamplesPerBeam, max_samples), max_samples);
+}
+
 }  // namespace mbemu::sim

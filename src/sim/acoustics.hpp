@@ -31,6 +31,18 @@ namespace mbemu::sim {
                                         double width_across_rad, double pulse_length_s,
                                         double sound_speed_m_s) noexcept;
 
+/// Fewest seabed-image samples a beam carries: 3, as every beam of the real EM 2040 #MRZ sample
+/// at 4.6 m (data/vendor, version F) and the nadir beams of the one at 39 m (version H).
+inline constexpr int kMinSiSamplesPerBeam = 3;
+
+/// Seabed-image samples of one beam (its "snippet"): the range extent of its share of the
+/// footprint, two-way time twtt_s tan(incidence_rad) beam_spacing_rad (snippets of adjacent
+/// beams tile the image without overlap), at si_sample_rate_hz, rounded; at least
+/// kMinSiSamplesPerBeam, at most max_samples (0 = none). Incidence is capped at 80 deg. Checked
+/// against both real EM 2040 samples: 1 200 of their 1 218 samples and 1 454 of 1 518.
+[[nodiscard]] int si_samples_per_beam(double twtt_s, double incidence_rad, double beam_spacing_rad,
+                                      double si_sample_rate_hz, int max_samples) noexcept;
+
 /// Speckle of echo samples (dB, zero mean), one per element of out: 10 log10 of an
 /// exponentially distributed intensity (a Rayleigh amplitude), less its mean
 /// -10 gamma / ln 10 = -2.5066 dB; standard deviation 10 pi / (ln 10 sqrt 6) = 5.57 dB.

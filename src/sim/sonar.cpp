@@ -413,6 +413,9 @@ PingStatus Sonar::ping(model::UtcNs t_tx, const NavBuffer& nav, model::Ping& out
   const double absorption_np_per_m2 = 2.0 * absorption_db_per_km_ * std::log(10.0) * 1e-4;
   const double w_along = deg2rad(p.beam_width_along_deg);
   const double w_across = deg2rad(p.beam_width_across_deg);
+  // Mean angle between adjacent beams: each beam's share of the seabed image.
+  const double si_beam_spacing_rad =
+      deg2rad(p.swath_deg) / static_cast<double>(std::max(1, p.beams_per_swath - 1));
   double longest_twtt_s = 0.0;
 
   for (std::size_t b = 0; b < beams; ++b) {
@@ -565,8 +568,8 @@ PingStatus Sonar::ping(model::UtcNs t_tx, const NavBuffer& nav, model::Ping& out
     s.reflectivity_db = static_cast<float>(refl_db);
     // Seabed image: samples over the echo, the backscatter level with speckle.
     if (p.max_si_samples_per_beam > 0) {
-      const int n_si = std::clamp(static_cast<int>(std::lround(echo_s * p.si_sample_rate_hz)), 1,
-                                  p.max_si_samples_per_beam);
+      const int n_si = si_samples_per_beam(twtt_meas, inc_rad, si_beam_spacing_rad,
+                                           p.si_sample_rate_hz, p.max_si_samples_per_beam);
       s.si_first_sample = static_cast<std::uint32_t>(out.si_samples_cdb.size());
       s.si_num_samples = static_cast<std::uint16_t>(n_si);
       s.si_centre_sample = static_cast<std::uint16_t>(n_si / 2);

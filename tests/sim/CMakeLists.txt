@@ -4,7 +4,7 @@ mbemu_add_test(test_sim
           test_soundings_csv.cpp
   LIBS mbemu::sim)
 # End to end through the mbemu tool (a separate executable: it needs the whole tool built).
-mbemu_add_test(test_sim_cli SOURCES test_simulate_cli.cpp LIBS mbemu::sim mbemu::protocols)
+mbemu_add_test(test_sim_cli SOURCES test_simulate_cli.cpp test_seabed_image.cpp LIBS mbemu::sim mbemu::protocols)
 add_dependencies(test_sim_cli mbemu)
 
 # Benchmark of the ping simulation (not a test: timings never go into tests).
