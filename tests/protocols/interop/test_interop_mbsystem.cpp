@@ -213,6 +213,20 @@ bool setup(Fixture& f) {
   return true;
 }
 
+/// mbinfo of mbemu's .kmall of the sample counts as for the original: 1 record, 400 beams, 392
+/// good, 7 rejected by the sonar (zero) and beam 104 flagged by the MB-System beam flag the
+/// sample holds in that sounding's spare u16.
+void check_kmall_counts(const Fixture& f, const fs::path& file) {
+  int rc = 0;
+  const auto info = parse_mbinfo(capture(mb_command(f.bin, "mbinfo", "-F261 -I \"" + file.string() + "\""), rc));
+  CHECK(rc == 0);
+  CHECK(info.records == 1);
+  CHECK(info.beams == 400);
+  CHECK(info.good == 392);
+  CHECK(info.zero == 7);
+  CHECK(info.flagged == 1);
+}
+
 }  // namespace
 
 TEST_CASE("MB-System reads mbemu's .kmall with the sample's beams, depths and positions", "[protocol][interop]") {
@@ -220,16 +234,8 @@ TEST_CASE("MB-System reads mbemu's .kmall with the sample's beams, depths and po
   if (!setup(f)) return;
   const fs::path dir = temp_dir();
   const fs::path file = convert(f.sample, dir, "kmall");
+  check_kmall_counts(f, file);
   int rc = 0;
-  const auto info = parse_mbinfo(capture(mb_command(f.bin, "mbinfo", "-F261 -I \"" + file.string() + "\""), rc));
-  CHECK(rc == 0);
-  CHECK(info.records == 1);
-  CHECK(info.beams == 400);
-  // As MB-System reads the original: 392 good, 7 rejected by the sonar (zero), and beam 104
-  // flagged by the MB-System beam flag the sample holds in that sounding's spare u16.
-  CHECK(info.good == 392);
-  CHECK(info.zero == 7);
-  CHECK(info.flagged == 1);
   const auto listed = parse_mblist(capture(mb_command(f.bin, "mblist", "-F261 -MA -O#XYz -I \"" + file.string() + "\""), rc));
   CHECK(rc == 0);
   check_listing(listed, f.ref, 0.002, {104});
@@ -257,13 +263,7 @@ TEST_CASE("MB-System reads mbemu's .kmall of every KMALL revision alike", "[prot
       sink->write(protocols::Record{f.ref});
       sink->finish();
     }
-    int rc = 0;
-    const auto info = parse_mbinfo(capture(mb_command(f.bin, "mbinfo", "-F261 -I \"" + file.string() + "\""), rc));
-    CHECK(rc == 0);
-    CHECK(info.records == 1);
-    CHECK(info.beams == 400);
-    CHECK(info.good == 392);
-    CHECK(info.flagged == 1);
+    check_kmall_counts(f, file);
   }
   fs::remove_all(dir);
 }

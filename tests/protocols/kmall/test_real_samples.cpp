@@ -9,6 +9,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <vector>
@@ -31,6 +32,23 @@ std::vector<protocols::Decoded> decode_all(const std::vector<std::uint8_t>& byte
   std::vector<protocols::Decoded> out;
   protocols::kmall_codec().decode(bytes, [&](const protocols::Decoded& d) { out.push_back(d); });
   return out;
+}
+
+/// A real sample's bytes, its one ping as decoded and mbemu's #MRZ of that ping.
+struct Reencoded {
+  std::vector<std::uint8_t> bytes;
+  model::Ping ping;
+  std::vector<std::uint8_t> again;
+};
+
+Reencoded reencode(const std::filesystem::path& path) {
+  Reencoded r;
+  r.bytes = read_file(path);
+  const auto first = decode_all(r.bytes);
+  REQUIRE(first.size() == 1);
+  r.ping = std::get<model::Ping>(first[0].record);
+  protocols::kmall::encode_mrz(r.ping, r.again);
+  return r;
 }
 
 }  // namespace
@@ -132,13 +150,9 @@ TEST_CASE("The real EM 2040 MRZ version 0 sample decodes with its shorter struct
 
 TEST_CASE("A real sample re-encoded by mbemu keeps every carried sounding field", "[protocol]") {
   MBEMU_REQUIRE_DATA(path, "vendor/em2040_MRZ_versionH.kmall");
-  const auto bytes = read_file(path);
-  const auto first = decode_all(bytes);
-  REQUIRE(first.size() == 1);
-  const auto& p = std::get<model::Ping>(first[0].record);
-  std::vector<std::uint8_t> again;
-  protocols::kmall::encode_mrz(p, again);
-  const auto second = decode_all(again);
+  const Reencoded r = reencode(path);
+  const model::Ping& p = r.ping;
+  const auto second = decode_all(r.again);
   REQUIRE(second.size() == 1);
   REQUIRE(second[0].info.status == protocols::DecodeStatus::ok);
   const auto& q = std::get<model::Ping>(second[0].record);
@@ -177,12 +191,10 @@ TEST_CASE("The real samples re-encoded keep each sounding's detection detail byt
   // flagged there), rangeFactor, qualityFactor (bytes 2..20), realTimeCleanInfo (112..114).
   const char* sample = GENERATE("vendor/em2040_MRZ_versionH.kmall", "vendor/em2040_MRZ_versionF.kmall");
   MBEMU_REQUIRE_DATA(path, sample);
-  const auto bytes = read_file(path);
-  const auto first = decode_all(bytes);
-  REQUIRE(first.size() == 1);
-  const auto& p = std::get<model::Ping>(first[0].record);
-  std::vector<std::uint8_t> again;
-  protocols::kmall::encode_mrz(p, again);
+  const Reencoded r = reencode(path);
+  const auto& bytes = r.bytes;
+  const auto& again = r.again;
+  const model::Ping& p = r.ping;
   const std::size_t at_real = first_sounding_offset(bytes);
   const std::size_t at_ours = first_sounding_offset(again);
   REQUIRE(p.soundings.size() == 400);
