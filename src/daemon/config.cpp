@@ -251,14 +251,23 @@ InputConfig read_input(MapReader m, const std::string& base_dir) {
   return in;
 }
 
+// `kmall_revision: F|G|H|I` (default I, the newest MB-System and kmall.py read).
+protocols::kmall::Revision read_kmall_revision(MapReader& m) {
+  protocols::kmall::Revision r = protocols::kmall::kDefaultRevision;
+  (void)protocols::kmall::parse_revision(m.choice("kmall_revision", {"I", "F", "G", "H"}), r);
+  return r;
+}
+
 UdpOutputConfig read_udp_output(MapReader m, UdpOutputConfig d, bool kmall) {
   d.enabled = m.scalar<bool>("enabled", d.enabled);
+  d.line = m.line();
   d.destination = read_endpoint(m, "destination_address", "destination_port", d.destination);
   d.multicast_ttl = static_cast<int>(m.integer("multicast_ttl", d.multicast_ttl, 0, 255));
   d.multicast_interface_address = m.text("multicast_interface_address", "");
   if (kmall)
     d.installation_interval_s =
         m.number("installation_interval_s", d.installation_interval_s, 0.0, 86'400.0);
+  if (kmall) d.kmall_revision = read_kmall_revision(m);
   m.finish();
   return d;
 }
@@ -351,6 +360,7 @@ DaemonConfig read_root(const YAML::Node& root, const std::string& name, const st
       MapReader r = m.map("recording");
       auto& rec = c.outputs.recording;
       rec.enabled = r.scalar<bool>("enabled", false);
+      rec.line = r.line();
       rec.directory = resolve(base, r.text("directory", rec.directory));
       const YAML::Node formats = r.child("formats");
       if (formats) {
@@ -367,6 +377,7 @@ DaemonConfig read_root(const YAML::Node& root, const std::string& name, const st
       }
       rec.rotate_after_s = r.number("rotate_after_s", rec.rotate_after_s, 0.0, 1e7);
       rec.rotate_after_mb = r.number("rotate_after_mb", rec.rotate_after_mb, 0.0, 1e6);
+      rec.kmall_revision = read_kmall_revision(r);
       r.finish();
     }
     c.outputs.position_rate_hz = m.number("position_rate_hz", c.outputs.position_rate_hz, 0.1, 1000.0);

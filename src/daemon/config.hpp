@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "protocols/kmall/format.hpp"
+
 namespace mbemu::daemon {
 
 struct Endpoint {
@@ -139,6 +141,9 @@ struct UdpOutputConfig {
   /// KMALL only: #IIP and #IOP again every this many seconds (0 = only at start, on request
   /// and on a runtime change), so a listener that joins late learns the installation.
   double installation_interval_s = 10.0;
+  /// KMALL format revision (kmall_udp only; `kmall_revision: F|G|H|I`).
+  protocols::kmall::Revision kmall_revision = protocols::kmall::kDefaultRevision;
+  int line = 0;                   ///< line of the section's first key (for later messages)
   bool operator==(const UdpOutputConfig&) const = default;
 };
 
@@ -159,6 +164,9 @@ struct RecordingConfig {
   bool s7k = false;
   double rotate_after_s = 3600.0;  ///< start a new file after this long (0 = never)
   double rotate_after_mb = 1024.0; ///< or after this size (MB = 10^6 bytes; 0 = never)
+  /// KMALL format revision of .kmall files (`kmall_revision: F|G|H|I`).
+  protocols::kmall::Revision kmall_revision = protocols::kmall::kDefaultRevision;
+  int line = 0;                    ///< line of the section's first key (for later messages)
   bool operator==(const RecordingConfig&) const = default;
 };
 
@@ -223,7 +231,7 @@ struct ClockConfig {
   int window = 8;                 ///< ZDA messages in the estimate, 1..256
   double max_step_s = 0.5;        ///< larger differences are stepped, 0.001..86400
   double slew_rate_ppm = 500.0;   ///< smaller ones slewed at this rate, 1..100000
-  int line = 0;                   ///< line of the section (for later messages)
+  int line = 0;                   ///< line of the section's first key (for later messages)
   bool operator==(const ClockConfig&) const = default;
 };
 

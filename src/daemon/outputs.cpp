@@ -11,6 +11,7 @@
 #include "protocols/synthesis.hpp"
 #include "protocols/all/udp_sender.hpp"
 #include "protocols/kmall/encoder.hpp"
+#include "protocols/kmall/file_writer.hpp"
 #include "protocols/kmall/format.hpp"
 #include "protocols/kmall/udp_sender.hpp"
 #include "protocols/s7k/records.hpp"
@@ -48,9 +49,10 @@ model::SurfaceSoundSpeed surface_sound_speed_of(const model::Ping& p) {
 class KmallUdpOutput final : public Output {
  public:
   KmallUdpOutput(boost::asio::io_context& io, const protocols::kmall::UdpSenderConfig& c,
-                 Clock& clock, double installation_interval_s)
+                 Clock& clock, double installation_interval_s,
+                 protocols::kmall::Revision revision)
       : sender_(io, c), clock_(clock), timer_(clock.make_timer(io)),
-        interval_ns_(model::seconds_to_ns(installation_interval_s)) {
+        interval_ns_(model::seconds_to_ns(installation_interval_s)), revision_(revision) {
     buf_.reserve(1 << 16);
     settings_.tx_sectors.resize(1);
   }
@@ -71,7 +73,7 @@ class KmallUdpOutput final : public Output {
     // A runtime setting changed (or the first ping): the listeners get #IIP and #IOP again.
     if (keep_settings(p)) send_installation();
     buf_.clear();
-    protocols::kmall::encode_mrz(swaths_.refer(p), buf_);
+    protocols::kmall::encode_mrz(swaths_.refer(p), buf_, revision_);
     (void)sender_.send(buf_);
   }
   void position(const model::PositionSample& f) override {
@@ -116,7 +118,7 @@ class KmallUdpOutput final : public Output {
   void send_installation() {
     const model::UtcNs now = clock_.now_utc_ns();
     buf_.clear();
-    protocols::kmall::encode_iip(inst_, now, buf_);
+    protocols::kmall::encode_iip(inst_, now, buf_, revision_);
     (void)sender_.send(buf_);
     if (!have_settings_) return;
     buf_.clear();
@@ -169,6 +171,7 @@ class KmallUdpOutput final : public Output {
   model::Installation inst_;
   model::Ping settings_;  ///< the runtime settings of the newest ping (one tx sector, no beams)
   bool have_settings_ = false;
+  protocols::kmall::Revision revision_;
   protocols::kmall::Identity id_;
   protocols::SwathReferencer swaths_;  // later swaths of a ping re its first, as a PU sends them
   std::vector<std::uint8_t> buf_;
@@ -490,7 +493,8 @@ std::unique_ptr<Output> make_kmall_udp_output(boost::asio::io_context& io,
   protocols::kmall::UdpSenderConfig c;
   set_destination(config, c);
   return with_key(config_file, "outputs.kmall_udp", [&] {
-    return std::make_unique<KmallUdpOutput>(io, c, clock, config.installation_interval_s);
+    return std::make_unique<KmallUdpOutput>(io, c, clock, config.installation_interval_s,
+                                            config.kmall_revision);
   });
 }
 

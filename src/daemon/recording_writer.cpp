@@ -4,6 +4,7 @@
 #include <chrono>
 #include <filesystem>
 
+#include "protocols/kmall/file_writer.hpp"
 #include "src/daemon/log.hpp"
 #include "src/daemon/outputs.hpp"
 
@@ -282,15 +283,17 @@ bool RecordingWriter::open_or_keep(model::UtcNs t_utc_ns) {
   last_flush_utc_ns_ = t_utc_ns;
   file_bytes_ = 0;
   last_ping_complete_ = true;
-  sink_ = codec_.make_writer(
-      [this](std::span<const std::uint8_t> b) {
-        if (std::fwrite(b.data(), 1, b.size(), file_) != b.size())
-          write_errors_.fetch_add(1, std::memory_order_relaxed);
-        file_bytes_ += b.size();
-        bytes_.fetch_add(b.size(), std::memory_order_relaxed);
-        unflushed_ = true;
-      },
-      installation_);
+  auto out = [this](std::span<const std::uint8_t> b) {
+    if (std::fwrite(b.data(), 1, b.size(), file_) != b.size())
+      write_errors_.fetch_add(1, std::memory_order_relaxed);
+    file_bytes_ += b.size();
+    bytes_.fetch_add(b.size(), std::memory_order_relaxed);
+    unflushed_ = true;
+  };
+  // .kmall files are written in the configured KMALL revision (recording.kmall_revision).
+  sink_ = codec_.format == protocols::Format::kmall
+              ? protocols::kmall::make_file_writer(out, installation_, config_.kmall_revision)
+              : codec_.make_writer(out, installation_);
   MBEMU_LOG(LogLevel::info, name_ << ": recording to " << path_);
   if (have_svp_) write(last_svp_, t_utc_ns);  // every file carries the profile in use
   return true;

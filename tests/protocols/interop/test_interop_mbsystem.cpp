@@ -19,6 +19,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -26,6 +27,7 @@
 #include <unistd.h>
 
 #include "protocols/codec.hpp"
+#include "protocols/kmall/file_writer.hpp"
 #include "tests/test_data.hpp"
 
 namespace {
@@ -155,9 +157,11 @@ fs::path temp_dir() {
 }
 
 /// Compares what mblist listed with the reference ping: the listed beams are exactly the valid
-/// ones, each depth within 1 mm (mblist prints 0.1 mm) and position within `horizontal_m`.
-void check_listing(const std::map<int, Listed>& listed, const model::Ping& ref, double horizontal_m) {
-  CHECK(listed.size() == ref.valid_soundings());
+/// ones but `flagged` (beams MB-System itself flags), each depth within 1 mm (mblist prints
+/// 0.1 mm) and position within `horizontal_m`.
+void check_listing(const std::map<int, Listed>& listed, const model::Ping& ref, double horizontal_m,
+                   const std::set<int>& flagged = {}) {
+  CHECK(listed.size() == ref.valid_soundings() - flagged.size());
   const double m_per_deg_lat = 111'132.0;
   const double m_per_deg_lon = m_per_deg_lat * std::cos(ref.lat_deg * kPi / 180.0);
   std::size_t compared = 0;
@@ -165,7 +169,7 @@ void check_listing(const std::map<int, Listed>& listed, const model::Ping& ref, 
     const model::Sounding& s = ref.soundings[i];
     const auto it = listed.find(static_cast<int>(i));
     INFO("beam " << i);
-    if (!s.valid()) {
+    if (!s.valid() || flagged.count(static_cast<int>(i)) != 0) {
       CHECK(it == listed.end());
       continue;
     }
@@ -178,7 +182,7 @@ void check_listing(const std::map<int, Listed>& listed, const model::Ping& ref, 
     CHECK(std::fabs(it->second.lon_deg - lon) * m_per_deg_lon < horizontal_m);
     ++compared;
   }
-  CHECK(compared == ref.valid_soundings());
+  CHECK(compared == ref.valid_soundings() - flagged.size());
 }
 
 struct Fixture {
@@ -208,6 +212,20 @@ std::string setup(Fixture& f) {
   return {};
 }
 
+/// mbinfo of mbemu's .kmall of the sample counts as for the original: 1 record, 400 beams, 392
+/// good, 7 rejected by the sonar (zero) and beam 104 flagged by the MB-System beam flag the
+/// sample holds in that sounding's spare u16.
+void check_kmall_counts(const Fixture& f, const fs::path& file) {
+  int rc = 0;
+  const auto info = parse_mbinfo(capture(mb_command(f.bin, "mbinfo", "-F261 -I \"" + file.string() + "\""), rc));
+  CHECK(rc == 0);
+  CHECK(info.records == 1);
+  CHECK(info.beams == 400);
+  CHECK(info.good == 392);
+  CHECK(info.zero == 7);
+  CHECK(info.flagged == 1);
+}
+
 }  // namespace
 
 TEST_CASE("MB-System reads mbemu's .kmall with the sample's beams, depths and positions", "[protocol][interop]") {
@@ -215,17 +233,37 @@ TEST_CASE("MB-System reads mbemu's .kmall with the sample's beams, depths and po
   if (const std::string why = setup(f); !why.empty()) MBEMU_SKIP(why);
   const fs::path dir = temp_dir();
   const fs::path file = convert(f.sample, dir, "kmall");
+  check_kmall_counts(f, file);
   int rc = 0;
-  const auto info = parse_mbinfo(capture(mb_command(f.bin, "mbinfo", "-F261 -I \"" + file.string() + "\""), rc));
-  CHECK(rc == 0);
-  CHECK(info.records == 1);
-  CHECK(info.beams == 400);
-  CHECK(info.good == 393);
-  CHECK(info.zero == 7);
-  CHECK(info.flagged == 0);
   const auto listed = parse_mblist(capture(mb_command(f.bin, "mblist", "-F261 -MA -O#XYz -I \"" + file.string() + "\""), rc));
   CHECK(rc == 0);
-  check_listing(listed, f.ref, 0.002);
+  check_listing(listed, f.ref, 0.002, {104});
+  fs::remove_all(dir);
+}
+
+TEST_CASE("MB-System reads mbemu's .kmall of every KMALL revision alike", "[protocol][interop]") {
+  // kmall_revision F, G, H, I (#MRZ versions 0..3): the same beams for each, so the default (I,
+  // the newest) costs a reader nothing.
+  Fixture f;
+  if (!setup(f)) return;
+  const fs::path dir = temp_dir();
+  for (const char* letter : {"F", "G", "H", "I"}) {
+    INFO("revision " << letter);
+    protocols::kmall::Revision rev = protocols::kmall::Revision::I;
+    REQUIRE(protocols::kmall::parse_revision(letter, rev));
+    const fs::path file = dir / (std::string("rev") + letter + ".kmall");
+    {
+      std::ofstream out(file, std::ios::binary);
+      auto sink = protocols::kmall::make_file_writer(
+          [&](std::span<const std::uint8_t> b) {
+            out.write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
+          },
+          model::Installation{}, rev);
+      sink->write(protocols::Record{f.ref});
+      sink->finish();
+    }
+    check_kmall_counts(f, file);
+  }
   fs::remove_all(dir);
 }
 
