@@ -20,6 +20,7 @@ struct ControlState {
   double max_angle_port_deg = 0.0;  ///< 0 = the preset's swath
   double max_angle_stbd_deg = 0.0;
   FaultConfig faults;
+  bool recording = true;  ///< the recording outputs write (off: each file closed complete)
 };
 
 /// What the daemon reports (input registers, the status line).
@@ -35,7 +36,7 @@ struct StatusSnapshot {
   std::uint64_t missed_pings = 0;
   std::uint64_t input_rejected = 0;
   std::uint64_t output_dropped = 0;
-  std::uint64_t control_rejected = 0;  ///< Modbus writes refused (out of range, bad frames)
+  std::uint64_t control_rejected = 0;  ///< Modbus requests refused (reads, writes) and bad frames
   std::uint32_t s7k_clients = 0;
   std::uint32_t svp_loads = 0;
 };
@@ -46,7 +47,8 @@ namespace reg {
 constexpr int kCoilPinging = 0;
 constexpr int kCoilNavDropout = 1;
 constexpr int kCoilResetCounters = 2;  ///< write 1: clear the error counters; reads 0
-constexpr int kCoilCount = 3;
+constexpr int kCoilRecording = 3;      ///< 1: the recording outputs write; 0: paused
+constexpr int kCoilCount = 4;
 // Holding registers (3, 6, 16, 23). Scaled integers; ranges are checked, a value outside is
 // refused with exception 3 (illegal data value) and counted.
 constexpr int kHoldMaxRateCentiHz = 0;     ///< 0..10000: 0.01 Hz; 0 = no limit

@@ -23,6 +23,9 @@ const char* control_source_name(ControlSource s) noexcept {
     case ControlSource::kcontroller: return "k-controller";
     case ControlSource::web: return "web";
     case ControlSource::api: return "api";
+    case ControlSource::svp_file: return "svp-file";
+    case ControlSource::svp_udp: return "svp-udp";
+    case ControlSource::count_: break;
   }
   return "?";
 }
@@ -30,7 +33,7 @@ const char* control_source_name(ControlSource s) noexcept {
 bool ControlChange::empty() const noexcept {
   return !pinging && !max_rate_hz && !fixed_interval_s && !max_angle_port_deg &&
          !max_angle_stbd_deg && !nav_dropout && !svp_bias_m_s && !roll_bias_deg &&
-         !pitch_bias_deg && !datagram_loss_percent;
+         !pitch_bias_deg && !datagram_loss_percent && !recording;
 }
 
 ControlChange control_diff(const ControlState& from, const ControlState& to) noexcept {
@@ -50,6 +53,7 @@ ControlChange control_diff(const ControlState& from, const ControlState& to) noe
   if (differs(f.pitch_bias_deg, t.pitch_bias_deg)) c.pitch_bias_deg = t.pitch_bias_deg;
   if (differs(f.datagram_loss_percent, t.datagram_loss_percent))
     c.datagram_loss_percent = t.datagram_loss_percent;
+  if (from.recording != to.recording) c.recording = to.recording;
   return c;
 }
 
@@ -71,8 +75,8 @@ ControlChange reload_change(const DaemonConfig& previous_file,
   return c;
 }
 
-ControlModel::ControlModel(ControlState initial, Notify notify)
-    : state_(initial), notify_(std::move(notify)) {}
+ControlModel::ControlModel(ControlState initial, Notify notify, ProfileNotify profile_notify)
+    : state_(initial), notify_(std::move(notify)), profile_notify_(std::move(profile_notify)) {}
 
 bool ControlModel::apply(const ControlChange& change, ControlSource source) {
   ControlState next = state_;
@@ -86,13 +90,15 @@ bool ControlModel::apply(const ControlChange& change, ControlSource source) {
   take(change.roll_bias_deg, next.faults.roll_bias_deg);
   take(change.pitch_bias_deg, next.faults.pitch_bias_deg);
   take(change.datagram_loss_percent, next.faults.datagram_loss_percent);
+  take(change.recording, next.recording);
   if (control_diff(state_, next).empty()) return false;
   const ControlState before = state_;
   state_ = next;
   const ControlState& c = state_;
   MBEMU_LOG(LogLevel::info,
             "controls (" << control_source_name(source) << "): pinging "
-                         << (c.pinging ? "on" : "off") << ", max rate " << c.max_rate_hz
+                         << (c.pinging ? "on" : "off") << ", recording "
+                         << (c.recording ? "on" : "off") << ", max rate " << c.max_rate_hz
                          << " Hz, interval " << c.fixed_interval_s << " s, swath "
                          << c.max_angle_port_deg << "/" << c.max_angle_stbd_deg
                          << " deg, faults: nav dropout " << c.faults.nav_dropout << ", svp bias "
@@ -101,6 +107,20 @@ bool ControlModel::apply(const ControlChange& change, ControlSource source) {
                          << c.faults.datagram_loss_percent << " %");
   if (notify_) notify_(before, state_);
   return true;
+}
+
+void ControlModel::push_profile(model::SoundVelocityProfile profile, ControlSource source,
+                                const std::string& origin) {
+  const std::size_t n = profile.points.size();
+  const double bottom_m = n > 0 ? profile.points.back().depth_m : 0.0;
+  const double surface_m_s = n > 0 ? profile.points.front().speed_m_s : 0.0;
+  ++profiles_[static_cast<std::size_t>(source)];
+  MBEMU_LOG(LogLevel::info, "sound velocity profile (" << control_source_name(source) << ") from "
+                                                       << origin << ": " << n << " points to "
+                                                       << bottom_m << " m, surface "
+                                                       << surface_m_s
+                                                       << " m/s; used from the next ping");
+  if (profile_notify_) profile_notify_(std::move(profile));
 }
 
 }  // namespace mbemu::daemon

@@ -3,22 +3,31 @@
 // K-Controller text commands and web console to come) applies a *change* here — only the fields
 // that caller sets — so callers never overwrite each other's settings. The model logs each
 // effective change once, naming its source, and notifies the daemon once per change.
+// Profiles (SVP) are pushed through it too (push_profile): every profile source (file watch, the
+// UDP listener, K-Controller sentences, SIGHUP) has one entry point, is logged once and counted
+// by source; the daemon uses the profile from the next ping.
 // SIGHUP's rule (reload_change): only the keys whose value changed in the file since the file was
 // last loaded are applied; a value set through Modbus survives a reload that did not touch it.
 // Thread safety: the io thread only.
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <string>
 
 #include "src/daemon/config.hpp"
 #include "src/daemon/control.hpp"
+#include "src/model/svp.hpp"
 
 namespace mbemu::daemon {
 
 /// Who changes the controls (named in the log).
-/// `api`: a direct call (tools, tests).
-enum class ControlSource : std::uint8_t { modbus, sighup, kcontroller, web, api };
+/// `api`: a direct call (tools, tests). `svp_file`: sound_velocity.watch_file; `svp_udp`: a
+/// profile file's text on sound_velocity.udp_listen (Kongsberg sentences on any port are
+/// `kcontroller`).
+enum class ControlSource : std::uint8_t { modbus, sighup, kcontroller, web, api, svp_file, svp_udp, count_ };
+inline constexpr std::size_t kControlSources = static_cast<std::size_t>(ControlSource::count_);
 [[nodiscard]] const char* control_source_name(ControlSource s) noexcept;
 
 /// A change: the fields set are applied, the others stay as they are.
@@ -33,6 +42,7 @@ struct ControlChange {
   std::optional<double> roll_bias_deg;
   std::optional<double> pitch_bias_deg;
   std::optional<double> datagram_loss_percent;
+  std::optional<bool> recording;
   [[nodiscard]] bool empty() const noexcept;
 };
 
@@ -49,16 +59,28 @@ class ControlModel {
  public:
   /// Called once per effective change with the state before and after.
   using Notify = std::function<void(const ControlState& before, const ControlState& after)>;
-  ControlModel(ControlState initial, Notify notify);
+  /// Called once per profile pushed (checked by its source), to be used from the next ping.
+  using ProfileNotify = std::function<void(model::SoundVelocityProfile profile)>;
+  ControlModel(ControlState initial, Notify notify, ProfileNotify profile_notify = nullptr);
 
   [[nodiscard]] const ControlState& state() const noexcept { return state_; }
   /// Applies the fields set in `change`; logs and notifies once when anything changed. Returns
   /// whether it did.
   bool apply(const ControlChange& change, ControlSource source);
+  /// A new sound velocity profile from `source`; `origin` (file, sender) names it in the log.
+  /// Logged once, counted under its source, handed to the daemon.
+  void push_profile(model::SoundVelocityProfile profile, ControlSource source,
+                    const std::string& origin);
+  /// Profiles pushed from `source` since start.
+  [[nodiscard]] std::uint64_t profiles_from(ControlSource source) const noexcept {
+    return profiles_[static_cast<std::size_t>(source)];
+  }
 
  private:
   ControlState state_;
   Notify notify_;
+  ProfileNotify profile_notify_;
+  std::array<std::uint64_t, kControlSources> profiles_{};
 };
 
 }  // namespace mbemu::daemon

@@ -22,7 +22,8 @@ Daemon::Daemon(boost::asio::io_context& io, Clock& clock, DaemonConfig config,
       control_(controls_from_config(config_),
                [this](const ControlState& before, const ControlState& after) {
                  on_controls(before, after);
-               }) {
+               },
+               [this](model::SoundVelocityProfile p) { on_profile(std::move(p)); }) {
   if (config_.clock.source == ClockSource::zda) {
     for (const InputConfig& in : config_.navigation.inputs)
       if (in.pps == PpsLine::dcd) pps_input_ = in.name;
@@ -108,6 +109,8 @@ void Daemon::on_controls(const ControlState& before, const ControlState& after) 
   if (!started_ || shutting_down_) return;
   if (!before.pinging && after.pinging) ping_loop_->start();
   if (before.pinging && !after.pinging) ping_loop_->stop();
+  if (before.recording != after.recording)
+    for (auto& o : outputs_) o->set_recording(after.recording);
 }
 
 bool Daemon::withhold_datagram() noexcept {
@@ -289,6 +292,8 @@ StatusView Daemon::status_view() const {
   v.inputs = inputs_;
   v.outputs = outputs_;
   v.modbus = modbus_.get();
+  v.kongsberg = kongsberg_;
+  v.control = &control_;
   return v;
 }
 
@@ -306,19 +311,12 @@ void Daemon::reset_error_counters() noexcept {
   MBEMU_LOG(LogLevel::info, "controls: daemon error counters reset");
 }
 
-void Daemon::set_svp(model::SoundVelocityProfile profile, const std::string& source) {
-  const std::size_t n = profile.points.size();
-  const double bottom_m = n > 0 ? profile.points.back().depth_m : 0.0;
-  const double surface_m_s = n > 0 ? profile.points.front().speed_m_s : 0.0;
+void Daemon::on_profile(model::SoundVelocityProfile profile) {
   if (profile.t_utc_ns == 0) profile.t_utc_ns = clock_.now_utc_ns();  // dated when taken into use
   svp_ = std::make_shared<const model::SoundVelocityProfile>(std::move(profile));
   ++svp_version_;
   ++counters_.svp_loads;
   for (auto& o : outputs_) o->svp(*svp_);
-  MBEMU_LOG(LogLevel::info, "sound velocity profile from " << source << ": " << n
-                                                           << " points to " << bottom_m
-                                                           << " m, surface " << surface_m_s
-                                                           << " m/s; used from the next ping");
 }
 
 void Daemon::announce() {
@@ -351,8 +349,8 @@ void Daemon::reload(const DaemonConfig& fresh) {
   if (parse_log_level(fresh.status.log_level, level)) set_log_level(level);
   if (!fresh.sound_velocity.profile_file.empty()) {
     try {
-      set_svp(geo::load_svp(fresh.sound_velocity.profile_file),
-              fresh.sound_velocity.profile_file + " (reload)");
+      push_svp(geo::load_svp(fresh.sound_velocity.profile_file), ControlSource::sighup,
+               fresh.sound_velocity.profile_file);
     } catch (const model::ConfigError& e) {
       ++counters_.svp_rejected;
       MBEMU_LOG(LogLevel::error, "reload: " << e.what() << " (the previous profile stays)");

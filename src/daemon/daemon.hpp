@@ -39,6 +39,7 @@
 
 namespace mbemu::daemon {
 
+class KongsbergCommands;
 class ModbusServer;
 
 class Daemon final : public NavSink {
@@ -75,8 +76,12 @@ class Daemon final : public NavSink {
   [[nodiscard]] ControlModel& control() noexcept { return control_; }
   [[nodiscard]] StatusSnapshot status() const;
   void reset_error_counters() noexcept;
-  /// A new profile for the sonar (file watch, UDP, SIGHUP). `source` names it in the log.
-  void set_svp(model::SoundVelocityProfile profile, const std::string& source);
+  /// A new profile for the sonar, from any source: through the control model
+  /// (ControlModel::push_profile), which logs and counts it; used from the next ping.
+  void push_svp(model::SoundVelocityProfile profile, ControlSource source,
+                const std::string& origin) {
+    control_.push_profile(std::move(profile), source, origin);
+  }
   void count_svp_rejected() noexcept { ++counters_.svp_rejected; }
   /// Sends the installation and the current profile to every output again, as a sonar does on
   /// request (K-Controller 454, SIS 4 $SMR20): KMALL #IIP/#IOP/#SVP, .all 'U'
@@ -96,6 +101,9 @@ class Daemon final : public NavSink {
     return inputs_;
   }
   [[nodiscard]] const ModbusServer* modbus() const noexcept { return modbus_.get(); }
+  /// The K-Controller text handler whose counters the status log line shows (owned by the caller,
+  /// outliving the daemon's status timer), or nullptr.
+  void set_kongsberg(const KongsbergCommands* commands) noexcept { kongsberg_ = commands; }
   /// The status line (what the console shows and the log prints each interval).
   [[nodiscard]] std::string status_line() const;
   /// The full status log line (the status timer writes it at info level).
@@ -123,6 +131,8 @@ class Daemon final : public NavSink {
 
  private:
   void on_controls(const ControlState& before, const ControlState& after);
+  /// The control model's profile: dated when undated, to the outputs, used from the next ping.
+  void on_profile(model::SoundVelocityProfile profile);
   /// navigation.stale_after_s and on_stale (start and SIGHUP) to the buffer and the ping loop.
   void apply_navigation_settings();
   void on_done(PingJob& job);
@@ -152,6 +162,7 @@ class Daemon final : public NavSink {
   std::vector<std::unique_ptr<NavInput>> inputs_;
   std::vector<std::unique_ptr<Output>> outputs_;
   std::unique_ptr<ModbusServer> modbus_;
+  const KongsbergCommands* kongsberg_ = nullptr;
   std::unique_ptr<PingWorker> worker_;
   std::unique_ptr<PingLoop> ping_loop_;
   std::unique_ptr<NavFanout> fanout_;

@@ -72,11 +72,16 @@ std::unique_ptr<KongsbergCommands> make_kongsberg_commands(const DaemonConfig& c
   };
   h.pinging = [&d] { return d.control().state().pinging; };
   h.push_svp = [&d](model::SoundVelocityProfile p, const std::string& source) {
-    d.set_svp(std::move(p), source);
+    d.push_svp(std::move(p), ControlSource::kcontroller, source);
   };
   h.svp_rejected = [&d] { d.count_svp_rejected(); };
   h.resend_installation_and_svp = [&d] { d.announce(); };
-  // Recording and water column cannot be switched at run time yet: 473/460/461 not_emulated.
+  h.set_recording = [&d](bool on) {
+    ControlChange change;
+    change.recording = on;
+    d.control().apply(change, ControlSource::kcontroller);
+  };
+  // The water column cannot be switched at run time yet: 460/461 not_emulated.
   h.data_destination = cfg.outputs.kmall_udp.destination;
   SounderIdentity who;
   who.type = "EM" + std::to_string(inst.model_number);
@@ -116,12 +121,14 @@ Mbemud::Mbemud(boost::asio::io_context& io, Clock& clock, DaemonConfig config) {
   }
   if (out.recording.enabled) {
     const std::string& ship = cfg.sonar.ship_name;
+    const double water_c = env_.sonar.water.temperature_c;  // the 7610's, as the 7k server's
     if (out.recording.kmall)
       daemon_->add_output(make_recording_output(protocols::kmall_codec(), out.recording, ship, sonar, file));
     if (out.recording.all)
       daemon_->add_output(make_recording_output(protocols::all_codec(), out.recording, ship, sonar, file));
     if (out.recording.s7k)
-      daemon_->add_output(make_recording_output(protocols::s7k_codec(), out.recording, ship, sonar, file));
+      daemon_->add_output(make_recording_output(protocols::s7k_codec(), out.recording, ship, sonar,
+                                                file, 0, water_c));
   }
   for (std::size_t i = 0; i < cfg.navigation.inputs.size(); ++i)
     daemon_->add_input(make_input(io, sonar, cfg.navigation.inputs[i], *daemon_, file, i));
@@ -129,6 +136,7 @@ Mbemud::Mbemud(boost::asio::io_context& io, Clock& clock, DaemonConfig config) {
     svp_watch_ = std::make_unique<SvpFileWatch>(io, sonar, cfg.sound_velocity.watch_file,
                                                 cfg.sound_velocity.watch_interval_s, *daemon_);
   kongsberg_ = make_kongsberg_commands(cfg, env_.sonar.installation, *daemon_);
+  daemon_->set_kongsberg(kongsberg_.get());
   if (cfg.sound_velocity.udp_listen)
     svp_udp_ = std::make_unique<SvpUdpListener>(io, *cfg.sound_velocity.udp_listen, *daemon_, file,
                                                 kongsberg_.get());
@@ -139,6 +147,7 @@ Mbemud::Mbemud(boost::asio::io_context& io, Clock& clock, DaemonConfig config) {
 }
 
 Mbemud::~Mbemud() {
+  daemon_->set_kongsberg(nullptr);  // kongsberg_ goes first
   if (svp_watch_) svp_watch_->stop();
   if (svp_udp_) svp_udp_->stop();
   if (kcontroller_) kcontroller_->stop();

@@ -32,11 +32,11 @@ struct Environment {
 /// Loads terrain, profile and sonar preset/simulation files. Throws model::ConfigError.
 [[nodiscard]] Environment load_environment(const DaemonConfig& config);
 
-/// The Kongsberg text handler of the K-Controller and profile ports, its hooks wired to today's
-/// Daemon API (to be re-pointed at the control model): 458/457 toggle ControlState::pinging,
-/// profiles go to set_svp, 454/$SMR20 to announce(); recording and water column are not
-/// switchable at run time yet. The sounder is named by kcontroller.sounder_name or
-/// EM<model>_<system id>.
+/// The Kongsberg text handler of the K-Controller and profile ports, its hooks wired to the
+/// daemon's control model: 458/457 toggle ControlState::pinging, 473 ON/OFF
+/// ControlState::recording, profiles are pushed as ControlSource::kcontroller, 454/$SMR20 go to
+/// announce(); the water column is not switchable at run time yet. The sounder is named by
+/// kcontroller.sounder_name or EM<model>_<system id>.
 [[nodiscard]] std::unique_ptr<KongsbergCommands> make_kongsberg_commands(
     const DaemonConfig& config, const model::Installation& installation, Daemon& daemon);
 

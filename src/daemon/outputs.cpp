@@ -36,11 +36,32 @@ auto with_key(const std::string& file, const std::string& section, F&& make) {
   }
 }
 
-/// 7610 of an .s7k recording: the sound speed at the transducer the ping was steered with.
-model::SurfaceSoundSpeed surface_sound_speed_of(const model::Ping& p) {
+/// The profile's temperature at `depth_m` (its nearest point that has one), else
+/// `water_temperature_c` (NaN when neither is known).
+double temperature_at_c(const model::SoundVelocityProfile& svp, double depth_m,
+                        double water_temperature_c) noexcept {
+  double best_c = water_temperature_c;
+  double best_dz_m = std::numeric_limits<double>::infinity();
+  for (const model::SvpPoint& pt : svp.points) {
+    if (pt.temperature_c == 0.0) continue;  // the model's "unset"
+    const double dz_m = std::abs(pt.depth_m - depth_m);
+    if (dz_m < best_dz_m) {
+      best_dz_m = dz_m;
+      best_c = pt.temperature_c;
+    }
+  }
+  return best_c;
+}
+
+/// 7610 (the 7k server's and the .s7k recording's): the sound speed at the transducer the ping
+/// was steered with, and the water temperature there (the profile's, else the configured water's).
+model::SurfaceSoundSpeed surface_sound_speed_of(const model::Ping& p,
+                                                const model::SoundVelocityProfile& svp,
+                                                double water_temperature_c) noexcept {
   model::SurfaceSoundSpeed ss;
   ss.t_utc_ns = p.t_utc_ns;
   ss.speed_m_s = static_cast<double>(p.sound_speed_at_tx_m_s);
+  ss.temperature_c = temperature_at_c(svp, p.tx_transducer_depth_m, water_temperature_c);
   return ss;
 }
 
@@ -262,12 +283,7 @@ class S7kServerOutput final : public Output {
     buf_.clear();
     protocols::s7k::encode_raw_detection(buf_, p, src_);
     out();
-    // 7610: the sound speed at the transducer the ping was steered with, and the water
-    // temperature there (the profile's, else the configured water's).
-    model::SurfaceSoundSpeed ss;
-    ss.t_utc_ns = p.t_utc_ns;
-    ss.speed_m_s = static_cast<double>(p.sound_speed_at_tx_m_s);
-    ss.temperature_c = temperature_at_c(p.tx_transducer_depth_m);
+    const model::SurfaceSoundSpeed ss = surface_sound_speed_of(p, svp_, sonar_.water_temperature_c);
     buf_.clear();
     protocols::s7k::encode_surface_sound_speed(buf_, ss, src_);
     out();
@@ -348,21 +364,6 @@ class S7kServerOutput final : public Output {
     o.on_warning = [](const std::string& m) { MBEMU_LOG(LogLevel::warning, m); };
     return o;
   }
-  /// The profile's temperature at `depth_m` (its nearest point that has one), else the
-  /// configured water temperature (NaN when neither is known).
-  [[nodiscard]] double temperature_at_c(double depth_m) const noexcept {
-    double best_c = sonar_.water_temperature_c;
-    double best_dz_m = std::numeric_limits<double>::infinity();
-    for (const model::SvpPoint& pt : svp_.points) {
-      if (pt.temperature_c == 0.0) continue;  // the model's "unset"
-      const double dz_m = std::abs(pt.depth_m - depth_m);
-      if (dz_m < best_dz_m) {
-        best_dz_m = dz_m;
-        best_c = pt.temperature_c;
-      }
-    }
-    return best_c;
-  }
   /// 1006: the transducer's height above the seafloor under it (the valid sounding nearest the
   /// vertical); nothing when the ping has no valid sounding.
   void publish_altitude(const model::Ping& p) {
@@ -407,15 +408,30 @@ class S7kServerOutput final : public Output {
 class RecordingOutput final : public Output {
  public:
   RecordingOutput(const protocols::Codec& codec, const RecordingConfig& config,
-                  const std::string& ship, Clock& clock, std::size_t queue_records)
+                  const std::string& ship, Clock& clock, std::size_t queue_records,
+                  double water_temperature_c)
       : name_("record_" + std::string(protocols::format_name(codec.format))),
-        s7k_(codec.format == protocols::Format::s7k),
+        s7k_(codec.format == protocols::Format::s7k), water_temperature_c_(water_temperature_c),
         writer_(codec, config, ship, clock, name_, queue_records) {}
   ~RecordingOutput() override { close(); }
   [[nodiscard]] const std::string& name() const noexcept override { return name_; }
   [[nodiscard]] RecordingWriter& writer() noexcept { return writer_; }
   void installation(const model::Installation& inst) override { (void)writer_.push(inst); }
+  /// Off: the file in progress is completed and closed; nothing is recorded. On: the next record
+  /// opens a new file, which starts with the installation and the profile in use (as the writer
+  /// keeps both), the profile pushed while off included.
+  void set_recording(bool on) override {
+    if (on == recording_) return;
+    recording_ = on;
+    if (!on) {
+      (void)writer_.end_file();
+    } else if (svp_changed_) {
+      (void)writer_.push(svp_);
+      svp_changed_ = false;
+    }
+  }
   void ping(const model::Ping& p) override {
+    if (!recording_) return;
     if (s7k_) {
       // MB-System's 7k reader keeps only the second of two swaths of one ping number unless a
       // navigation record comes between them (docs/interop.md): as `mbemu simulate` does, a
@@ -423,7 +439,7 @@ class RecordingOutput final : public Output {
       const bool nav_between = p.swath_along_position > 0 && !position_since_ping_;
       if (nav_between) position_ = protocols::position_of(p);
       // What the 7k server streams: a 7610 per ping, ahead of it in the ping's file.
-      speed_ = surface_sound_speed_of(p);
+      speed_ = surface_sound_speed_of(p, svp_, water_temperature_c_);
       (void)writer_.push(p, nav_between ? &position_ : nullptr, &speed_);
     } else {
       (void)writer_.push(p);
@@ -431,12 +447,21 @@ class RecordingOutput final : public Output {
     position_since_ping_ = false;
   }
   void position(const model::PositionSample& f) override {
+    if (!recording_) return;
     (void)writer_.push(f);
     position_since_ping_ = true;
   }
-  void attitude(std::span<const model::AttitudeSample> s) override { (void)writer_.push(s); }
-  void svp(const model::SoundVelocityProfile& p) override { (void)writer_.push(p); }
-  void clock(const model::ClockSample& c) override { (void)writer_.push(c); }
+  void attitude(std::span<const model::AttitudeSample> s) override {
+    if (recording_) (void)writer_.push(s);
+  }
+  void svp(const model::SoundVelocityProfile& p) override {
+    svp_ = p;  // the .s7k 7610's temperature comes from it
+    svp_changed_ = !recording_;
+    if (recording_) (void)writer_.push(p);
+  }
+  void clock(const model::ClockSample& c) override {
+    if (recording_) (void)writer_.push(c);
+  }
   void count_injected_loss() noexcept override { ++injected_; }
   [[nodiscard]] OutputCounters counters() const override {
     const RecordingWriterCounters w = writer_.counters();
@@ -445,7 +470,7 @@ class RecordingOutput final : public Output {
     c.dropped = w.dropped_queue_full + w.write_errors + injected_;
     c.bytes = w.bytes;
     c.detail = writer_.current_file();
-    if (c.detail.empty()) c.detail = "no file";
+    if (c.detail.empty()) c.detail = recording_ ? "no file" : "paused";
     if (w.dropped_queue_full > 0)
       c.detail += ", queue full " + std::to_string(w.dropped_queue_full);
     if (w.write_errors > 0) c.detail += ", write errors " + std::to_string(w.write_errors);
@@ -456,6 +481,10 @@ class RecordingOutput final : public Output {
  private:
   std::string name_;
   bool s7k_;
+  double water_temperature_c_;  ///< the 7610's when the profile has none (NaN: unknown)
+  bool recording_ = true;
+  bool svp_changed_ = false;    ///< a profile came while paused: recorded on resume
+  model::SoundVelocityProfile svp_;  ///< the profile in use
   bool position_since_ping_ = false;
   model::PositionSample position_;   ///< scratch: a later swath's position (.s7k)
   model::SurfaceSoundSpeed speed_;   ///< scratch: the ping's 7610 (.s7k)
@@ -527,13 +556,15 @@ std::unique_ptr<Output> make_recording_output(const protocols::Codec& codec,
                                               const RecordingConfig& config,
                                               const std::string& ship_name, Clock& clock,
                                               const std::string& config_file,
-                                              std::size_t queue_records) {
+                                              std::size_t queue_records,
+                                              double water_temperature_c) {
   std::error_code ec;
   std::filesystem::create_directories(config.directory, ec);
   if (ec)
     throw ConfigError(config_file, 0, "outputs.recording.directory",
                       "cannot create '" + config.directory + "': " + ec.message());
-  return std::make_unique<RecordingOutput>(codec, config, ship_name, clock, queue_records);
+  return std::make_unique<RecordingOutput>(codec, config, ship_name, clock, queue_records,
+                                           water_temperature_c);
 }
 
 RecordingWriter* recording_writer(Output& output) noexcept {

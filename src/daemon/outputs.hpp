@@ -62,13 +62,14 @@ class RecordingWriter;
 /// <line 4 digits>_<YYYYMMDD>_<hhmmss>_<ship><extension>, e.g. 0000_20240512_083001_MBEMU.kmall;
 /// the line number counts up with each rotation. `queue_records`: the writer's ring (records;
 /// 0 = RecordingWriter::kDefaultQueueRecords). counters().dropped counts ring-full drops, write
-/// errors and injected loss. Throws model::ConfigError when the directory cannot be made.
-[[nodiscard]] std::unique_ptr<Output> make_recording_output(const protocols::Codec& codec,
-                                                            const RecordingConfig& config,
-                                                            const std::string& ship_name,
-                                                            Clock& clock,
-                                                            const std::string& config_file,
-                                                            std::size_t queue_records = 0);
+/// errors and injected loss. `water_temperature_c`: the .s7k 7610's temperature where the
+/// profile has none (as the 7k server's, S7kSonarFacts; NaN = unknown). set_recording(false)
+/// completes and closes the file, set_recording(true) starts the next one. Throws
+/// model::ConfigError when the directory cannot be made.
+[[nodiscard]] std::unique_ptr<Output> make_recording_output(
+    const protocols::Codec& codec, const RecordingConfig& config, const std::string& ship_name,
+    Clock& clock, const std::string& config_file, std::size_t queue_records = 0,
+    double water_temperature_c = std::numeric_limits<double>::quiet_NaN());
 /// The recording's writer (for tests: pause, sync); nullptr when `output` is not a recording.
 [[nodiscard]] RecordingWriter* recording_writer(Output& output) noexcept;
 /// The vendor file name of a recording started at t_utc_ns.

@@ -83,6 +83,9 @@ class Output {
   virtual void svp(const model::SoundVelocityProfile& profile) = 0;
   /// A clock message the sonar clock used (KMALL #SCL, .all 'C'; 7k has none: ignored).
   virtual void clock(const model::ClockSample& /*clock*/) {}
+  /// The recording control (ControlState::recording): a recording closes its file complete when
+  /// switched off and records nothing until switched on, then starts a new file. Others ignore it.
+  virtual void set_recording(bool /*on*/) {}
   /// Counts a datagram the daemon chose not to send (the datagram-loss fault).
   virtual void count_injected_loss() noexcept = 0;
   [[nodiscard]] virtual OutputCounters counters() const = 0;

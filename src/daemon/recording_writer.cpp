@@ -96,6 +96,13 @@ bool RecordingWriter::push(const model::ClockSample& clock) {
   return push_as(Kind::clock, &Slot::clock, clock);
 }
 
+bool RecordingWriter::end_file() {
+  Slot* s = claim();
+  if (s == nullptr) return false;
+  commit(*s, Kind::end_file);
+  return true;
+}
+
 void RecordingWriter::close() noexcept {
   if (closed_) return;
   closed_ = true;
@@ -215,6 +222,9 @@ void RecordingWriter::process(Slot& slot) {
       } else {
         write(slot.svp, t);
       }
+      return;
+    case Kind::end_file:
+      close_file();
       return;
     case Kind::position:
     case Kind::attitude:

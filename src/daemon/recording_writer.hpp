@@ -72,6 +72,9 @@ class RecordingWriter {
   /// Recorded, and written again at the start of every later file.
   bool push(const model::SoundVelocityProfile& profile);
   bool push(const model::ClockSample& clock);
+  /// Completes and closes the current file when the writer reaches this mark (recording paused);
+  /// the next record opens a new file (the next line number) with the installation and profile.
+  bool end_file();
 
   /// Drains the ring, completes and closes the file, joins the thread. Idempotent; no pushes
   /// after it (they are dropped).
@@ -89,7 +92,7 @@ class RecordingWriter {
   void sync();
 
  private:
-  enum class Kind : std::uint8_t { installation, ping, position, attitude, svp, clock };
+  enum class Kind : std::uint8_t { installation, ping, position, attitude, svp, clock, end_file };
   /// One ring entry: a Record per kind, each holding its alternative for good (no reallocation
   /// when consecutive slots carry different kinds).
   struct Slot {

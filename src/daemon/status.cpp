@@ -4,6 +4,8 @@
 #include <sstream>
 
 #include "src/daemon/clock_discipline.hpp"
+#include "src/daemon/control_model.hpp"
+#include "src/daemon/kcontroller.hpp"
 #include "src/daemon/modbus_server.hpp"
 
 namespace mbemu::daemon {
@@ -28,8 +30,10 @@ void add_io_totals(StatusSnapshot& s, std::span<const std::unique_ptr<NavInput>>
     s.output_dropped += oc.dropped;
     s.s7k_clients += oc.clients;
   }
-  if (modbus != nullptr)
-    s.control_rejected = modbus->counters().writes_refused + modbus->counters().bad_frames;
+  if (modbus != nullptr) {
+    const auto& m = modbus->counters();
+    s.control_rejected = m.writes_refused + m.reads_refused + m.bad_frames;
+  }
 }
 
 std::string format_status_line(const StatusView& v) {
@@ -102,7 +106,25 @@ std::string format_status_log(const StatusView& v) {
   if (v.modbus != nullptr) {
     const auto& m = v.modbus->counters();
     os << " | modbus: " << v.modbus->clients() << " clients, " << m.requests << " requests, "
-       << m.writes_refused << " refused, " << m.bad_frames << " bad frames";
+       << m.writes_refused << " writes refused, " << m.reads_refused << " reads refused (function "
+       << m.refused_function << ", address " << m.refused_address << ", quantity "
+       << m.refused_quantity << ", value " << m.refused_value << ", malformed "
+       << m.refused_malformed << "), " << m.bad_frames << " bad frames, " << m.accept_errors
+       << " accept errors";
+  }
+  if (v.kongsberg != nullptr) {
+    const InputCounters k = v.kongsberg->counters();
+    os << " | k-controller: " << v.kongsberg->commands() << " commands, "
+       << v.kongsberg->profiles() << " profiles, " << v.kongsberg->requests() << " requests, "
+       << k.rejected << " rejected";
+    for (const NamedCount& r : k.rejected_by_reason) os << ' ' << r.name << '=' << r.count;
+  }
+  if (v.control != nullptr) {
+    os << " | profiles:";
+    for (std::size_t i = 0; i < kControlSources; ++i) {
+      const auto src = static_cast<ControlSource>(i);
+      os << ' ' << control_source_name(src) << '=' << v.control->profiles_from(src);
+    }
   }
   return os.str();
 }

@@ -17,6 +17,8 @@
 namespace mbemu::daemon {
 
 class ClockDiscipline;
+class ControlModel;
+class KongsbergCommands;
 class ModbusServer;
 
 struct DaemonCounters {
@@ -78,12 +80,15 @@ struct StatusView {
   std::span<const std::unique_ptr<NavInput>> inputs;
   std::span<const std::unique_ptr<Output>> outputs;
   const ModbusServer* modbus = nullptr;
+  const KongsbergCommands* kongsberg = nullptr;  ///< nullptr: no K-Controller text handler
+  const ControlModel* control = nullptr;         ///< profiles pushed, by source
 };
 
 /// The short line: state, pings and rate, navigation age, depth, clock, errors, outputs, FAULT.
 [[nodiscard]] std::string format_status_line(const StatusView& v);
 /// The status log line: the short line, then every counter (navigation out of order and
-/// fault-dropped included), the clock filter, each input, output and Modbus.
+/// fault-dropped included), the clock filter, each input, output, Modbus (refusals by reason),
+/// the K-Controller text commands (by rejection reason) and the profiles pushed by source.
 [[nodiscard]] std::string format_status_log(const StatusView& v);
 
 }  // namespace mbemu::daemon

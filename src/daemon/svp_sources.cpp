@@ -50,7 +50,7 @@ void SvpFileWatch::check() {
       seen_mtime_ = mtime;
       seen_size_ = size;
       try {
-        daemon_.set_svp(geo::load_svp(path_), path_);
+        daemon_.push_svp(geo::load_svp(path_), ControlSource::svp_file, path_);
       } catch (const model::ConfigError& e) {
         daemon_.count_svp_rejected();
         MBEMU_LOG(LogLevel::error, "sound velocity: " << e.what() << " (the previous profile stays)");
@@ -84,7 +84,7 @@ void SvpUdpListener::on_text(std::string_view text, const std::string& source,
     return;
   }
   try {
-    daemon_.set_svp(geo::parse_svp(std::string(text), source), source);
+    daemon_.push_svp(geo::parse_svp(std::string(text), source), ControlSource::svp_udp, source);
   } catch (const std::exception& e) {
     daemon_.count_svp_rejected();
     MBEMU_LOG(LogLevel::warning, "sound velocity: datagram rejected: " << e.what());

@@ -19,5 +19,8 @@ mbemu_add_test(test_daemon
     test_daemon_parts.cpp
     test_nav_inputs.cpp
     test_kcontroller.cpp
+    test_control_plane.cpp
   LIBS mbemu::daemon mbemu_modbus)
 add_dependencies(test_daemon mbemud)  # the SIGTERM test runs the executable
+add_dependencies(test_daemon mbemu)   # test_control_plane runs `mbemu decode`
+target_compile_definitions(test_daemon PRIVATE MBEMU_TOOL="$<TARGET_FILE:mbemu>")

@@ -179,7 +179,7 @@ TEST_CASE("A new sound velocity profile reaches the outputs and the next pings",
   CHECK(rig.out->pings.back().sound_speed_at_tx_m_s == Approx(1490.0));
   mbemu::model::SoundVelocityProfile p;
   p.points = {{0.0, 1510.0, 0, 0}, {60.0, 1500.0, 0, 0}};
-  rig.daemon->set_svp(p, "test");
+  rig.daemon->push_svp(p, mbemu::daemon::ControlSource::api, "test");
   rig.run_to(kT0 + 1'100 * kMs);
   CHECK(rig.out->pings.back().sound_speed_at_tx_m_s == Approx(1510.0));
   REQUIRE(rig.out->svps.size() == 2);
