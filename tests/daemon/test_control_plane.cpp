@@ -32,6 +32,7 @@
 #include "src/daemon/svp_sources.hpp"
 #include "tests/daemon/doubles.hpp"
 #include "tests/daemon/e2e_support.hpp"
+#include "tests/daemon/kongsberg_samples.hpp"
 #include "tests/skip.hpp"
 
 namespace asio = boost::asio;
@@ -45,12 +46,6 @@ namespace {
 constexpr UtcNs kT0 = 1'700'000'000LL * 1'000'000'000LL;
 constexpr UtcNs kMs = 1'000'000LL;
 
-// Sound Speed Manager's S01 layout (as in test_kcontroller.cpp).
-const std::string kS01 =
-    "$MVS01,00000,0004,093000,17,12,2026,0.00,1512.3,10.50,34.00,\r\n"
-    "5.00,1510.0,10.00,34.10,\r\n50.00,1490.5,6.00,34.50,\r\n12000.00,1675.8,0.00,0.00,\r\n"
-    "6518.39,N,16823.25,W,0.0,,Source: hyo2.soundspeed,*3d\\\r\n";
-
 struct Quiet {
   Quiet() { mbemu::daemon::set_log_level(mbemu::daemon::LogLevel::error); }
   ~Quiet() { mbemu::daemon::set_log_level(mbemu::daemon::LogLevel::info); }
@@ -60,6 +55,33 @@ mbemu::model::SoundVelocityProfile two_point_svp() {
   mbemu::model::SoundVelocityProfile svp;
   svp.points = {{0.0, 1480.0, 0, 0}, {100.0, 1470.0, 0, 0}};
   return svp;
+}
+
+/// Loopback tests on real time: quiet log, pinging off at start.
+struct RealTimeRig {
+  Quiet quiet;
+  asio::io_context io;
+  mbemu::daemon::RealClock clock;
+  mbemu::daemon::DaemonConfig cfg;
+  std::unique_ptr<mbemu::daemon::Daemon> owned;
+  RealTimeRig() { cfg.ping.start_pinging = false; }
+  mbemu::daemon::Daemon& make();
+};
+
+/// A daemon on FlatEngine pings (0.1 s) with the two-point profile and a default installation.
+std::unique_ptr<mbemu::daemon::Daemon> make_daemon(asio::io_context& io,
+                                                   mbemu::daemon::Clock& clock,
+                                                   const mbemu::daemon::DaemonConfig& cfg) {
+  auto nav = std::make_shared<mbemu::sim::NavBuffer>();
+  return std::make_unique<mbemu::daemon::Daemon>(io, clock, cfg,
+                                                 std::make_unique<test::FlatEngine>(nav, 0.1),
+                                                 nav, mbemu::model::Installation{},
+                                                 two_point_svp());
+}
+
+mbemu::daemon::Daemon& RealTimeRig::make() {
+  owned = make_daemon(io, clock, cfg);
+  return *owned;
 }
 
 /// Runs `io` until done() or 3 s of real time.
@@ -100,15 +122,11 @@ std::pair<int, std::string> mbemu_decode(const std::filesystem::path& file) {
 TEST_CASE("A profile pushed via K-Controller and via the UDP listener goes through the control "
           "model, counted by source",
           "[daemon]") {
-  const Quiet quiet;
-  asio::io_context io;
-  mbemu::daemon::RealClock clock;
-  mbemu::daemon::DaemonConfig cfg;
-  cfg.ping.start_pinging = false;
-  auto nav = std::make_shared<mbemu::sim::NavBuffer>();
+  RealTimeRig rig;
+  asio::io_context& io = rig.io;
+  const mbemu::daemon::DaemonConfig& cfg = rig.cfg;
   const mbemu::model::Installation inst;
-  mbemu::daemon::Daemon daemon(io, clock, cfg, std::make_unique<test::FlatEngine>(nav, 0.1), nav,
-                               inst, two_point_svp());
+  mbemu::daemon::Daemon& daemon = rig.make();
   auto out = std::make_shared<test::Captured>();
   daemon.add_output(std::make_unique<test::CaptureOutput>("cap", out));
   auto commands = mbemu::daemon::make_kongsberg_commands(cfg, inst, daemon);
@@ -127,7 +145,7 @@ TEST_CASE("A profile pushed via K-Controller and via the UDP listener goes throu
   CHECK(daemon.control().profiles_from(ControlSource::svp_udp) == 1);
   CHECK(daemon.control().profiles_from(ControlSource::kcontroller) == 0);
 
-  tx.send_to(asio::buffer(kS01), udp::endpoint(lo, server.port()));
+  tx.send_to(asio::buffer(test::kSsmS01), udp::endpoint(lo, server.port()));
   run_until(io, [&] { return out->svps.size() == 3; });
   REQUIRE(out->svps.size() == 3);
   CHECK(out->svps.back().points[1].depth_m == Approx(5.0));
@@ -159,10 +177,9 @@ TEST_CASE("Recording off then on through K-Controller 473 leaves complete files 
   mbemu::daemon::RecordingConfig rec;
   rec.enabled = true;
   rec.directory = dir.string();
-  auto nav = std::make_shared<mbemu::sim::NavBuffer>();
   const mbemu::model::Installation inst;
-  mbemu::daemon::Daemon daemon(io, clock, cfg, std::make_unique<test::FlatEngine>(nav, 0.1), nav,
-                               inst, two_point_svp());
+  auto owned = make_daemon(io, clock, cfg);
+  mbemu::daemon::Daemon& daemon = *owned;
   daemon.add_output(mbemu::daemon::make_recording_output(mbemu::protocols::kmall_codec(), rec,
                                                          "TEST", clock, "cp.yaml",
                                                          test::kSimTimeRecordingQueue));
@@ -239,17 +256,13 @@ TEST_CASE("The Modbus recording coil reads and writes ControlState::recording", 
 TEST_CASE("The status log line shows the K-Controller counters and the Modbus refused reads, "
           "which count as control rejected",
           "[daemon]") {
-  const Quiet quiet;
-  asio::io_context io;
-  mbemu::daemon::RealClock clock;
-  mbemu::daemon::DaemonConfig cfg;
-  cfg.ping.start_pinging = false;
-  cfg.modbus.enabled = true;
-  cfg.modbus.bind = {"127.0.0.1", 0};
-  auto nav = std::make_shared<mbemu::sim::NavBuffer>();
+  RealTimeRig rig;
+  rig.cfg.modbus.enabled = true;
+  rig.cfg.modbus.bind = {"127.0.0.1", 0};
+  asio::io_context& io = rig.io;
+  const mbemu::daemon::DaemonConfig& cfg = rig.cfg;
   const mbemu::model::Installation inst;
-  mbemu::daemon::Daemon daemon(io, clock, cfg, std::make_unique<test::FlatEngine>(nav, 0.1), nav,
-                               inst, two_point_svp());
+  mbemu::daemon::Daemon& daemon = rig.make();
   auto commands = mbemu::daemon::make_kongsberg_commands(cfg, inst, daemon);
   daemon.set_kongsberg(commands.get());
   daemon.start();

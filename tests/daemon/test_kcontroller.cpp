@@ -27,6 +27,7 @@
 #include "tests/daemon/config_support.hpp"
 #include "tests/daemon/doubles.hpp"
 #include "tests/daemon/e2e_support.hpp"
+#include "tests/daemon/kongsberg_samples.hpp"
 
 namespace asio = boost::asio;
 using asio::ip::udp;
@@ -40,11 +41,7 @@ namespace {
 constexpr UtcNs kT0 = 1'700'000'000LL * 1'000'000'000LL;
 constexpr UtcNs kMs = 1'000'000LL;
 
-// Sound Speed Manager's S01 layout; checksum 0x3d computed with Python.
-const std::string kS01 =
-    "$MVS01,00000,0004,093000,17,12,2026,0.00,1512.3,10.50,34.00,\r\n"
-    "5.00,1510.0,10.00,34.10,\r\n50.00,1490.5,6.00,34.50,\r\n12000.00,1675.8,0.00,0.00,\r\n"
-    "6518.39,N,16823.25,W,0.0,,Source: hyo2.soundspeed,*3d\\\r\n";
+const std::string& kS01 = test::kSsmS01;
 const std::string kSmr20 = "$SMR20,EMX=2040,*25\\\r\n";  // checksum computed with Python
 
 struct Quiet {
