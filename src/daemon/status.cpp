@@ -120,10 +120,12 @@ std::string format_status_log(const StatusView& v) {
     for (const NamedCount& r : k.rejected_by_reason) os << ' ' << r.name << '=' << r.count;
   }
   if (v.control != nullptr) {
-    os << " | profiles:";
+    const char* sep = " | profiles:";  // the sources that pushed one
     for (std::size_t i = 0; i < kControlSources; ++i) {
       const auto src = static_cast<ControlSource>(i);
-      os << ' ' << control_source_name(src) << '=' << v.control->profiles_from(src);
+      if (v.control->profiles_from(src) == 0) continue;
+      os << sep << ' ' << control_source_name(src) << '=' << v.control->profiles_from(src);
+      sep = "";
     }
   }
   return os.str();
