@@ -299,7 +299,8 @@ TEST_CASE("The recorded .s7k 7610 carries the water temperature the 7k server se
   rec.enabled = true;
   rec.directory = dir.string();
   // With a profile temperature: the point nearest the transducer (5 m for 4 m); without: the
-  // configured water temperature, as the 7k server's 7610 (test_mbsystem_7k.cpp).
+  // configured water temperature, as the 7k server's 7610 (test_mbsystem_7k.cpp). Neither is
+  // 10 °C, the decoder's value for a 7610 written without a temperature.
   const bool with_profile_temperature = GENERATE(true, false);
   const double water_c = 4.0;
   {
@@ -310,7 +311,7 @@ TEST_CASE("The recorded .s7k 7610 carries the water temperature the 7k server se
     mbemu::model::SoundVelocityProfile svp;
     svp.t_utc_ns = kT0;
     svp.points = {{0.0, 1500.0, with_profile_temperature ? 11.0 : 0.0, 0.0},
-                  {5.0, 1499.0, with_profile_temperature ? 10.0 : 0.0, 0.0},
+                  {5.0, 1499.0, with_profile_temperature ? 8.5 : 0.0, 0.0},
                   {100.0, 1490.0, with_profile_temperature ? 6.0 : 0.0, 0.0}};
     out->svp(svp);
     mbemu::model::Ping p;
@@ -325,7 +326,7 @@ TEST_CASE("The recorded .s7k 7610 carries the water temperature the 7k server se
   int seen = 0;
   for (const auto& d : test::decode_all(mbemu::protocols::s7k_codec(), test::read_file(files[0]))) {
     if (const auto* ss = std::get_if<mbemu::model::SurfaceSoundSpeed>(&d.record)) {
-      CHECK(ss->temperature_c == Approx(with_profile_temperature ? 10.0 : water_c).margin(1e-3));
+      CHECK(ss->temperature_c == Approx(with_profile_temperature ? 8.5 : water_c).margin(1e-3));
       CHECK(ss->speed_m_s == Approx(1499.2).margin(1e-2));
       ++seen;
     }
