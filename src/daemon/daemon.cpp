@@ -181,7 +181,7 @@ void Daemon::attitude(const model::AttitudeSample& att) {
     return;
   }
   ++counters_.attitudes;
-  newest_attitude_full_utc_ns_ = att.t_utc_ns;
+  full_attitude_seen_ = true;
   last_attitude_ = att;
   fanout_->attitude(att);
 }
@@ -190,10 +190,10 @@ void Daemon::heading(model::UtcNs t_utc_ns, double heading_deg) {
   if (nav_refused()) return;
   ++counters_.headings;
   // A full attitude stream carries its own heading; a heading alone stands in only without one.
-  if (newest_attitude_full_utc_ns_ != 0 &&
-      model::seconds_between(newest_attitude_full_utc_ns_, t_utc_ns) <=
-          config_.navigation.stale_after_s)
-    return;
+  // Once one was seen it stays the source, also across a gap or a restart: a stand-in carries
+  // the last roll/pitch, and pushed a few ms before the stream's next sample (HDT and $PSXN,23
+  // of one burst) it made a rate of the whole gap's roll/pitch change over those ms.
+  if (full_attitude_seen_) return;
   model::AttitudeSample a = last_attitude_;
   a.t_utc_ns = t_utc_ns;
   a.heading_deg = heading_deg;
@@ -211,7 +211,6 @@ void Daemon::time_jump(const std::string& input_name) {
   if (shutting_down_) return;
   ++counters_.nav_restarts;
   nav_->clear();
-  newest_attitude_full_utc_ns_ = 0;
   MBEMU_LOG(LogLevel::info, "navigation restarts: the time of input " << input_name << " jumped");
 }
 

@@ -161,7 +161,7 @@ class Daemon final : public NavSink {
   model::UtcNs status_deadline_utc_ns_ = 0;
   RateMeter rate_;
   double last_depth_m_ = 0.0;
-  model::UtcNs newest_attitude_full_utc_ns_ = 0;  ///< newest attitude with roll/pitch
+  bool full_attitude_seen_ = false;  ///< an attitude with roll/pitch arrived since start
   model::AttitudeSample last_attitude_;
   std::uint64_t loss_state_ = 0x9E3779B97F4A7C15ULL;
   bool started_ = false;

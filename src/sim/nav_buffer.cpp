@@ -34,7 +34,7 @@ NavCheck nav_usability(const NavPosition& position, const NavAttitude& attitude,
   }
   // A sample stated after the ping (an input clock slightly ahead) is fresh: age 0.
   c.age_s = std::max({0.0, position.age_s, attitude.age_s});
-  c.usability = c.age_s > limits.stale_after_s ? NavUsability::stale : NavUsability::usable;
+  c.usability = limits.predicts(c.age_s) ? NavUsability::usable : NavUsability::stale;
   return c;
 }
 
@@ -103,8 +103,20 @@ void NavBuffer::clear() {
 }
 
 template <typename S>
-bool NavBuffer::bracket(const Ring<S>& r, model::UtcNs t, double max_extra_s, std::size_t& k0,
-                        std::size_t& k1, NavStatus& status) {
+std::size_t NavBuffer::at_or_before(const Ring<S>& r, model::UtcNs t) {
+  // Binary search over the ring in time order.
+  std::size_t lo = 0, hi = r.count;  // at(lo).t <= t; at(hi).t > t or hi == count
+  while (hi - lo > 1) {
+    const std::size_t mid = lo + (hi - lo) / 2;
+    if (r.at(mid).t <= t) lo = mid;
+    else hi = mid;
+  }
+  return lo;
+}
+
+template <typename S>
+bool NavBuffer::bracket(const Ring<S>& r, model::UtcNs t, const NavLimits& limits,
+                        std::size_t& k0, std::size_t& k1, NavStatus& status) {
   if (r.count < 2) {  // one sample gives no rate and no interval: nothing to answer with
     status = NavStatus::empty;
     return false;
@@ -115,29 +127,26 @@ bool NavBuffer::bracket(const Ring<S>& r, model::UtcNs t, double max_extra_s, st
     return false;
   }
   if (t >= newest) {
+    k1 = r.count - 1;
     if (t == newest) {
       status = NavStatus::ok;
-      k0 = k1 = r.count - 1;
+      k0 = k1;
       return true;
     }
-    if (model::seconds_between(newest, t) > max_extra_s) {
+    const double age_s = model::seconds_between(newest, t);
+    if (age_s > limits.max_extrapolation_s()) {
       status = NavStatus::too_new;
       return false;
     }
-    status = NavStatus::extrapolated;
-    k0 = r.count - 2;
-    k1 = r.count - 1;
+    status = limits.predicts(age_s) ? NavStatus::predicted : NavStatus::extrapolated;
+    // The rate over at least the minimum baseline; without a sample that old, hold the newest.
+    const model::UtcNs baseline_utc_ns =
+        newest - model::seconds_to_ns(NavLimits::min_rate_baseline_s);
+    k0 = r.at(0).t <= baseline_utc_ns ? at_or_before(r, baseline_utc_ns) : k1;
     return true;
   }
-  // Binary search over the ring in time order: first sample newer than t.
-  std::size_t lo = 0, hi = r.count - 1;  // at(lo).t <= t < at(hi).t
-  while (hi - lo > 1) {
-    const std::size_t mid = lo + (hi - lo) / 2;
-    if (r.at(mid).t <= t) lo = mid;
-    else hi = mid;
-  }
-  k0 = lo;
-  k1 = hi;
+  k0 = at_or_before(r, t);
+  k1 = k0 + 1;
   status = NavStatus::ok;
   return true;
 }
@@ -159,7 +168,7 @@ NavPosition NavBuffer::position_at(model::UtcNs t_utc_ns) const {
 NavPosition NavBuffer::position_locked(model::UtcNs t_utc_ns) const {
   NavPosition out;
   std::size_t k0 = 0, k1 = 0;
-  if (!bracket(pos_, t_utc_ns, limits_.max_extrapolation_s(), k0, k1, out.status)) {
+  if (!bracket(pos_, t_utc_ns, limits_, k0, k1, out.status)) {
     if (pos_.count > 0) out.age_s = model::seconds_between(pos_.at(pos_.count - 1).t, t_utc_ns);
     return out;
   }
@@ -194,13 +203,15 @@ NavAttitude NavBuffer::attitude_at(model::UtcNs t_utc_ns) const {
 NavAttitude NavBuffer::attitude_locked(model::UtcNs t_utc_ns) const {
   NavAttitude out;
   std::size_t k0 = 0, k1 = 0;
-  if (!bracket(att_, t_utc_ns, limits_.max_extrapolation_s(), k0, k1, out.status)) {
+  if (!bracket(att_, t_utc_ns, limits_, k0, k1, out.status)) {
     if (att_.count > 0) out.age_s = model::seconds_between(att_.at(att_.count - 1).t, t_utc_ns);
     return out;
   }
   const Att& a = att_.at(k0);
   const Att& b = att_.at(k1);
-  const double f = fraction(a.t, b.t, t_utc_ns);
+  // Past the newest sample the rate holds for one baseline at most, then the angles hold: a
+  // rate is never carried further than it was measured over.
+  const double f = std::min(fraction(a.t, b.t, t_utc_ns), 2.0);
   out.roll_deg = a.roll + f * (b.roll - a.roll);
   out.pitch_deg = a.pitch + f * (b.pitch - a.pitch);
   out.heading_deg = wrap_360_deg(a.heading + f * wrap_180_deg(b.heading - a.heading));

@@ -3,10 +3,16 @@
 // (transmit, each beam's receive). It keeps the last `capacity` position fixes and attitude
 // samples (ring buffers preallocated at construction: pushing and querying never allocate) and
 // interpolates linearly between them: latitude/longitude (longitude across the antimeridian),
-// heading across 0/360, roll, pitch, heave. Past the newest sample it extrapolates with the rate
-// of the last two samples for at most NavLimits::max_extrapolation_s(); before the oldest it does
-// not extrapolate; with fewer than two samples it answers nothing. Queries report the staleness
-// age (query time minus the newest sample time).
+// heading across 0/360, roll, pitch, heave. Past the newest sample it extrapolates for at most
+// NavLimits::max_extrapolation_s() with the rate over a baseline of at least
+// NavLimits::min_rate_baseline_s (the newest sample and the newest one that much older: a rate
+// from two samples a few ms apart is noise); with no sample that old it holds the newest values.
+// Attitude is extrapolated at most one baseline past the newest sample, then held (clamped).
+// Within the prediction horizon (NavLimits::predicts: stale_after_s past the newest sample) an
+// extrapolated answer is `predicted`, as a processing unit predicts over its input interval, and
+// is not degraded; beyond it, `extrapolated`. Before the oldest it does not extrapolate; with
+// fewer than two samples it answers nothing. Queries report the staleness age (query time minus
+// the newest sample time).
 // Usable navigation (one rule, for the daemon's scheduler and the sonar): nav_usability() below.
 // A full ring overwrites its oldest sample only when that sample is older than
 // NavLimits::retain_s before the newest; otherwise (a flood) the newest sample is replaced, so
@@ -27,7 +33,8 @@ namespace mbemu::sim {
 
 enum class NavStatus : std::uint8_t {
   ok = 0,         ///< interpolated between two samples (or exactly at one)
-  extrapolated,   ///< past the newest sample, within max_extrapolation_s
+  predicted,      ///< past the newest sample, within the prediction horizon: not degraded
+  extrapolated,   ///< past the prediction horizon, within max_extrapolation_s: degraded
   too_old,        ///< before the oldest sample held
   too_new,        ///< past the newest sample by more than max_extrapolation_s
   empty,          ///< fewer than two samples yet
@@ -43,6 +50,11 @@ struct NavLimits {
   /// How far past the newest sample (s) the buffer extrapolates: twice stale_after_s, so a
   /// stale ping (on_stale: flag) and each beam's receive time up to it still have motion.
   [[nodiscard]] double max_extrapolation_s() const noexcept { return 2.0 * stale_after_s; }
+  /// The prediction horizon: navigation age_s (s past the newest sample; negative inside) up to
+  /// stale_after_s is predicted, as a processing unit does over its input interval, not degraded.
+  [[nodiscard]] bool predicts(double age_s) const noexcept { return age_s <= stale_after_s; }
+  /// The shortest baseline (s) a rate for extrapolation is estimated over.
+  static constexpr double min_rate_baseline_s = 0.05;
 };
 
 /// What navigation a ping has at its time.
@@ -62,7 +74,12 @@ struct NavPosition {
   double age_s = 0.0;      ///< query time minus the newest sample's time (negative inside)
   NavStatus status = NavStatus::empty;
   [[nodiscard]] bool usable() const noexcept {
-    return status == NavStatus::ok || status == NavStatus::extrapolated;
+    return status == NavStatus::ok || status == NavStatus::predicted ||
+           status == NavStatus::extrapolated;
+  }
+  /// Interpolated or predicted: what a ping reports as valid (status 0).
+  [[nodiscard]] bool within_horizon() const noexcept {
+    return status == NavStatus::ok || status == NavStatus::predicted;
   }
 };
 
@@ -75,7 +92,12 @@ struct NavAttitude {
   double age_s = 0.0;
   NavStatus status = NavStatus::empty;
   [[nodiscard]] bool usable() const noexcept {
-    return status == NavStatus::ok || status == NavStatus::extrapolated;
+    return status == NavStatus::ok || status == NavStatus::predicted ||
+           status == NavStatus::extrapolated;
+  }
+  /// Interpolated or predicted: what a ping reports as valid (status 0).
+  [[nodiscard]] bool within_horizon() const noexcept {
+    return status == NavStatus::ok || status == NavStatus::predicted;
   }
 };
 
@@ -141,10 +163,15 @@ class NavBuffer {
     /// replaces the newest; returns false).
     bool push(const S& s, std::int64_t retain_ns);
   };
-  /// Finds the samples around t: index k with at(k).t <= t < at(k+1).t; fills status.
+  /// Finds the samples around t: index k with at(k).t <= t < at(k+1).t; past the newest, the
+  /// newest and the baseline sample (min_rate_baseline_s older; k0 == k1 without one); fills
+  /// status.
   template <typename S>
-  static bool bracket(const Ring<S>& r, model::UtcNs t, double max_extra_s, std::size_t& k0,
+  static bool bracket(const Ring<S>& r, model::UtcNs t, const NavLimits& limits, std::size_t& k0,
                       std::size_t& k1, NavStatus& status);
+  /// Index of the newest sample at or before t (at(0).t <= t).
+  template <typename S>
+  static std::size_t at_or_before(const Ring<S>& r, model::UtcNs t);
   [[nodiscard]] NavPosition position_locked(model::UtcNs t_utc_ns) const;
   [[nodiscard]] NavAttitude attitude_locked(model::UtcNs t_utc_ns) const;
 

@@ -268,8 +268,10 @@ PingStatus Sonar::ping(model::UtcNs t_tx, const NavBuffer& nav, model::Ping& out
   out.heave_up_m = static_cast<float>(m_heave_m);
   out.sog_m_s = static_cast<float>(pos_meas.sog_m_s);
   out.cog_deg = static_cast<float>(pos_meas.cog_deg);
-  out.position_status = pos_meas.status == NavStatus::ok ? 0 : 1;
-  out.attitude_status = att_meas.status == NavStatus::ok ? 0 : 1;
+  // Degraded only past the prediction horizon (NavLimits::predicts), not for a few ms of
+  // prediction past the newest sample.
+  out.position_status = pos_meas.within_horizon() ? 0 : 1;
+  out.attitude_status = att_meas.within_horizon() ? 0 : 1;
 
   // Arrays: assumed mounting (what the sonar is told) and true mounting (plus the errors).
   const Eigen::Matrix3d tx_assumed = array_to_body(inst.tx);

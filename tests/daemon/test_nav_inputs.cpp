@@ -181,6 +181,14 @@ TEST_CASE("A real 1 Hz Seapath feed keeps pinging at the physical rate with usab
                                               rig.out->pings.back().t_utc_ns);
   REQUIRE(run_s > 100.0);
   CHECK(static_cast<double>(rig.out->pings.size()) / run_s > 9.5);
+  // Every ping is predicted within the horizon (status 0) and finds the seabed: no rate from
+  // an HDT stand-in 6 ms before a $PSXN,23 tilts the vessel (once pitch -73 deg at 00:00:58.7).
+  for (const model::Ping& p : rig.out->pings) {
+    INFO("ping " << p.ping_counter << " at " << model::to_iso8601(p.t_utc_ns));
+    REQUIRE(p.position_status == 0);
+    REQUIRE(p.attitude_status == 0);
+    REQUIRE(p.valid_soundings() == p.soundings.size());
+  }
 }
 
 TEST_CASE("Every frame an input reads is accepted, rejected or ignored, by reason", "[daemon]") {

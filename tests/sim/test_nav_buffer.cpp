@@ -135,3 +135,61 @@ TEST_CASE("A flood does not push out the samples pings in flight still need", "[
   REQUIRE(nav.push(att(11 * kS, 11.0, 0.0)));
   CHECK(nav.attitude_at(kS / 2).status == sim::NavStatus::too_old);
 }
+
+namespace {
+model::AttitudeSample att_pitch(model::UtcNs t, double pitch_deg) {
+  model::AttitudeSample a = att(t, 0.0, 218.0);
+  a.pitch_deg = pitch_deg;
+  return a;
+}
+}  // namespace
+
+TEST_CASE("Two attitude samples 6 ms apart give no rate: pitch stays sane 0.2 s later", "[sim]") {
+  // The Seapath burst of 00:00:58.5: a full sample a second earlier, a heading stand-in with
+  // that pitch, then $PSXN,23 6 ms later with the new pitch.
+  sim::NavBuffer nav(16, 1.5);
+  const model::UtcNs t_psxn = 58 * kS + 525'000'000;
+  REQUIRE(nav.push(att_pitch(57 * kS + 523'000'000, -3.88)));
+  REQUIRE(nav.push(att_pitch(t_psxn - 6'000'000, -3.88)));
+  REQUIRE(nav.push(att_pitch(t_psxn, -2.11)));
+  const sim::NavAttitude a = nav.attitude_at(t_psxn + kS / 5);
+  REQUIRE(a.usable());
+  // The rate over the baseline of >= 50 ms (the sample a second older): +1.77 deg/s, 0.2 s.
+  CHECK(a.pitch_deg == Approx(-2.11 + 1.77 / 1.002 * 0.2).margin(1e-6));
+
+  // Only samples 6 ms apart: nothing to measure a rate over, the newest values hold.
+  sim::NavBuffer close(16, 1.5);
+  REQUIRE(close.push(att_pitch(t_psxn - 6'000'000, -3.88)));
+  REQUIRE(close.push(att_pitch(t_psxn, -2.11)));
+  CHECK(close.attitude_at(t_psxn + kS / 5).pitch_deg == Approx(-2.11));
+}
+
+TEST_CASE("Attitude is extrapolated one baseline past the newest sample at most, then held",
+          "[sim]") {
+  sim::NavBuffer nav(16, 0.5);
+  REQUIRE(nav.push(att(10 * kS, 1.0, 10.0)));
+  REQUIRE(nav.push(att(10 * kS + 50'000'000, 2.0, 11.0)));
+  const sim::NavAttitude a = nav.attitude_at(10 * kS + 450'000'000);
+  CHECK(a.status == sim::NavStatus::predicted);
+  CHECK(a.roll_deg == Approx(3.0));  // not 10: the rate of 50 ms carried for 50 ms only
+  CHECK(a.heading_deg == Approx(12.0));
+}
+
+TEST_CASE("Navigation a few ms past the newest sample is predicted; past stale_after_s it is "
+          "extrapolated",
+          "[sim]") {
+  sim::NavBuffer nav(16, 0.5);
+  REQUIRE(nav.push(pos(10 * kS, 60.0, 5.0)));
+  REQUIRE(nav.push(pos(11 * kS, 60.001, 5.0)));
+  REQUIRE(nav.push(att(10 * kS, 1.0, 10.0)));
+  REQUIRE(nav.push(att(11 * kS, 2.0, 20.0)));
+  const sim::NavPosition p = nav.position_at(11 * kS + 5'000'000);
+  CHECK(p.status == sim::NavStatus::predicted);
+  CHECK(p.within_horizon());
+  CHECK(nav.attitude_at(11 * kS + 5'000'000).within_horizon());
+  CHECK(nav.attitude_at(11 * kS + kS / 2).status == sim::NavStatus::predicted);
+  const sim::NavAttitude far = nav.attitude_at(11 * kS + 600'000'000);
+  CHECK(far.status == sim::NavStatus::extrapolated);
+  CHECK(far.usable());
+  CHECK_FALSE(far.within_horizon());
+}

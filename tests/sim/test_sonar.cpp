@@ -8,6 +8,7 @@
 #include "src/core/svp_layers.hpp"
 #include "src/sim/frames.hpp"
 #include "src/sim/sonar.hpp"
+#include "protocols/swath_reference.hpp"
 #include "tests/sim/sim_fixtures.hpp"
 
 using namespace mbemu;
@@ -592,4 +593,49 @@ TEST_CASE("A dual-swath ping is two receive fans under one ping counter", "[sim]
   sonar.ping(t, nav, a);
   CHECK(a.rx_fans_per_ping == 1);
   CHECK(a.rx_fan_index == 0);
+}
+
+TEST_CASE("A ping a few ms past the newest sample is valid; one past stale_after_s is flagged",
+          "[sim]") {
+  const Scene scene(50.0);
+  sim::NavBuffer nav(4096, 0.5);  // prediction horizon 0.5 s, extrapolation to 1 s
+  test::fill_track(nav, *scene.terrain, kT0, 1.0, 2.0, [](double) { return 0.0; });
+  sim::Sonar sonar(config_of(test::test_preset(21, 60.0, 1)), scene.tracer, scene.terrain,
+                   core::SvpLayers::constant(1500.0));
+  const model::UtcNs newest = nav.position_newest_utc_ns();
+  model::Ping ping;
+  sonar.ping(newest + 4'000'000, nav, ping);  // 4 ms of prediction
+  CHECK(ping.position_status == 0);
+  CHECK(ping.attitude_status == 0);
+  CHECK(ping.valid_soundings() == ping.soundings.size());
+  sonar.ping(newest + 800'000'000, nav, ping);  // 0.8 s: beyond the horizon, still extrapolable
+  CHECK(ping.position_status == 1);
+  CHECK(ping.attitude_status == 1);
+  CHECK(ping.valid_soundings() == ping.soundings.size());
+}
+
+TEST_CASE("The second swath of a ping predicted past the newest sample is re-referred to the first",
+          "[sim]") {
+  const Scene scene(50.0);
+  sim::NavBuffer nav(4096, 0.5);
+  test::fill_track(nav, *scene.terrain, kT0, 1.0, 2.0, [](double) { return 0.0; });
+  auto preset = test::test_preset(21, 60.0, 1);
+  preset.swaths_per_ping = 2;
+  sim::Sonar dual(config_of(preset), scene.tracer, scene.terrain, core::SvpLayers::constant(1500.0));
+  const model::UtcNs newest = nav.position_newest_utc_ns();
+  model::Ping first, second;
+  dual.ping(newest + 3'000'000, nav, first);    // live: a few ms past the newest sample
+  dual.ping(newest + 53'000'000, nav, second);  // the second swath 50 ms later
+  REQUIRE(second.rx_fan_index == 1);
+  REQUIRE(second.ping_counter == first.ping_counter);
+  protocols::SwathReferencer referencer;
+  (void)referencer.refer(first);
+  const model::Ping& referred = referencer.refer(second);
+  // Re-referred: the first swath's time and position, its sectors delayed by the 50 ms.
+  CHECK(referred.t_utc_ns == first.t_utc_ns);
+  CHECK(referred.lat_deg == first.lat_deg);
+  CHECK(referred.lon_deg == first.lon_deg);
+  REQUIRE(!referred.tx_sectors.empty());
+  CHECK(dbl(referred.tx_sectors.front().transmit_delay_s) ==
+        Approx(dbl(second.tx_sectors.front().transmit_delay_s) + 0.05).margin(1e-6));
 }
