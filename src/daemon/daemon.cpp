@@ -176,12 +176,14 @@ void Daemon::position(const model::PositionSample& fix) {
 
 void Daemon::attitude(const model::AttitudeSample& att) {
   if (nav_refused()) return;
+  // Set before the push: a stream whose first sample shares its stamp with a stand-in pushed
+  // just before (HDT then $PSXN,23 of one burst) loses that sample, never the stream.
+  full_attitude_seen_ = true;
   if (!nav_->push(att)) {
     ++counters_.nav_out_of_order;
     return;
   }
   ++counters_.attitudes;
-  full_attitude_seen_ = true;
   last_attitude_ = att;
   fanout_->attitude(att);
 }
@@ -190,9 +192,10 @@ void Daemon::heading(model::UtcNs t_utc_ns, double heading_deg) {
   if (nav_refused()) return;
   ++counters_.headings;
   // A full attitude stream carries its own heading; a heading alone stands in only without one.
-  // Once one was seen it stays the source, also across a gap or a restart: a stand-in carries
-  // the last roll/pitch, and pushed a few ms before the stream's next sample (HDT and $PSXN,23
-  // of one burst) it made a rate of the whole gap's roll/pitch change over those ms.
+  // Once one has arrived it stays the source, also across a gap or a restart: a stand-in carries
+  // the last roll/pitch. (Stand-ins pushed first, at the stamp of each burst's $PSXN,23, made the
+  // buffer drop every $PSXN,23 as not newer; the first one stamped 6 ms after its HDT then gave
+  // a pitch rate of the whole change from the stand-ins' 0 over those 6 ms.)
   if (full_attitude_seen_) return;
   model::AttitudeSample a = last_attitude_;
   a.t_utc_ns = t_utc_ns;

@@ -191,6 +191,39 @@ TEST_CASE("A real 1 Hz Seapath feed keeps pinging at the physical rate with usab
   }
 }
 
+TEST_CASE("A heading alone stands in for attitude only until a full attitude stream arrives",
+          "[daemon]") {
+  // A Seapath burst: HDT, then $PSXN,23 at the same stamp (or 6 ms later).
+  boost::asio::io_context io;
+  const UtcNs t0 = 1'700'000'000LL * model::kNsPerSecond;
+  SimulatedClock clock(t0);
+  auto nav = std::make_shared<sim::NavBuffer>(64, 1.5);
+  Daemon d(io, clock, DaemonConfig{}, std::make_unique<test::FlatEngine>(nav), nav,
+           model::Installation{}, model::SoundVelocityProfile{});
+  const auto full = [](UtcNs t, double pitch_deg) {
+    model::AttitudeSample a;
+    a.t_utc_ns = t;
+    a.roll_deg = 1.0;
+    a.pitch_deg = pitch_deg;
+    a.heading_deg = 218.0;
+    return a;
+  };
+  d.heading(t0, 218.0);  // before any full sample: stands in (level, heading only)
+  d.attitude(full(t0, -1.74));  // same stamp: lost, the stream is not
+  for (int k = 1; k <= 3; ++k) {
+    const UtcNs t = t0 + k * model::kNsPerSecond;
+    d.heading(t, 218.0);
+    d.attitude(full(t + (k == 3 ? 6'000'000 : 0), -2.0 - k));
+  }
+  CHECK(nav->attitude_count() == 4);  // the first stand-in and three full samples
+  const sim::NavAttitude a = nav->attitude_at(t0 + 2 * model::kNsPerSecond);
+  CHECK(a.pitch_deg == Approx(-4.0));
+  CHECK(a.roll_deg == Approx(1.0));
+  // 0.2 s past the last burst: the rate of the full samples, not of 6 ms from a stand-in.
+  CHECK(nav->attitude_at(t0 + 3 * model::kNsPerSecond + 206'000'000).pitch_deg ==
+        Approx(-5.0 - 0.2 / 1.006).margin(1e-6));
+}
+
 TEST_CASE("Every frame an input reads is accepted, rejected or ignored, by reason", "[daemon]") {
   UdpRig rig;
   const UtcNs now = rig.real.now_utc_ns();
