@@ -179,12 +179,14 @@ void Daemon::position(const model::PositionSample& fix) {
 
 void Daemon::attitude(const model::AttitudeSample& att) {
   if (nav_refused()) return;
+  // Set before the push: a stream whose first sample shares its stamp with a stand-in pushed
+  // just before (HDT then $PSXN,23 of one burst) loses that sample, never the stream.
+  full_attitude_seen_ = true;
   if (!nav_->push(att)) {
     ++counters_.nav_out_of_order;
     return;
   }
   ++counters_.attitudes;
-  newest_attitude_full_utc_ns_ = att.t_utc_ns;
   last_attitude_ = att;
   fanout_->attitude(att);
 }
@@ -193,10 +195,11 @@ void Daemon::heading(model::UtcNs t_utc_ns, double heading_deg) {
   if (nav_refused()) return;
   ++counters_.headings;
   // A full attitude stream carries its own heading; a heading alone stands in only without one.
-  if (newest_attitude_full_utc_ns_ != 0 &&
-      model::seconds_between(newest_attitude_full_utc_ns_, t_utc_ns) <=
-          config_.navigation.stale_after_s)
-    return;
+  // Once one has arrived it stays the source, also across a gap or a restart: a stand-in carries
+  // the last roll/pitch. (Stand-ins pushed first, at the stamp of each burst's $PSXN,23, made the
+  // buffer drop every $PSXN,23 as not newer; the first one stamped 6 ms after its HDT then gave
+  // a pitch rate of the whole change from the stand-ins' 0 over those 6 ms.)
+  if (full_attitude_seen_) return;
   model::AttitudeSample a = last_attitude_;
   a.t_utc_ns = t_utc_ns;
   a.heading_deg = heading_deg;
@@ -214,7 +217,6 @@ void Daemon::time_jump(const std::string& input_name) {
   if (shutting_down_) return;
   ++counters_.nav_restarts;
   nav_->clear();
-  newest_attitude_full_utc_ns_ = 0;
   MBEMU_LOG(LogLevel::info, "navigation restarts: the time of input " << input_name << " jumped");
 }
 
