@@ -26,6 +26,9 @@ packages=(
   libyaml-cpp-dev libboost-dev libmodbus-dev catch2
   socat iproute2 zlib1g-dev
   python3-bs4  # Sound Speed Manager's library imports it (tests ssm_*; its other packages: run.sh)
+  # kmall.py and pyread7k (../shared/tools/{kmall,pyread7k}/deps.txt; tests interop_kmall_py,
+  # interop_pyread7k): installed here so that no test spends its timeout in apt-get.
+  python3-numpy python3-pandas python3-pyproj python3-scipy python3-geopy python3-psutil
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -12,3 +12,17 @@ foreach(mode sis5 sis4)
   set_tests_properties(ssm_${mode} PROPERTIES SKIP_REGULAR_EXPRESSION "MBEMU-SKIPPED:" TIMEOUT 180
     LABELS slow)
 endforeach()
+
+# Independent readers (../shared/tools) on what mbemud and mbemu write (reader_check.sh):
+# kmall.py on every .kmall, pyread7k on every .s7k, and MB-System on the three formats of one
+# live run. Skipped (CTest SKIPPED) where ../shared is absent.
+foreach(mode kmall s7k three)
+  set(name_kmall interop_kmall_py)
+  set(name_s7k interop_pyread7k)
+  set(name_three interop_mbsystem_live)
+  add_test(NAME ${name_${mode}}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/reader_check.sh ${mode} $<TARGET_FILE:mbemud>
+      $<TARGET_FILE:mbemu> ${PROJECT_SOURCE_DIR}/../shared)
+  set_tests_properties(${name_${mode}} PROPERTIES SKIP_REGULAR_EXPRESSION "MBEMU-SKIPPED:"
+    TIMEOUT 400 LABELS "interop;slow")
+endforeach()
