@@ -31,7 +31,11 @@ void copy_transmit_state(const model::Ping& from, model::Ping& to) noexcept {
 
 void refer_to_first_swath(const model::Ping& first, model::Ping& swath) noexcept {
   if (first.ping_counter != swath.ping_counter || first.t_utc_ns == swath.t_utc_ns) return;
-  if (first.position_status != 0 || swath.position_status != 0) return;
+  // A degraded position (status nonzero: e.g. navigation extrapolated to a real-time ping, as in
+  // every live mbemud ping) is still where the ping was; only one without numbers stays alone.
+  if (!std::isfinite(first.lat_deg) || !std::isfinite(first.lon_deg) ||
+      !std::isfinite(swath.lat_deg) || !std::isfinite(swath.lon_deg))
+    return;
   constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
   // Sector transmit delays re the first pulse of the ping.
   const auto dt_s = static_cast<float>(static_cast<double>(swath.t_utc_ns - first.t_utc_ns) * 1e-9);

@@ -23,8 +23,9 @@ namespace mbemu::protocols {
 ///  - x, y: the sounding's north/east re the first position (WGS 84 radii of curvature at the
 ///    first latitude), rotated into the first heading's surface frame;
 ///  - z += first waterline z - swath waterline z (the depth below the waterline is kept).
-/// Does nothing when the ping counters differ, the times are equal, or either position status is
-/// not valid (0). noexcept, allocates nothing.
+/// Does nothing when the ping counters differ, the times are equal, or either latitude or
+/// longitude is not finite; a degraded position status (nonzero, e.g. extrapolated navigation) is
+/// still referred, and the later swath takes the first's status. noexcept, allocates nothing.
 void refer_to_first_swath(const model::Ping& first, model::Ping& swath) noexcept;
 
 /// A stream of pings as a Kongsberg PU writes them: remembers the first swath (rx fan 0) of each

@@ -36,7 +36,8 @@ case $mode in
 esac
 
 dir=$(mktemp -d "${TMPDIR:-/tmp}/mbemu-readers-XXXXXX")
-trap 'rm -rf "$dir"' EXIT
+# MBEMU_READER_KEEP=1 keeps the files (and the mblist listings) for a look after a failure.
+trap '[[ -n ${MBEMU_READER_KEEP:-} ]] && echo "kept $dir" || rm -rf "$dir"' EXIT
 
 # live PRESET FORMATS SECONDS: records a few seconds of mbemud (built-in navigation over JD211,
 # nothing sent on the network but the 7k server on a free loopback port) into $dir/live.
@@ -125,9 +126,10 @@ mode, name, ours, theirs = sys.argv[1], sys.argv[2], json.loads(sys.argv[3]), js
 bad = []
 if mode == "kmall":
     if theirs["errors"]: bad.append("kmall.py errors: %s" % theirs["errors"])
-    n = theirs["counts"].get("#MRZ", 0)
+    # kmall.py names a datagram without its '#'.
+    n = theirs["counts"].get("MRZ", 0) + theirs["counts"].get("#MRZ", 0)
     if n == 0 or n != ours.get("#MRZ", 0): bad.append("#MRZ: kmall.py %d, mbemu %d" % (n, ours.get("#MRZ", 0)))
-    summary = "%d #MRZ, %d datagrams" % (n, sum(theirs["counts"].values()))
+    summary = "%d #MRZ; kmall.py counts %s" % (n, theirs["counts"])
 else:
     if theirs["errors"]: bad.append("pyread7k errors: %s" % theirs["errors"])
     types, read = theirs["types"], theirs["read"]

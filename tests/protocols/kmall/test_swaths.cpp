@@ -204,6 +204,24 @@ TEST_CASE("Re-referring a swath to its own ping time changes nothing", "[protoco
   }
 }
 
+TEST_CASE("A later swath with a degraded position status is still re its first swath",
+          "[protocol]") {
+  // Every real-time ping of a live mbemud has its navigation extrapolated to the ping time, so
+  // position status 1: its swath 1 was left at its own time and position, and MB-System put its
+  // soundings up to 2 m off (interop_mbsystem_live).
+  std::vector<Geo> truth0, truth1;
+  model::Ping s0 = make_swath(0, test::kT0, Geo{59.45, 10.48}, 10.0F, -1.2F, truth0);
+  model::Ping s1 = make_swath(1, test::kT0 + 96'000'000LL, moved(Geo{59.45, 10.48}, 0.4, 0.0),
+                              10.0F, -1.2F, truth1);
+  s0.position_status = 1;
+  s1.position_status = 1;
+  protocols::refer_to_first_swath(s0, s1);
+  CHECK(s1.t_utc_ns == s0.t_utc_ns);
+  CHECK(s1.lat_deg == s0.lat_deg);
+  CHECK(s1.lon_deg == s0.lon_deg);
+  CHECK(s1.position_status == 1);
+}
+
 TEST_CASE("7k restates a later swath at its own transmit, in time order", "[protocol]") {
   std::vector<Geo> truth;
   const model::UtcNs t0 = test::kT0 / 1'000'000 * 1'000'000;
