@@ -31,7 +31,7 @@ case $mode in
       # shellcheck source=/dev/null
       . "$shared/tools/mb-system/env.sh" > /dev/null 2>&1 || skip "MB-System does not run here"
     fi
-    "$mbbin/mblist" -h > /dev/null 2>&1 || true ;;
+    ;;
   *) echo "unknown mode $mode"; exit 1 ;;
 esac
 
@@ -149,12 +149,11 @@ PY
 fi
 
 # three: mblist -OT#XYz (time, beam, lon, lat, depth) of every good beam of each file.
-k=$(ls "$dir"/live/*.kmall | head -1) a=$(ls "$dir"/live/*.all | head -1) s=$(ls "$dir"/live/*.s7k | head -1)
-"$mbbin/mblist" -F261 -I "$k" -MA -OT#XYz > "$dir/k.txt"
-"$mbbin/mblist" -F58 -I "$a" -MA -OT#XYz > "$dir/a.txt"
-"$mbbin/mblist" -F89 -I "$s" -MA -OT#XYz > "$dir/s.txt"
+"$mbbin/mblist" -F261 -I "${files[0]}" -MA -OT#XYz > "$dir/k.txt"
+"$mbbin/mblist" -F58 -I "${files[1]}" -MA -OT#XYz > "$dir/a.txt"
+"$mbbin/mblist" -F89 -I "${files[2]}" -MA -OT#XYz > "$dir/s.txt"
 python3 - "$dir/k.txt" "$dir/a.txt" "$dir/s.txt" <<'PY'
-import math, sys
+import calendar, math, sys
 
 def records(path):
     """[(time_s, {beam: (lon, lat, depth)})], a new record where the time changes or the beam
@@ -164,7 +163,6 @@ def records(path):
         f = line.split()
         if len(f) != 5: continue
         y, mo, d, h, mi, sec = f[0].split("/")
-        import calendar
         t = calendar.timegm((int(y), int(mo), int(d), int(h), int(mi), 0)) + float(sec)
         b = int(f[1])
         if not out or abs(out[-1][0] - t) > 1e-6 or b <= max(out[-1][1]):
