@@ -40,7 +40,7 @@ dir=$(mktemp -d "${TMPDIR:-/tmp}/mbemu-readers-XXXXXX")
 trap '[[ -n ${MBEMU_READER_KEEP:-} ]] && echo "kept $dir" || rm -rf "$dir"' EXIT
 
 # live PRESET FORMATS SECONDS: records a few seconds of mbemud (built-in navigation over JD211,
-# nothing sent on the network but the 7k server on a free loopback port) into $dir/live.
+# nothing sent or listened to on the network, so that tests can run in parallel) into $dir/live.
 live() {
   local preset=$1 formats=$2 seconds=$3
   cat > "$dir/live.yaml" <<YAML
@@ -62,6 +62,7 @@ navigation:
 outputs:
   kmall_udp: {enabled: false}
   recording: {enabled: true, directory: $dir/live, formats: [$formats]}
+kcontroller: {enabled: false}   # no fixed port: other tests run in parallel
 status: {log_level: warning}
 YAML
   if ! timeout 60 "$mbemud" --config "$dir/live.yaml" --duration-s "$seconds" > "$dir/mbemud.log" 2>&1; then
@@ -176,8 +177,10 @@ def keyed(recs, ping_times, beams_per_swath):
     swaths at the ping's time, the .s7k the later swath at its own transmit)."""
     out, ping, swath = {}, None, 0
     for t, beams in recs:
-        ms = round(t * 1000)
-        if ms in ping_times and ms != ping:
+        # .all stamps whole milliseconds: the .kmall ping time within 1.5 ms.
+        ms = min(ping_times, key=lambda p: abs(p - t * 1000))
+        if abs(ms - t * 1000) > 1.5: ms = None
+        if ms is not None and ms != ping:
             ping, swath = ms, 0
         elif ping is None:
             continue
@@ -190,11 +193,13 @@ def keyed(recs, ping_times, beams_per_swath):
 kmall = records(sys.argv[1])
 if not kmall: print("FAILED: mblist listed nothing from the .kmall"); sys.exit(1)
 beams_per_swath = 400
-ping_times = {round(t * 1000) for t, _ in kmall}
-ref = keyed(kmall, ping_times, beams_per_swath)
+ping_times = [t * 1000 for t, _ in kmall]
+keys = {"kmall": keyed(kmall, ping_times, beams_per_swath),
+        "all": keyed(records(sys.argv[2]), ping_times, beams_per_swath),
+        "s7k": keyed(records(sys.argv[3]), ping_times, beams_per_swath)}
 bad = False
-for name, path in (("all", sys.argv[2]), ("s7k", sys.argv[3])):
-    other = keyed(records(path), ping_times, beams_per_swath)
+for name, base in (("all", "kmall"), ("s7k", "kmall"), ("all", "s7k")):
+    ref, other = keys[base], keys[name]
     common = [k for k in ref if k in other]
     worst_h = worst_z = 0.0
     worst = None
@@ -205,9 +210,9 @@ for name, path in (("all", sys.argv[2]), ("s7k", sys.argv[3])):
         h = math.hypot(dn, de)
         if h > worst_h: worst_h, worst = h, key
         worst_z = max(worst_z, abs(z1 - z0))
-    missing = len(ref) - len(common)
-    print("%s vs kmall: %d of %d soundings matched, worst horizontal %.4f m (ping %s swath %s beam %s), "
-          "worst depth %.4f m" % (name, len(common), len(ref), worst_h, *(worst or (None,) * 3), worst_z))
+    print("%s vs %s: %d of %d soundings matched, worst horizontal %.4f m (ping %.3f ms swath %s beam %s), "
+          "worst depth %.4f m" % (name, base, len(common), len(ref), worst_h,
+                                  *(worst or (0.0, None, None)), worst_z))
     if len(common) < 0.9 * len(ref) or worst_h > 0.02 or worst_z > 0.02:
         bad = True
 print("FAILED: the three formats of one run disagree" if bad else "ok: .kmall, .all and .s7k agree within 2 cm")
