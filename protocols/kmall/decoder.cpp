@@ -524,7 +524,12 @@ void decode_stream(std::span<const std::uint8_t> bytes,
       // Resynchronise: the next offset where a whole, valid frame starts.
       std::size_t next = pos + 1;
       Header probe;
-      while (next < bytes.size() && check_frame(bytes, next, probe) != DecodeStatus::ok) ++next;
+      // A frame's type starts with '#' at +4: offsets without it are passed over without
+      // reading a header (this scan touches every byte of garbage, so it must be cheap).
+      while (next < bytes.size() &&
+             ((bytes.size() - next > 4 && bytes[next + 4] != '#') ||
+              check_frame(bytes, next, probe) != DecodeStatus::ok))
+        ++next;
       const bool typed = bytes.size() - pos >= 8 && plausible_type(bytes.subspan(pos + 4, 4));
       const Decoded bad = make_info(pos, typed ? std::string(h.type_name()) : std::string("?"),
                                     typed ? h.t_utc_ns : 0, next - pos, frame,
