@@ -14,6 +14,12 @@ seconds=${1:-60}
 targets=(kmall all s7k s7k_frames nav_lexer nmea_sentence attitude_binary nav_decoder config_yaml
          svp_file modbus_pdu)
 [[ $# -gt 0 ]] && targets=("$@")
+# The largest input per target (libFuzzer's -max_len), in bytes: a little above the largest frame
+# or seed the target needs (an NMEA sentence, a KM binary frame of kKmbMaxBytes, a Modbus PDU of
+# 253 bytes, the 8 KiB 7027 record seeds of s7k). Longer inputs only slow every execution down.
+declare -A max_len_bytes=([kmall]=2048 [all]=8192 [s7k]=8192 [s7k_frames]=2048 [nav_lexer]=2048
+  [nmea_sentence]=256 [attitude_binary]=640 [nav_decoder]=1024 [config_yaml]=2048 [svp_file]=1024
+  [modbus_pdu]=256)
 
 # The project's build dependencies, then clang and its libFuzzer runtime (only for fuzzing).
 tools/setup.sh --deps-only
@@ -47,24 +53,27 @@ for t in "${targets[@]}"; do
   new=$build/new/$t crashes=$build/crashes/$t log=$build/logs/$t.log
   rm -rf "$new"
   mkdir -p "$new" "$crashes" "$build/logs"
-  echo "fuzz: $t for ${seconds}s"
+  max_len=${max_len_bytes[$t]:-16384}
+  echo "fuzz: $t for ${seconds}s, inputs up to $max_len bytes"
   rc=0
   nice -n 19 "$build/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
-    -max_len=16384 -print_final_stats=1 -artifact_prefix="$crashes/" "$new" "$corpus" \
+    -max_len="$max_len" -print_final_stats=1 -artifact_prefix="$crashes/" "$new" "$corpus" \
     >"$log" 2>&1 || rc=$?
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
+  rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
+  cov=$(grep -o 'cov: [0-9]* ft: [0-9]*' "$log" | tail -1 || true)
   # Minimise: keep the smallest set of inputs that covers what corpus and new inputs cover.
   min=$build/min/$t
   rm -rf "$min"
   mkdir -p "$min"
-  if nice -n 19 "$build/fuzz/fuzz_$t" -merge=1 -max_len=16384 "$min" "$corpus" "$new" \
+  if nice -n 19 "$build/fuzz/fuzz_$t" -merge=1 -max_len="$max_len" "$min" "$corpus" "$new" \
     >"$build/logs/$t.merge.log" 2>&1; then
     rm -rf "$corpus"
     mv "$min" "$corpus"
   else
     echo "fuzz: $t: merge failed (see $build/logs/$t.merge.log); corpus left as it was"
   fi
-  line="$t: ${execs:-0} executions in ${seconds}s, corpus $(ls "$corpus" | wc -l) inputs"
+  line="$t: ${execs:-0} executions in ${seconds}s (${rate:-0}/s), ${cov:-no coverage}, corpus $(ls "$corpus" | wc -l) inputs"
   line+=" ($(du -sk --apparent-size "$corpus" | cut -f1) KiB)"
   if [[ $rc -ne 0 ]]; then
     line+=", FOUND a problem (exit $rc): $(ls "$crashes" | tr '\n' ' ')see $log"
