@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <string>
 
+#include "protocols/text_number.hpp"
+
 namespace mbemu::protocols::all {
 namespace {
 
@@ -110,8 +112,8 @@ std::size_t parse_installation_text(std::string_view text, model::Installation& 
       used = false;
     } else if (key == "WLZ" && num) {
       inst.waterline_z_m = v;
-    } else if (key == "SMH" && num && v >= 0) {
-      inst.serial_number = static_cast<std::uint32_t>(v);
+    } else if (key == "SMH" && num) {
+      inst.serial_number = unsigned_in_range_or<std::uint32_t>(v, inst.serial_number);
     } else if (key == "OSV" || key == "PSV") {
       inst.software_version = std::string(value);
     } else if (key == "SID") {

@@ -7,6 +7,7 @@
 
 #include "protocols/byte_io.hpp"
 #include "protocols/kmall/partition.hpp"
+#include "protocols/text_number.hpp"
 
 namespace mbemu::protocols::kmall {
 namespace {
@@ -389,7 +390,7 @@ void apply_fields(std::string_view fields, model::Offsets& o, std::uint32_t* ser
     else if (k == "P") o.pitch_deg = number(v);
     else if (k == "H") o.heading_deg = number(v);
     else if (k == "D") o.latency_s = number(v);
-    else if (k == "N" && serial != nullptr) *serial = static_cast<std::uint32_t>(number(v));
+    else if (k == "N" && serial != nullptr) *serial = unsigned_in_range_or<std::uint32_t>(number(v), 0);
   }
 }
 
@@ -410,8 +411,8 @@ bool parse_installation_text(std::string_view text, model::Installation& out) {
     if (rec == "VERSIONS-END" || rec == "SERIALno-END") { section.clear(); continue; }
     if (section == "VERSIONS:") continue;
     if (section == "SERIALno:") {
-      if (starts("TX:")) out.serial_number = static_cast<std::uint32_t>(number(after("TX:")));
-      if (starts("RX:")) out.secondary_serial = static_cast<std::uint32_t>(number(after("RX:")));
+      if (starts("TX:")) out.serial_number = unsigned_in_range_or<std::uint32_t>(number(after("TX:")), 0);
+      if (starts("RX:")) out.secondary_serial = unsigned_in_range_or<std::uint32_t>(number(after("RX:")), 0);
       any = true;
       continue;
     }
@@ -420,9 +421,9 @@ bool parse_installation_text(std::string_view text, model::Installation& out) {
       out.model_name = std::string(after("EMXV:"));
       // The model number is the first run of digits in the name ("EM2040P" -> 2040).
       const std::size_t d0 = out.model_name.find_first_of("0123456789");
-      if (d0 != std::string::npos) out.model_number = static_cast<std::uint16_t>(number(out.model_name.substr(d0)));
+      if (d0 != std::string::npos) out.model_number = unsigned_in_range_or<std::uint16_t>(number(out.model_name.substr(d0)), 0);
       any = true;
-    } else if (starts("SN=")) { out.serial_number = static_cast<std::uint32_t>(number(after("SN="))); any = true; }
+    } else if (starts("SN=")) { out.serial_number = unsigned_in_range_or<std::uint32_t>(number(after("SN=")), 0); any = true; }
     else if (starts("EMXI:SWLZ=")) { out.waterline_z_m = number(after("EMXI:SWLZ=")); any = true; }
     else if (starts("TRAI_TX1:")) { apply_fields(after("TRAI_TX1:"), out.tx, nullptr); any = true; }
     else if (starts("TRAI_HD1:")) {

@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include <array>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -17,6 +18,8 @@
 #include "protocols/byte_io.hpp"
 #include "protocols/kmall/encoder.hpp"
 #include "protocols/kmall/format.hpp"
+#include "protocols/all/install_text.hpp"
+#include "protocols/text_number.hpp"
 #include "tests/protocols/kmall/kmall_test_util.hpp"
 #include "tests/test_data.hpp"
 
@@ -230,4 +233,28 @@ TEST_CASE("Datagram types without a translation are listed as unsupported with t
   CHECK(out[0].info.size == 64);
   CHECK(out[1].info.type == "#SVT");
   CHECK(out[1].info.status == protocols::DecodeStatus::ok);
+}
+
+// Found by the kmall libFuzzer target (fuzz/regressions/kmall/): an #IIP serial number of
+// 2040000000000 was cast from double to uint32 (undefined behaviour). The .all 'I' text's SMH had
+// the same cast, guarded only against negative values.
+TEST_CASE("Installation text numbers too large for their field are not converted", "[protocol]") {
+  using mbemu::protocols::unsigned_in_range_or;
+  CHECK(unsigned_in_range_or<std::uint32_t>(4294967295.0, 7) == 4294967295U);
+  CHECK(unsigned_in_range_or<std::uint32_t>(4294967296.0, 7) == 7);
+  CHECK(unsigned_in_range_or<std::uint16_t>(65535.9, 7) == 65535);
+  CHECK(unsigned_in_range_or<std::uint16_t>(-0.5, 7) == 7);
+  CHECK(unsigned_in_range_or<std::uint32_t>(std::nan(""), 7) == 7);
+
+  mbemu::model::Installation kmall_inst;
+  (void)mbemu::protocols::kmall::parse_installation_text(
+      "SERIALno:,TX:2040000000000,RX:40001,SERIALno-END,EMXV:EM9999999,SN=1e12,", kmall_inst);
+  CHECK(kmall_inst.serial_number == 0);  // SN=1e12 came last: not representable
+  CHECK(kmall_inst.secondary_serial == 40001);
+  CHECK(kmall_inst.model_number == 0);
+
+  mbemu::model::Installation all_inst;
+  all_inst.serial_number = 123;
+  (void)mbemu::protocols::all::parse_installation_text("WLZ=-7.20,SMH=1000000000000,", all_inst);
+  CHECK(all_inst.serial_number == 123);  // kept: the text's value does not fit
 }
