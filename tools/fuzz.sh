@@ -16,8 +16,9 @@ targets=(kmall all s7k s7k_frames nav_lexer nmea_sentence attitude_binary nav_de
 [[ $# -gt 0 ]] && targets=("$@")
 # The largest input per target (libFuzzer's -max_len), in bytes: a little above the largest frame
 # or seed the target needs (an NMEA sentence, a KM binary frame of kKmbMaxBytes, a Modbus PDU of
-# 253 bytes, the 8 KiB 7027 record seeds of s7k). Longer inputs only slow every execution down.
-declare -A max_len_bytes=([kmall]=2048 [all]=8192 [s7k]=8192 [s7k_frames]=2048 [nav_lexer]=2048
+# 253 bytes); s7k at 2 KiB keeps all but 2 of the edges its 8 KiB seeds reach, .all at 4 KiB all
+# but 3. Longer inputs only slow every execution down and grow the corpus.
+declare -A max_len_bytes=([kmall]=2048 [all]=4096 [s7k]=2048 [s7k_frames]=2048 [nav_lexer]=2048
   [nmea_sentence]=256 [attitude_binary]=640 [nav_decoder]=1024 [config_yaml]=2048 [svp_file]=1024
   [modbus_pdu]=256)
 
