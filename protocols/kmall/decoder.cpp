@@ -345,6 +345,13 @@ DecodeStatus decode_scl(std::span<const std::uint8_t> d, const Header& h, model:
   if (o == 0) return DecodeStatus::bad_field;
   const auto offset_s = r.peek_at<float>(o);
   const auto dev_ns = r.peek_at<std::int32_t>(o + 4);
+  // An operator's clock offset beyond a year is garbage (and one beyond ~292 years, or NaN, would
+  // make the conversion to ns undefined behaviour).
+  constexpr double kMaxClockOffset_s = 366.0 * 86'400.0;
+  if (!(std::fabs(static_cast<double>(offset_s)) <= kMaxClockOffset_s)) {
+    why = "clock offset out of range";
+    return DecodeStatus::bad_field;
+  }
   c.t_received_utc_ns = h.t_utc_ns;
   c.t_utc_ns = h.t_utc_ns - dev_ns - model::seconds_to_ns(static_cast<double>(offset_s));
   c.pps_in_use = (status & 0x01U) != 0;

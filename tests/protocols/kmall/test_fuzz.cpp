@@ -258,3 +258,28 @@ TEST_CASE("Installation text numbers too large for their field are not converted
   (void)mbemu::protocols::all::parse_installation_text("WLZ=-7.20,SMH=1000000000000,", all_inst);
   CHECK(all_inst.serial_number == 123);  // kept: the text's value does not fit
 }
+
+// Found by the kmall libFuzzer target (fuzz/regressions/kmall/): an #SCL clock offset of 2.9e32 s
+// went into seconds_to_ns, whose double-to-int64 conversion is then undefined behaviour.
+TEST_CASE("An #SCL clock offset out of range or NaN is a bad field", "[protocol]") {
+  namespace kmall = mbemu::protocols::kmall;
+  mbemu::model::ClockSample clock;
+  clock.t_utc_ns = 1'700'000'000'000'000'000LL;
+  clock.t_received_utc_ns = clock.t_utc_ns + 12'345;  // deviation 12345 ns marks the field
+  std::vector<std::uint8_t> dg;
+  kmall::encode_scl(clock, kmall::Identity{}, dg);
+  const std::int32_t dev_ns = 12'345;
+  std::size_t dev_at = 0;
+  // (after the header, whose nanoseconds field holds 12345 too)
+  for (std::size_t i = kmall::kHeaderBytes; i + 4 <= dg.size() && dev_at == 0; ++i)
+    if (std::memcmp(dg.data() + i, &dev_ns, 4) == 0) dev_at = i;
+  REQUIRE(dev_at >= kmall::kHeaderBytes + 4);
+  REQUIRE(kmall::decode_datagram(dg, 0).info.status == mbemu::protocols::DecodeStatus::ok);
+  for (const float offset_s : {2.9e32F, -1e10F, std::nanf("")}) {
+    std::memcpy(dg.data() + dev_at - 4, &offset_s, 4);
+    CHECK(kmall::decode_datagram(dg, 0).info.status == mbemu::protocols::DecodeStatus::bad_field);
+  }
+  const float one_hour_s = 3600.0F;
+  std::memcpy(dg.data() + dev_at - 4, &one_hour_s, 4);
+  CHECK(kmall::decode_datagram(dg, 0).info.status == mbemu::protocols::DecodeStatus::ok);
+}
