@@ -201,6 +201,11 @@ DecodeStatus read_network_frame(std::span<const std::uint8_t> packet, NetworkFra
   if (packet.size() < kNetworkFrameSize) return DecodeStatus::truncated;
   ByteReader r(packet);
   out.protocol_version = r.get<std::uint16_t>();
+  // The version first: a stream resynchronising calls this at every byte of garbage, which must
+  // not cost a whole header read (out is then filled only up to the version).
+  if (out.protocol_version < 1 || out.protocol_version > kProtocolVersion) {
+    return DecodeStatus::bad_sync;
+  }
   out.offset = r.get<std::uint16_t>();
   out.total_packets = r.get<std::uint32_t>();
   out.total_records = r.get<std::uint16_t>();
@@ -212,9 +217,6 @@ DecodeStatus read_network_frame(std::span<const std::uint8_t> packet, NetworkFra
   out.destination_enumerator = r.get<std::uint16_t>();
   out.source_enumerator = r.get<std::uint16_t>();
   out.source_device = r.get<std::uint32_t>();
-  if (out.protocol_version < 1 || out.protocol_version > kProtocolVersion) {
-    return DecodeStatus::bad_sync;
-  }
   if (out.offset < kNetworkFrameSize || out.packet_size < out.offset ||
       out.packet_size > 65'536 || out.total_packets == 0 ||
       out.sequence_number >= out.total_packets || out.total_size > kMaxRecordBytes) {

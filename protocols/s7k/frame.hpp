@@ -130,7 +130,8 @@ struct NetworkFrame {
 };
 
 void write_network_frame(std::vector<std::uint8_t>& out, const NetworkFrame& nf);
-/// Reads a network frame at the start of `packet`; checks version, offset and sizes.
+/// Reads a network frame at the start of `packet`; checks version, offset and sizes. On bad_sync
+/// (a version out of range) only `out.protocol_version` is set.
 [[nodiscard]] DecodeStatus read_network_frame(std::span<const std::uint8_t> packet,
                                               NetworkFrame& out) noexcept;
 
