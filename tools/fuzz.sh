@@ -16,10 +16,10 @@ targets=(kmall all s7k s7k_frames nav_lexer nmea_sentence attitude_binary nav_de
 [[ $# -gt 0 ]] && targets=("$@")
 # The largest input per target (libFuzzer's -max_len), in bytes: a little above the largest frame
 # or seed the target needs (an NMEA sentence, a KM binary frame of kKmbMaxBytes, a Modbus PDU of
-# 253 bytes); s7k at 2 KiB keeps all but 2 of the edges its 8 KiB seeds reach, .all at 4 KiB all
-# but 3. Longer inputs only slow every execution down and grow the corpus.
+# 253 bytes); merged at these, s7k keeps all but 2 of the edges its 8 KiB seeds reach, all and
+# nav_decoder all but 3. Longer inputs only slow every execution down and grow the corpus.
 declare -A max_len_bytes=([kmall]=2048 [all]=4096 [s7k]=2048 [s7k_frames]=2048 [nav_lexer]=2048
-  [nmea_sentence]=256 [attitude_binary]=640 [nav_decoder]=1024 [config_yaml]=2048 [svp_file]=1024
+  [nmea_sentence]=256 [attitude_binary]=640 [nav_decoder]=512 [config_yaml]=2048 [svp_file]=1024
   [modbus_pdu]=256)
 
 # The project's build dependencies, then clang and its libFuzzer runtime (only for fuzzing).
