@@ -63,11 +63,13 @@ for t in "${targets[@]}"; do
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
   cov=$(grep -o 'cov: [0-9]* ft: [0-9]*' "$log" | tail -1 || true)
-  # Minimise: keep the smallest set of inputs that covers what corpus and new inputs cover.
+  # Minimise: keep the smallest set of inputs that covers the edges corpus and new inputs cover
+  # (-use_counters=0: hit counts are left for the next run to find again; this keeps the
+  # committed corpus a quarter of the size with the same edges).
   min=$build/min/$t
   rm -rf "$min"
   mkdir -p "$min"
-  if nice -n 19 "$build/fuzz/fuzz_$t" -merge=1 -max_len="$max_len" "$min" "$corpus" "$new" \
+  if nice -n 19 "$build/fuzz/fuzz_$t" -merge=1 -use_counters=0 -max_len="$max_len" "$min" "$corpus" "$new" \
     >"$build/logs/$t.merge.log" 2>&1; then
     rm -rf "$corpus"
     mv "$min" "$corpus"
