@@ -7,6 +7,7 @@
 
 #include "protocols/byte_io.hpp"
 #include "protocols/kmall/partition.hpp"
+#include "protocols/text_number.hpp"
 
 namespace mbemu::protocols::kmall {
 namespace {
@@ -353,6 +354,13 @@ DecodeStatus decode_scl(std::span<const std::uint8_t> d, const Header& h, model:
   if (o == 0) return DecodeStatus::bad_field;
   const auto offset_s = r.peek_at<float>(o);
   const auto dev_ns = r.peek_at<std::int32_t>(o + 4);
+  // An operator's clock offset beyond a year is garbage (and one beyond ~292 years, or NaN, would
+  // make the conversion to ns undefined behaviour).
+  constexpr double kMaxClockOffset_s = 366.0 * 86'400.0;
+  if (!(std::fabs(static_cast<double>(offset_s)) <= kMaxClockOffset_s)) {
+    why = "clock offset out of range";
+    return DecodeStatus::bad_field;
+  }
   c.t_received_utc_ns = h.t_utc_ns;
   c.t_utc_ns = h.t_utc_ns - dev_ns - model::seconds_to_ns(static_cast<double>(offset_s));
   c.pps_in_use = (status & 0x01U) != 0;
@@ -398,7 +406,7 @@ void apply_fields(std::string_view fields, model::Offsets& o, std::uint32_t* ser
     else if (k == "P") o.pitch_deg = number(v);
     else if (k == "H") o.heading_deg = number(v);
     else if (k == "D") o.latency_s = number(v);
-    else if (k == "N" && serial != nullptr) *serial = static_cast<std::uint32_t>(number(v));
+    else if (k == "N" && serial != nullptr) *serial = unsigned_in_range_or<std::uint32_t>(number(v), 0);
   }
 }
 
@@ -419,8 +427,8 @@ bool parse_installation_text(std::string_view text, model::Installation& out) {
     if (rec == "VERSIONS-END" || rec == "SERIALno-END") { section.clear(); continue; }
     if (section == "VERSIONS:") continue;
     if (section == "SERIALno:") {
-      if (starts("TX:")) out.serial_number = static_cast<std::uint32_t>(number(after("TX:")));
-      if (starts("RX:")) out.secondary_serial = static_cast<std::uint32_t>(number(after("RX:")));
+      if (starts("TX:")) out.serial_number = unsigned_in_range_or<std::uint32_t>(number(after("TX:")), 0);
+      if (starts("RX:")) out.secondary_serial = unsigned_in_range_or<std::uint32_t>(number(after("RX:")), 0);
       any = true;
       continue;
     }
@@ -429,9 +437,9 @@ bool parse_installation_text(std::string_view text, model::Installation& out) {
       out.model_name = std::string(after("EMXV:"));
       // The model number is the first run of digits in the name ("EM2040P" -> 2040).
       const std::size_t d0 = out.model_name.find_first_of("0123456789");
-      if (d0 != std::string::npos) out.model_number = static_cast<std::uint16_t>(number(out.model_name.substr(d0)));
+      if (d0 != std::string::npos) out.model_number = unsigned_in_range_or<std::uint16_t>(number(out.model_name.substr(d0)), 0);
       any = true;
-    } else if (starts("SN=")) { out.serial_number = static_cast<std::uint32_t>(number(after("SN="))); any = true; }
+    } else if (starts("SN=")) { out.serial_number = unsigned_in_range_or<std::uint32_t>(number(after("SN=")), 0); any = true; }
     else if (starts("EMXI:SWLZ=")) { out.waterline_z_m = number(after("EMXI:SWLZ=")); any = true; }
     else if (starts("TRAI_TX1:")) { apply_fields(after("TRAI_TX1:"), out.tx, nullptr); any = true; }
     else if (starts("TRAI_HD1:")) {
@@ -533,7 +541,12 @@ void decode_stream(std::span<const std::uint8_t> bytes,
       // Resynchronise: the next offset where a whole, valid frame starts.
       std::size_t next = pos + 1;
       Header probe;
-      while (next < bytes.size() && check_frame(bytes, next, probe) != DecodeStatus::ok) ++next;
+      // A frame's type starts with '#' at +4: offsets without it are passed over without
+      // reading a header (this scan touches every byte of garbage, so it must be cheap).
+      while (next < bytes.size() &&
+             ((bytes.size() - next > 4 && bytes[next + 4] != '#') ||
+              check_frame(bytes, next, probe) != DecodeStatus::ok))
+        ++next;
       const bool typed = bytes.size() - pos >= 8 && plausible_type(bytes.subspan(pos + 4, 4));
       const Decoded bad = make_info(pos, typed ? std::string(h.type_name()) : std::string("?"),
                                     typed ? h.t_utc_ns : 0, next - pos, frame,

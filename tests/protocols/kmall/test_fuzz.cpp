@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include <array>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -17,6 +18,8 @@
 #include "protocols/byte_io.hpp"
 #include "protocols/kmall/encoder.hpp"
 #include "protocols/kmall/format.hpp"
+#include "protocols/all/install_text.hpp"
+#include "protocols/text_number.hpp"
 #include "tests/protocols/kmall/kmall_test_util.hpp"
 #include "tests/test_data.hpp"
 
@@ -230,4 +233,53 @@ TEST_CASE("Datagram types without a translation are listed as unsupported with t
   CHECK(out[0].info.size == 64);
   CHECK(out[1].info.type == "#SVT");
   CHECK(out[1].info.status == protocols::DecodeStatus::ok);
+}
+
+// Found by the kmall libFuzzer target (fuzz/regressions/kmall/): an #IIP serial number of
+// 2040000000000 was cast from double to uint32 (undefined behaviour). The .all 'I' text's SMH had
+// the same cast, guarded only against negative values.
+TEST_CASE("Installation text numbers too large for their field are not converted", "[protocol]") {
+  using mbemu::protocols::unsigned_in_range_or;
+  CHECK(unsigned_in_range_or<std::uint32_t>(4294967295.0, 7) == 4294967295U);
+  CHECK(unsigned_in_range_or<std::uint32_t>(4294967296.0, 7) == 7);
+  CHECK(unsigned_in_range_or<std::uint16_t>(65535.9, 7) == 65535);
+  CHECK(unsigned_in_range_or<std::uint16_t>(-0.5, 7) == 7);
+  CHECK(unsigned_in_range_or<std::uint32_t>(std::nan(""), 7) == 7);
+
+  mbemu::model::Installation kmall_inst;
+  (void)mbemu::protocols::kmall::parse_installation_text(
+      "SERIALno:,TX:2040000000000,RX:40001,SERIALno-END,EMXV:EM9999999,SN=1e12,", kmall_inst);
+  CHECK(kmall_inst.serial_number == 0);  // SN=1e12 came last: not representable
+  CHECK(kmall_inst.secondary_serial == 40001);
+  CHECK(kmall_inst.model_number == 0);
+
+  mbemu::model::Installation all_inst;
+  all_inst.serial_number = 123;
+  (void)mbemu::protocols::all::parse_installation_text("WLZ=-7.20,SMH=1000000000000,", all_inst);
+  CHECK(all_inst.serial_number == 123);  // kept: the text's value does not fit
+}
+
+// Found by the kmall libFuzzer target (fuzz/regressions/kmall/): an #SCL clock offset of 2.9e32 s
+// went into seconds_to_ns, whose double-to-int64 conversion is then undefined behaviour.
+TEST_CASE("An #SCL clock offset out of range or NaN is a bad field", "[protocol]") {
+  namespace kmall = mbemu::protocols::kmall;
+  mbemu::model::ClockSample clock;
+  clock.t_utc_ns = 1'700'000'000'000'000'000LL;
+  clock.t_received_utc_ns = clock.t_utc_ns + 12'345;  // deviation 12345 ns marks the field
+  std::vector<std::uint8_t> dg;
+  kmall::encode_scl(clock, kmall::Identity{}, dg);
+  const std::int32_t dev_ns = 12'345;
+  std::size_t dev_at = 0;
+  // (after the header, whose nanoseconds field holds 12345 too)
+  for (std::size_t i = kmall::kHeaderBytes; i + 4 <= dg.size() && dev_at == 0; ++i)
+    if (std::memcmp(dg.data() + i, &dev_ns, 4) == 0) dev_at = i;
+  REQUIRE(dev_at >= kmall::kHeaderBytes + 4);
+  REQUIRE(kmall::decode_datagram(dg, 0).info.status == mbemu::protocols::DecodeStatus::ok);
+  for (const float offset_s : {2.9e32F, -1e10F, std::nanf("")}) {
+    std::memcpy(dg.data() + dev_at - 4, &offset_s, 4);
+    CHECK(kmall::decode_datagram(dg, 0).info.status == mbemu::protocols::DecodeStatus::bad_field);
+  }
+  const float one_hour_s = 3600.0F;
+  std::memcpy(dg.data() + dev_at - 4, &one_hour_s, 4);
+  CHECK(kmall::decode_datagram(dg, 0).info.status == mbemu::protocols::DecodeStatus::ok);
 }
