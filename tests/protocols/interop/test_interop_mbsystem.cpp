@@ -245,7 +245,7 @@ TEST_CASE("MB-System reads mbemu's .kmall of every KMALL revision alike", "[prot
   // kmall_revision F, G, H, I (#MRZ versions 0..3): the same beams for each, so the default (I,
   // the newest) costs a reader nothing.
   Fixture f;
-  if (!setup(f)) return;
+  if (const std::string why = setup(f); !why.empty()) MBEMU_SKIP(why);
   const fs::path dir = temp_dir();
   for (const char* letter : {"F", "G", "H", "I"}) {
     INFO("revision " << letter);
