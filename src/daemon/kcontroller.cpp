@@ -163,7 +163,7 @@ void KongsbergCommands::profile(std::string_view text, const std::string& source
   } catch (const model::ConfigError& e) {
     reject(Reason::bad_profile, text);
     if (hooks_.svp_rejected) hooks_.svp_rejected();
-    MBEMU_LOG(LogLevel::warning, "sound velocity: datagram rejected: " << e.what());
+    MBEMU_LOG(LogLevel::debug, "sound velocity: datagram rejected (counted): " << e.what());
     return;
   }
   if (!hooks_.push_svp) {

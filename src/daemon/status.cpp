@@ -128,6 +128,7 @@ std::string format_status_log(const StatusView& v) {
       sep = "";
     }
   }
+  if (c.svp_rejected) os << " | profiles rejected " << c.svp_rejected;
   return os.str();
 }
 

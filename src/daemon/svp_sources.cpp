@@ -87,7 +87,7 @@ void SvpUdpListener::on_text(std::string_view text, const std::string& source,
     daemon_.push_svp(geo::parse_svp(std::string(text), source), ControlSource::svp_udp, source);
   } catch (const std::exception& e) {
     daemon_.count_svp_rejected();
-    MBEMU_LOG(LogLevel::warning, "sound velocity: datagram rejected: " << e.what());
+    MBEMU_LOG(LogLevel::debug, "sound velocity: datagram rejected (counted): " << e.what());
   }
 }
 

@@ -160,6 +160,14 @@ TEST_CASE("A profile pushed via K-Controller and via the UDP listener goes throu
   CHECK(line.find("profiles:") != std::string::npos);
   CHECK(line.find("svp-udp=1") != std::string::npos);
   CHECK(line.find("k-controller=1") != std::string::npos);
+  CHECK(line.find("profiles rejected") == std::string::npos);
+  // A datagram that is no profile is counted (debug log only) and shown in the status log line.
+  tx.send_to(asio::buffer(std::string("depth_m,speed_m_s\n0,abc\n")),
+             udp::endpoint(lo, listener.port()));
+  run_until(io, [&] { return daemon.counters().svp_rejected == 1; });
+  CHECK(daemon.counters().svp_rejected == 1);
+  CHECK(out->svps.size() == 4);
+  CHECK(daemon.status_log_line().find("profiles rejected 1") != std::string::npos);
   listener.stop();
   server.stop();
 }
