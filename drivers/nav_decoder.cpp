@@ -221,6 +221,12 @@ ParseStatus NavDecoder::emit(const Frame& frame, model::UtcNs t) {
     if (m.status_invalid) status |= attitude_status::kInvalid;
     if (m.status_reduced) status |= attitude_status::kReduced;
     a.status = status;
+    // KM binary is an INS's output: its position comes with the attitude (status bit 0 clear).
+    if (m.type == MessageType::kmb && m.has(field::kPosition) && (m.sensor_status & 1U) == 0) {
+      a.lat_deg = m.lat_deg;
+      a.lon_deg = m.lon_deg;
+      a.ellipsoid_height_m = m.has(field::kHeight) ? m.ellipsoid_height_m : 0.0;
+    }
     if (handlers_.attitude) handlers_.attitude(a);
   };
 

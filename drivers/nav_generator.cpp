@@ -146,6 +146,10 @@ model::AttitudeSample NavGenerator::attitude_at(model::UtcNs t) const noexcept {
   a.roll_rate_deg_s = roll_.rate(t_s);
   a.pitch_rate_deg_s = pitch_.rate(t_s);
   a.yaw_rate_deg_s = yaw_.rate(t_s);
+  // An INS: its position with its attitude (written into KMALL #SKM samples).
+  a.lat_deg = p.lat_deg;
+  a.lon_deg = p.lon_deg;
+  a.ellipsoid_height_m = p.ellipsoid_height_m;
   return a;
 }
 

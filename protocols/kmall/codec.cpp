@@ -9,6 +9,7 @@
 #include "protocols/kmall/encoder.hpp"
 #include "protocols/kmall/file_writer.hpp"
 #include "protocols/kmall/format.hpp"
+#include "protocols/kmall/skm_batcher.hpp"
 
 namespace mbemu::protocols {
 namespace {
@@ -17,18 +18,22 @@ using model::UtcNs;
 
 /// Writes a .kmall recording: #IIP first (the installation given, or the first Installation
 /// record when it comes before anything else), #IOP before the first ping (from its settings),
-/// then one datagram per record. Attitude is grouped into #SKM datagrams of at most one second
-/// (at most 148 samples), and the samples held are written before each #MRZ, so that every ping
-/// comes after the attitude received before it (as the UDP stream sends it). M datagrams are never partitioned in files. The later
-/// swaths of a multi-swath ping are written re its first swath (SwathReferencer).
+/// then one datagram per record. Attitude is grouped into #SKM datagrams of about one second (at
+/// most 148 samples) stamped with their first sample's time, as a PU writes them, and never
+/// split around a ping (kmall::SkmBatcher): a reader ordering by header time has the samples on
+/// both sides of every ping. M datagrams are never partitioned in files. The later swaths of a
+/// multi-swath ping are written re its first swath (SwathReferencer).
 class KmallFileWriter final : public RecordSink {
  public:
   KmallFileWriter(std::function<void(std::span<const std::uint8_t>)> out,
                   model::Installation installation, kmall::Revision revision)
       : out_(std::move(out)), installation_(std::move(installation)),
-        id_(kmall::identity_of(installation_)), revision_(revision) {
+        id_(kmall::identity_of(installation_)), revision_(revision),
+        skm_([this](std::span<const model::AttitudeSample> batch) {
+          kmall::encode_skm(batch, id_, buf_);
+          emit();
+        }) {
     buf_.reserve(1U << 16U);
-    attitude_.reserve(kmall::kMaxSkmSamples);
   }
 
   void write(const Record& record) override {
@@ -43,25 +48,20 @@ class KmallFileWriter final : public RecordSink {
     if (!started_) emit_iip(t);
     if (t != 0) last_t_ = t;
     if (const auto* ping = std::get_if<model::Ping>(&record)) {
-      // Attitude before the pings that need it (as the UDP stream sends it): a reader
-      // interpolating at the ping time has the samples received up to it.
-      flush_attitude();
       if (!iop_written_) {
         kmall::encode_iop(*ping, ping->t_utc_ns, buf_);
         emit();
         iop_written_ = true;
       }
-      kmall::encode_mrz(swaths_.refer(*ping), buf_, revision_);
+      const model::Ping& referred = swaths_.refer(*ping);
+      kmall::encode_mrz(referred, buf_, revision_);
+      emit();
+      skm_.ping(referred.t_utc_ns);  // may write the #SKM batch that ended before it
+      return;
     } else if (const auto* fix = std::get_if<model::PositionSample>(&record)) {
       kmall::encode_spo(*fix, id_, buf_);
     } else if (const auto* block = std::get_if<AttitudeBlock>(&record)) {
-      for (const model::AttitudeSample& a : *block) {
-        if (!attitude_.empty() &&
-            (a.t_utc_ns - attitude_.front().t_utc_ns >= model::kNsPerSecond ||
-             attitude_.size() >= kmall::kMaxSkmSamples))
-          flush_attitude();
-        attitude_.push_back(a);
-      }
+      for (const model::AttitudeSample& a : *block) skm_.attitude(a);
       return;
     } else if (const auto* svp = std::get_if<model::SoundVelocityProfile>(&record)) {
       kmall::encode_svp(*svp, id_, buf_);
@@ -76,7 +76,7 @@ class KmallFileWriter final : public RecordSink {
   void finish() override {
     if (finished_) return;
     if (!started_) emit_iip(0);
-    flush_attitude();
+    skm_.finish();
     finished_ = true;
   }
 
@@ -101,13 +101,6 @@ class KmallFileWriter final : public RecordSink {
     started_ = true;
   }
 
-  void flush_attitude() {
-    if (attitude_.empty()) return;
-    kmall::encode_skm(attitude_, id_, buf_);
-    emit();
-    attitude_.clear();
-  }
-
   void emit() {
     if (!buf_.empty()) out_(buf_);
     buf_.clear();
@@ -119,7 +112,7 @@ class KmallFileWriter final : public RecordSink {
   kmall::Revision revision_;
   SwathReferencer swaths_;  // later swaths of a ping re its first (as a PU writes them)
   std::vector<std::uint8_t> buf_;
-  std::vector<model::AttitudeSample> attitude_;
+  kmall::SkmBatcher skm_;
   UtcNs last_t_ = 0;
   bool started_ = false;
   bool iop_written_ = false;

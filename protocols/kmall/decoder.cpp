@@ -265,6 +265,7 @@ DecodeStatus decode_skm(std::span<const std::uint8_t> d, AttitudeBlock& block, s
   const std::size_t info = r.peek_at<std::uint16_t>(kHeaderBytes);
   const std::size_t n = r.peek_at<std::uint16_t>(kHeaderBytes + 6);
   const std::size_t per = r.peek_at<std::uint16_t>(kHeaderBytes + 8);
+  const std::uint32_t contents = r.peek_at<std::uint16_t>(kHeaderBytes + 10);
   const std::size_t at = kHeaderBytes + info;
   if (info < 12 || per < kKmBinaryBytes || at + n * per > end) {
     why = std::to_string(n) + " samples of " + std::to_string(per) + " bytes";
@@ -280,6 +281,7 @@ DecodeStatus decode_skm(std::span<const std::uint8_t> d, AttitudeBlock& block, s
       return DecodeStatus::bad_field;
     }
     model::AttitudeSample& a = block[i];
+    a = model::AttitudeSample{};
     a.t_utc_ns = join_time(r.peek_at<std::uint32_t>(o + 8), r.peek_at<std::uint32_t>(o + 12));
     a.status = r.peek_at<std::uint32_t>(o + 16) & kAttitudeBits;
     a.roll_deg = static_cast<double>(r.peek_at<float>(o + 40));
@@ -289,6 +291,13 @@ DecodeStatus decode_skm(std::span<const std::uint8_t> d, AttitudeBlock& block, s
     a.roll_rate_deg_s = static_cast<double>(r.peek_at<float>(o + 56));
     a.pitch_rate_deg_s = static_cast<double>(r.peek_at<float>(o + 60));
     a.yaw_rate_deg_s = static_cast<double>(r.peek_at<float>(o + 64));
+    // The INS position, where the sample states one (status bit 0 clear, contents bit 0).
+    const bool position = (contents & 1U) != 0 && (r.peek_at<std::uint32_t>(o + 16) & 1U) == 0;
+    if (position) {
+      a.lat_deg = r.peek_at<double>(o + 20);
+      a.lon_deg = r.peek_at<double>(o + 28);
+      a.ellipsoid_height_m = static_cast<double>(r.peek_at<float>(o + 36));
+    }
   }
   why = std::to_string(n) + " samples";
   return r.ok() ? DecodeStatus::ok : DecodeStatus::bad_field;

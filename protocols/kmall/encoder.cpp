@@ -311,7 +311,9 @@ void encode_skm(std::span<const model::AttitudeSample> samples, Identity id,
                 std::vector<std::uint8_t>& out) {
   if (samples.size() > kMaxSkmSamples) samples = samples.first(kMaxSkmSamples);
   ByteWriter w(out);
-  const model::UtcNs t_header = samples.empty() ? 0 : samples.back().t_utc_ns;
+  // Header time: the first sample's, as a PU stamps a batch. Readers that order datagrams by
+  // header time (MB-System) then have a batch's samples before every ping within its span.
+  const model::UtcNs t_header = samples.empty() ? 0 : samples.front().t_utc_ns;
   const std::size_t start =
       begin_datagram(w, "#SKM", kSkmVersion, id.system_id, id.echo_sounder_id, t_header);
   // KM binary status bits: 0 position invalid, 1 roll/pitch invalid, 2 heading invalid,
@@ -320,7 +322,11 @@ void encode_skm(std::span<const model::AttitudeSample> samples, Identity id,
   constexpr std::uint32_t kAttitudeInvalid = (1U << 1U) | (1U << 2U) | (1U << 3U);
   constexpr std::uint32_t kAccelerationInvalid = 1U << 4U;
   bool any_invalid = false;
-  for (const model::AttitudeSample& a : samples) any_invalid = any_invalid || a.status != 0;
+  bool any_position = false;
+  for (const model::AttitudeSample& a : samples) {
+    any_invalid = any_invalid || a.status != 0;
+    any_position = any_position || a.has_position();
+  }
   w.put<std::uint16_t>(kSkmInfoBytes);
   w.put<std::uint8_t>(0);  // sensorSystem: ATTI_1
   w.put<std::uint8_t>(static_cast<std::uint8_t>(any_invalid ? (kStatusActive | kStatusInvalid)
@@ -328,8 +334,9 @@ void encode_skm(std::span<const model::AttitudeSample> samples, Identity id,
   w.put<std::uint16_t>(1);  // sensorInputFormat: KM binary
   w.put<std::uint16_t>(static_cast<std::uint16_t>(samples.size()));
   w.put<std::uint16_t>(kSkmSampleBytes);
-  // sensorDataContents: bit 1 roll and pitch, bit 2 heading, bit 3 heave, bit 6 delayed heave.
-  w.put<std::uint16_t>(static_cast<std::uint16_t>((1U << 1U) | (1U << 2U) | (1U << 3U)));
+  // sensorDataContents: bit 0 position, 1 roll and pitch, 2 heading, 3 heave, 6 delayed heave.
+  w.put<std::uint16_t>(
+      static_cast<std::uint16_t>((any_position ? 1U : 0U) | (1U << 1U) | (1U << 2U) | (1U << 3U)));
   for (const model::AttitudeSample& a : samples) {
     std::uint32_t sec = 0, nanosec = 0;
     split_time(a.t_utc_ns, sec, nanosec);
@@ -338,11 +345,14 @@ void encode_skm(std::span<const model::AttitudeSample> samples, Identity id,
     w.put<std::uint16_t>(1);  // KM binary version
     w.put<std::uint32_t>(sec);
     w.put<std::uint32_t>(nanosec);
-    w.put<std::uint32_t>(kPositionInvalid | kAccelerationInvalid | (1U << 5U) |
+    const bool position = a.has_position();
+    w.put<std::uint32_t>((position ? 0U : kPositionInvalid) | kAccelerationInvalid | (1U << 5U) |
                          (a.status != 0 ? kAttitudeInvalid : 0U));
-    w.put<double>(kUnavailableLatLon_deg);
-    w.put<double>(kUnavailableLatLon_deg);
-    w.put<float>(kUnavailableHeight_m);
+    w.put<double>(position ? a.lat_deg : kUnavailableLatLon_deg);
+    w.put<double>(position ? a.lon_deg : kUnavailableLatLon_deg);
+    w.put<float>(position && std::isfinite(a.ellipsoid_height_m)
+                     ? static_cast<float>(a.ellipsoid_height_m)
+                     : kUnavailableHeight_m);
     w.put<float>(static_cast<float>(a.roll_deg));      // positive port up = model convention
     w.put<float>(static_cast<float>(a.pitch_deg));     // positive bow up = model convention
     w.put<float>(static_cast<float>(a.heading_deg));

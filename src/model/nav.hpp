@@ -3,7 +3,9 @@
 // the simulation consumes them, codecs translate them to and from vendor datagrams.
 // Plain value types; not synchronised (copy them between threads).
 
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 
 #include "src/model/time.hpp"
@@ -38,6 +40,15 @@ struct AttitudeSample {
   double pitch_rate_deg_s = 0.0;
   double yaw_rate_deg_s = 0.0;
   std::uint32_t status = 0;  ///< 0 = valid; nonzero = the sensor flagged the sample
+  /// The sensor's own position at t_utc_ns (WGS 84 degrees, ellipsoid height m up), when it sends
+  /// one with its attitude as an INS does (KM binary, the built-in navigation); NaN otherwise.
+  /// KMALL #SKM samples carry it, so a reader interpolates position and attitude alike.
+  double lat_deg = std::numeric_limits<double>::quiet_NaN();
+  double lon_deg = std::numeric_limits<double>::quiet_NaN();
+  double ellipsoid_height_m = std::numeric_limits<double>::quiet_NaN();
+  [[nodiscard]] bool has_position() const noexcept {
+    return std::isfinite(lat_deg) && std::isfinite(lon_deg);
+  }
 };
 
 /// An external clock message (ZDA), with the offset of the sonar clock from it.

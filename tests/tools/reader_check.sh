@@ -11,8 +11,7 @@
 #   many of each as mbemu decode counts, and its PingDataset as many complete pings as 7027s.
 # three: one live mbemud run (EM 2040 dual swath) recording .kmall, .all and .s7k at once; every
 #   sounding MB-System's mblist lists from the .kmall is matched by ping time, swath and beam in the
-#   .all and the .s7k and must agree within 2 cm in position and depth (.kmall: 0.25 m
-#   horizontally for now, see the comparison below).
+#   .all and the .s7k and must agree within 2 cm in position and depth (each pair).
 # Prints CTest's skip marker (tests/skip.hpp) when SHARED_DIR's tools or data are absent.
 set -euo pipefail
 mode=$1 mbemud=$2 mbemu=$3 shared=$(realpath -m "$4")
@@ -214,14 +213,13 @@ for name, base in (("all", "kmall"), ("s7k", "kmall"), ("all", "s7k")):
     print("%s vs %s: %d of %d soundings matched, worst horizontal %.4f m (ping %.3f ms swath %s beam %s), "
           "worst depth %.4f m" % (name, base, len(common), len(ref), worst_h,
                                   *(worst or (0.0, None, None)), worst_z))
-    # .all and .s7k must agree to 2 cm. The .kmall is held to 0.25 m for now: MB-System's kmall
-    # reader places a live recording's soundings up to 0.16 m along track from the other two
-    # (its heading lags the #SKM samples; cause open, docs/interop.md). That bound still catches
-    # the 2.09 m of a later swath written at its own time.
-    tol_h = 0.25 if "kmall" in (name, base) else 0.02
+    # Every pair to 2 cm. The .kmall holds to it because its #SKM batches carry the INS position
+    # and are stamped with their first sample's time and never split around a ping (MB-System
+    # orders datagrams by header time and interpolates without extrapolating; docs/interop.md).
+    tol_h = 0.02
     if len(common) < 0.9 * len(ref) or worst_h > tol_h or worst_z > 0.02:
         bad = True
 print("FAILED: the three formats of one run disagree" if bad else
-      "ok: .all and .s7k agree within 2 cm, .kmall within 0.25 m horizontally and 2 cm in depth")
+      "ok: .kmall, .all and .s7k agree within 2 cm horizontally and in depth")
 sys.exit(1 if bad else 0)
 PY

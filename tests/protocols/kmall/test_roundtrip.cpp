@@ -242,7 +242,7 @@ TEST_CASE("Position, attitude, sound speed, clock and installation datagrams rou
     CHECK(g.gga_quality == 4);   // from the raw GGA
     CHECK(g.satellites == 14);
   }
-  SECTION("#SKM keeps 148 samples with KM binary's heave sign") {
+  SECTION("#SKM keeps 148 samples with KM binary's heave sign and the INS position") {
     std::vector<model::AttitudeSample> att;
     for (int i = 0; i < 148; ++i) {
       model::AttitudeSample a;
@@ -255,15 +255,23 @@ TEST_CASE("Position, attitude, sound speed, clock and installation datagrams rou
       a.pitch_rate_deg_s = -0.125;
       a.yaw_rate_deg_s = 0.5;
       a.status = i == 3 ? 0x0EU : 0U;
+      if (i % 2 == 0) {  // an INS position in every other sample
+        a.lat_deg = 59.4518976 + 1e-6 * i;
+        a.lon_deg = 10.4830397 - 1e-6 * i;
+        a.ellipsoid_height_m = 37.5;
+      }
       att.push_back(a);
     }
     km::encode_skm(att, id, b);
+    CHECK((at<std::uint16_t>(b, 20 + 10) & 1U) == 1U);      // sensorDataContents: position
+    CHECK((at<std::uint32_t>(b, 20 + 12 + 16) & 1U) == 0U);  // sample 0: position valid
+    CHECK((at<std::uint32_t>(b, 20 + 12 + 132 + 16) & 1U) == 1U);  // sample 1: none
     CHECK(b.size() == 20 + 12 + 148 * 132 + 4);
     // First sample's heave at 20 + 12 + 52, positive down.
     CHECK(at<float>(b, 20 + 12 + 52) == static_cast<float>(-att[0].heave_up_m));
     CHECK(std::memcmp(b.data() + 32, "#KMB", 4) == 0);
     const auto d = decode_one(b);
-    CHECK(d.info.t_utc_ns == att.back().t_utc_ns);
+    CHECK(d.info.t_utc_ns == att.front().t_utc_ns);  // a batch is stamped with its first sample
     const auto& got = std::get<protocols::AttitudeBlock>(d.record);
     REQUIRE(got.size() == att.size());
     for (std::size_t i = 0; i < att.size(); ++i) {
@@ -276,6 +284,12 @@ TEST_CASE("Position, attitude, sound speed, clock and installation datagrams rou
       CHECK(got[i].roll_rate_deg_s == Approx(0.25));
       CHECK(got[i].yaw_rate_deg_s == Approx(0.5));
       CHECK((got[i].status != 0) == (att[i].status != 0));
+      REQUIRE(got[i].has_position() == att[i].has_position());
+      if (att[i].has_position()) {
+        CHECK(got[i].lat_deg == att[i].lat_deg);
+        CHECK(got[i].lon_deg == att[i].lon_deg);
+        CHECK(got[i].ellipsoid_height_m == Approx(37.5));
+      }
     }
   }
   SECTION("#SVP keeps every point") {
@@ -490,41 +504,6 @@ TEST_CASE("Re-encoding into a cleared buffer reuses its storage", "[protocol]") 
     CHECK(buf.data() == storage);
   }
   CHECK(buf == first);
-}
-
-TEST_CASE("The kmall file writer puts the attitude received before a ping ahead of its #MRZ",
-          "[protocol]") {
-  std::vector<std::uint8_t> file;
-  auto sink = writer_into(file);
-  // 50 Hz attitude in blocks of 5 (100 ms), a ping after every block: 4 pings in 0.4 s.
-  std::vector<std::size_t> samples_before_ping;
-  for (int blk = 0; blk < 4; ++blk) {
-    protocols::AttitudeBlock att;
-    for (int i = 0; i < 5; ++i) {
-      model::AttitudeSample a;
-      a.t_utc_ns = test::kT0 + (blk * 5 + i) * 20'000'000LL;
-      att.push_back(a);
-    }
-    sink->write(protocols::Record{att});
-    model::Ping p = test::make_ping(16, 0, static_cast<std::uint32_t>(blk + 1));
-    p.t_utc_ns = att.back().t_utc_ns;
-    sink->write(protocols::Record{p});
-    samples_before_ping.push_back(static_cast<std::size_t>(blk + 1) * 5);
-  }
-  sink->finish();
-  std::size_t samples = 0;
-  std::size_t pings = 0;
-  protocols::kmall_codec().decode(file, [&](const protocols::Decoded& d) {
-    CHECK(d.info.status == protocols::DecodeStatus::ok);
-    if (const auto* b = std::get_if<protocols::AttitudeBlock>(&d.record)) samples += b->size();
-    if (std::holds_alternative<model::Ping>(d.record)) {
-      REQUIRE(pings < samples_before_ping.size());
-      CHECK(samples == samples_before_ping[pings]);  // every sample up to the ping time is ahead
-      ++pings;
-    }
-  });
-  CHECK(pings == 4);
-  CHECK(samples == 20);
 }
 
 TEST_CASE("Each KMALL revision writes its MRZ version and struct sizes and decodes to the same ping",

@@ -7,4 +7,5 @@ mbemu_add_test(test_protocols_kmall
     ${CMAKE_CURRENT_LIST_DIR}/test_fuzz.cpp
     ${CMAKE_CURRENT_LIST_DIR}/test_udp.cpp
     ${CMAKE_CURRENT_LIST_DIR}/test_swaths.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/test_skm_batching.cpp
   LIBS mbemu::protocols)
