@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -252,4 +253,45 @@ TEST_CASE("Translated sentences keep their decimals and get a valid checksum", "
       "$GPGLL,5012.790800,N,17959.000000,E,130711,A,D*44", 0.0, 0.1);
   REQUIRE(nmea::parse(w, m) == ParseStatus::unsupported);  // GLL: valid, not decoded
   CHECK(w.find("17955.000000,W") != std::string::npos);
+}
+
+TEST_CASE("An INS gives its position with its attitude: the built-in source and KM binary",
+          "[driver]") {
+  const NavGenerator gen(north_line());
+  const UtcNs t = kStart + 12 * kNsPerSecond;
+  const auto a = gen.attitude_at(t);
+  const auto p = gen.position_at(t);
+  REQUIRE(a.has_position());
+  CHECK(a.lat_deg == p.lat_deg);
+  CHECK(a.lon_deg == p.lon_deg);
+  CHECK(a.ellipsoid_height_m == p.ellipsoid_height_m);
+
+  // A KM binary sample through the decoder: position kept with the attitude unless its status
+  // says the position is invalid (bit 0).
+  std::vector<std::uint8_t> f(132, 0);
+  const auto put = [&](std::size_t at, auto v) { std::memcpy(f.data() + at, &v, sizeof v); };
+  std::memcpy(f.data(), "#KMB", 4);
+  put(4, std::uint16_t{132});
+  put(6, std::uint16_t{1});
+  put(8, static_cast<std::uint32_t>(t / kNsPerSecond));
+  put(12, std::uint32_t{0});
+  put(20, 43.0123);
+  put(28, 5.4321);
+  put(36, 12.5F);
+  put(48, 10.0F);  // heading
+  std::vector<mbemu::model::AttitudeSample> got;
+  NavHandlers h;
+  h.attitude = [&got](const mbemu::model::AttitudeSample& s) { got.push_back(s); };
+  NavDecoderOptions o;
+  o.lexer.kmb = true;
+  NavDecoder dec(o, std::move(h));
+  dec.feed(f, ArrivalStamp{t, 1});
+  put(16, std::uint32_t{1});  // position invalid
+  dec.feed(f, ArrivalStamp{t, 2});
+  REQUIRE(got.size() == 2);
+  REQUIRE(got[0].has_position());
+  CHECK(got[0].lat_deg == 43.0123);
+  CHECK(got[0].lon_deg == 5.4321);
+  CHECK(got[0].ellipsoid_height_m == Approx(12.5));
+  CHECK_FALSE(got[1].has_position());
 }
