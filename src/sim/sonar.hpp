@@ -18,6 +18,8 @@
 //      position, reported re the reference point in the surface frame (x forward, y starboard,
 //      z down, of its measured heading);
 //   7. backscatter per sounding and seabed-image samples.
+// Each step is a stage of ping_stages.hpp (one free function each; docs/sim.md lists them);
+// ping() runs them in order and keeps their per-ray and per-beam results in a PingWork.
 // Beams with no seabed (holes, turning rays, out of grid, out of range, low SNR, no navigation)
 // are invalid with a model::InvalidReason and zero coordinates, never fake depths.
 //
