@@ -32,3 +32,13 @@ max_si_samples_per_beam: 32
 bs_normal_db: -15
 bs_oblique_db: -30
 specular_width_deg: 10
+# Transmit sectors as the real EM 2040 #MRZ of data/vendor/em2040_MRZ_versionF.kmall (this 300 kHz
+# dual-swath mode) has them: port, centre and starboard sectors at 260 / 320 / 260 kHz, 101 us CW,
+# 14 283 Hz, all transmitted at once (delay 0), serving beams 0-93, 94-307 and 308-399 of 400
+# (the edges below put the same beams in each sector). The sample's tilts (-9.2, -2.4, +5.9 deg)
+# are that ping's pitch and yaw stabilisation; the simulated beams are pitch stabilised to 0 and
+# the nominal tilts are 0.
+tx_sectors:
+  - {across_from_deg: -70, across_to_deg: -55.6, centre_frequency_hz: 260000, bandwidth_hz: 14283, signal_length_s: 0.000101}
+  - {across_from_deg: -55.6, across_to_deg: 56.1, centre_frequency_hz: 320000, bandwidth_hz: 14283, signal_length_s: 0.000101}
+  - {across_from_deg: 56.1, across_to_deg: 70, centre_frequency_hz: 260000, bandwidth_hz: 14283, signal_length_s: 0.000101}

@@ -31,3 +31,13 @@ max_si_samples_per_beam: 32
 bs_normal_db: -15
 bs_oblique_db: -30
 specular_width_deg: 10
+# Transmit sectors: sequential, as em304.yaml explains (the real EM 120 sample's pattern: port and
+# starboard edges alternately towards the centre, pulse + 1 ms apart, frequencies spread over the
+# band); public EM 712 documents give no count. 6 sectors per swath.
+tx_sectors:
+  - {across_from_deg: -70, across_to_deg: -46.67, centre_frequency_hz: 64000, transmit_delay_s: 0.0}
+  - {across_from_deg: -46.67, across_to_deg: -23.33, centre_frequency_hz: 68000, transmit_delay_s: 0.003}
+  - {across_from_deg: -23.33, across_to_deg: 0, centre_frequency_hz: 72000, transmit_delay_s: 0.006}
+  - {across_from_deg: 0, across_to_deg: 23.33, centre_frequency_hz: 74000, transmit_delay_s: 0.0075}
+  - {across_from_deg: 23.33, across_to_deg: 46.67, centre_frequency_hz: 70000, transmit_delay_s: 0.0045}
+  - {across_from_deg: 46.67, across_to_deg: 70, centre_frequency_hz: 66000, transmit_delay_s: 0.0015}

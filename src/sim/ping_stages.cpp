@@ -86,7 +86,8 @@ MeasuredAttitude measure_attitude(const NavAttitude& a, const ErrorConfig& confi
 
 void fill_ping_header(const SonarPreset& p, const model::Installation& inst, model::UtcNs t_tx,
                       std::uint32_t ping_counter, int swath, double absorption_db_per_km,
-                      std::size_t beams, model::Ping& out) noexcept {
+                      std::size_t beams, std::span<const TxSectorPreset> sectors,
+                      model::Ping& out) noexcept {
   out.clear();
   out.soundings.reserve(beams);
   out.si_samples_cdb.reserve(beams * static_cast<std::size_t>(p.max_si_samples_per_beam));
@@ -113,14 +114,20 @@ void fill_ping_header(const SonarPreset& p, const model::Installation& inst, mod
   out.bs_normal_db = static_cast<float>(p.bs_normal_db);
   out.bs_oblique_db = static_cast<float>(p.bs_oblique_db);
   out.z_water_level_re_ref_m = static_cast<float>(inst.waterline_z_m);
-  model::TxSector sector;
-  sector.centre_frequency_hz = static_cast<float>(p.frequency_hz);
-  sector.bandwidth_hz = static_cast<float>(p.bandwidth_hz);
-  sector.signal_length_s = static_cast<float>(p.pulse_length_s);
-  sector.effective_signal_length_s = static_cast<float>(p.pulse_length_s);
-  sector.source_level_db = static_cast<float>(p.source_level_db);
-  sector.absorption_db_per_km = static_cast<float>(absorption_db_per_km);
-  out.tx_sectors.push_back(sector);
+  for (std::size_t k = 0; k < sectors.size(); ++k) {
+    const TxSectorPreset& t = sectors[k];
+    model::TxSector sector;
+    sector.sector_index = static_cast<std::uint8_t>(k);
+    sector.tilt_deg = static_cast<float>(t.tilt_deg);
+    sector.centre_frequency_hz = static_cast<float>(t.centre_frequency_hz);
+    sector.bandwidth_hz = static_cast<float>(t.bandwidth_hz);
+    sector.signal_length_s = static_cast<float>(t.signal_length_s);
+    sector.effective_signal_length_s = static_cast<float>(t.signal_length_s);
+    sector.transmit_delay_s = static_cast<float>(t.transmit_delay_s);
+    sector.source_level_db = static_cast<float>(p.source_level_db);
+    sector.absorption_db_per_km = static_cast<float>(absorption_db_per_km);
+    out.tx_sectors.push_back(sector);
+  }
 }
 
 NavAtTransmit read_nav(const NavBuffer& nav, model::UtcNs t_tx, double latency_s) noexcept {

@@ -82,11 +82,13 @@ struct MeasuredAttitude {
 // ---------------------------------------------------------------------------------------------
 // Header, navigation and vessel state.
 
-/// The header fields of a ping: everything that does not depend on the seabed. Clears `out`
+/// The header fields of a ping: everything that does not depend on the seabed, and one
+/// model::TxSector per sector (SonarPreset::resolved_tx_sectors, index = position). Clears `out`
 /// (capacity kept), reserves for `beams` soundings and their seabed image.
 void fill_ping_header(const SonarPreset& preset, const model::Installation& installation,
                       model::UtcNs t_tx_utc_ns, std::uint32_t ping_counter, int swath,
-                      double absorption_db_per_km, std::size_t beams, model::Ping& out) noexcept;
+                      double absorption_db_per_km, std::size_t beams,
+                      std::span<const TxSectorPreset> sectors, model::Ping& out) noexcept;
 
 /// Navigation and attitude at transmit: true (at t) and as the sonar stamps them (t - latency).
 struct NavAtTransmit {

@@ -1,5 +1,7 @@
 #include "src/sim/preset.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -83,9 +85,72 @@ void validate(const SonarPreset& p, const Fail& fail) {
         "max_si_samples_per_beam", "must be in 0 .. 4096");
   check(p.specular_width_deg > 0.0 && p.specular_width_deg < 60.0, "specular_width_deg",
         "must be in (0, 60)");
+  check(p.tx_sectors.size() <= 64, "tx_sectors", "at most 64 sectors");
+  for (std::size_t i = 0; i < p.tx_sectors.size(); ++i) {
+    const TxSectorPreset& t = p.tx_sectors[i];
+    check(t.across_from_deg < t.across_to_deg, "tx_sectors",
+          "each sector's across_from_deg must be below its across_to_deg");
+    check(i == 0 || t.across_from_deg == p.tx_sectors[i - 1].across_to_deg, "tx_sectors",
+          "sectors must be contiguous, port to starboard (across_from_deg = the previous "
+          "sector's across_to_deg)");
+    check(t.centre_frequency_hz == 0.0 || (t.centre_frequency_hz >= p.min_frequency_hz &&
+                                            t.centre_frequency_hz <= p.max_frequency_hz),
+          "tx_sectors", "a sector's centre_frequency_hz must lie within min_frequency_hz .. "
+          "max_frequency_hz");
+    check(t.bandwidth_hz >= 0.0 && t.signal_length_s >= 0.0 && t.signal_length_s < 1.0,
+          "tx_sectors", "bandwidth_hz and signal_length_s must be >= 0 (signal_length_s < 1)");
+    check(std::abs(t.tilt_deg) <= 30.0, "tx_sectors", "tilt_deg must be in [-30, 30]");
+    check(t.transmit_delay_s >= 0.0 && t.transmit_delay_s < 1.0, "tx_sectors",
+          "transmit_delay_s must be in [0, 1)");
+  }
+  if (!p.tx_sectors.empty()) {
+    check(p.tx_sectors.front().across_from_deg <= -p.half_swath_deg() &&
+              p.tx_sectors.back().across_to_deg >= p.half_swath_deg(),
+          "tx_sectors", "the sectors must cover the swath (-swath_deg/2 .. swath_deg/2)");
+    check(p.tx_sectors.front().transmit_delay_s == 0.0 ||
+              std::any_of(p.tx_sectors.begin(), p.tx_sectors.end(),
+                          [](const TxSectorPreset& t) { return t.transmit_delay_s == 0.0; }),
+          "tx_sectors", "one sector must transmit first (transmit_delay_s 0)");
+  }
+}
+
+TxSectorPreset parse_tx_sector(const detail::YamlMap& m) {
+  TxSectorPreset t;
+  t.across_from_deg = m.number("across_from_deg", t.across_from_deg);
+  t.across_to_deg = m.number("across_to_deg", t.across_to_deg);
+  t.centre_frequency_hz = m.number("centre_frequency_hz", t.centre_frequency_hz);
+  t.bandwidth_hz = m.number("bandwidth_hz", t.bandwidth_hz);
+  t.signal_length_s = m.number("signal_length_s", t.signal_length_s);
+  t.tilt_deg = m.number("tilt_deg", t.tilt_deg);
+  t.transmit_delay_s = m.number("transmit_delay_s", t.transmit_delay_s);
+  m.only({"across_from_deg", "across_to_deg", "centre_frequency_hz", "bandwidth_hz",
+          "signal_length_s", "tilt_deg", "transmit_delay_s"});
+  return t;
 }
 
 }  // namespace
+
+std::vector<TxSectorPreset> SonarPreset::resolved_tx_sectors() const {
+  std::vector<TxSectorPreset> out = tx_sectors;
+  if (out.empty()) {
+    TxSectorPreset one;
+    one.across_from_deg = -half_swath_deg();
+    one.across_to_deg = half_swath_deg();
+    out.push_back(one);
+  }
+  for (TxSectorPreset& t : out) {
+    if (t.centre_frequency_hz == 0.0) t.centre_frequency_hz = frequency_hz;
+    if (t.bandwidth_hz == 0.0) t.bandwidth_hz = bandwidth_hz;
+    if (t.signal_length_s == 0.0) t.signal_length_s = pulse_length_s;
+  }
+  return out;
+}
+
+std::size_t SonarPreset::tx_sector_of(double beam_angle_deg) const noexcept {
+  std::size_t k = 0;
+  while (k + 1 < tx_sectors.size() && beam_angle_deg >= tx_sectors[k].across_to_deg) ++k;
+  return k;
+}
 
 void validate_preset(const SonarPreset& p, const std::string& name) {
   validate(p, [&](const std::string& key, const std::string& what) {
@@ -137,6 +202,14 @@ SonarPreset parse_preset(const std::string& text, const std::string& name) {
   p.bs_normal_db = m.number("bs_normal_db", p.bs_normal_db);
   p.bs_oblique_db = m.number("bs_oblique_db", p.bs_oblique_db);
   p.specular_width_deg = m.number("specular_width_deg", p.specular_width_deg);
+  if (m.has("tx_sectors")) {
+    const YAML::Node list = doc["tx_sectors"];
+    if (!list.IsSequence() || list.size() == 0)
+      m.fail("tx_sectors", "expected a list of sector maps (across_from_deg, across_to_deg, ...)");
+    for (std::size_t i = 0; i < list.size(); ++i)
+      p.tx_sectors.push_back(parse_tx_sector(
+          detail::YamlMap(list[i], name, "tx_sectors[" + std::to_string(i) + "]")));
+  }
   m.only({"model_name", "model_number", "vendor", "beams_per_swath", "swaths_per_ping", "swath_deg",
           "beam_width_along_deg", "beam_width_across_deg", "spacing", "frequency_hz",
           "min_frequency_hz", "max_frequency_hz", "bandwidth_hz", "pulse_length_s",
@@ -144,7 +217,7 @@ SonarPreset parse_preset(const std::string& text, const std::string& name) {
           "ping_overhead_s", "max_range_m", "min_depth_m", "max_depth_m", "rays_per_beam",
           "detection", "phase_detection_from_deg", "sample_rate_hz", "si_sample_rate_hz",
           "max_si_samples_per_beam", "bs_normal_db", "bs_oblique_db", "specular_width_deg",
-          "description"});
+          "tx_sectors", "description"});
   validate(p, [&](const std::string& key, const std::string& what) { m.fail(key, what); });
   return p;
 }

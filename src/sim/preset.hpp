@@ -32,6 +32,20 @@ enum class Vendor : std::uint8_t { kongsberg, teledyne };
   return v == Vendor::kongsberg;
 }
 
+/// One transmit sector of a swath: the beams it serves (by nominal pointing angle), its signal,
+/// its along-track steering and its transmit time. Beams of a swath are assigned to sectors by
+/// angle, port to starboard, as the real EM 2040 files map them (contiguous beam ranges).
+struct TxSectorPreset {
+  double across_from_deg = -90.0;  ///< port edge: beams pointing at >= this (deg re vertical, stbd +)
+  double across_to_deg = 90.0;     ///< starboard edge: beams pointing below this (the last sector
+                                   ///< includes it)
+  double centre_frequency_hz = 0.0;  ///< 0 = the preset's frequency_hz
+  double bandwidth_hz = 0.0;         ///< 0 = the preset's bandwidth_hz
+  double signal_length_s = 0.0;      ///< 0 = the preset's pulse_length_s
+  double tilt_deg = 0.0;             ///< along-track steering re vertical (forward +), nominal
+  double transmit_delay_s = 0.0;     ///< its transmit after the first sector's (s, >= 0)
+};
+
 struct SonarPreset {
   std::string key;                    ///< short name (file stem), e.g. "em2040"
   std::string source;                 ///< file it came from ("" when built in code)
@@ -67,8 +81,15 @@ struct SonarPreset {
   double bs_normal_db = -15.0;        ///< seabed backscatter at normal incidence (dB)
   double bs_oblique_db = -30.0;       ///< Lambert coefficient (dB) of the oblique part
   double specular_width_deg = 10.0;   ///< width of the near-normal (specular) lobe
+  /// `tx_sectors`: the transmit sectors of a swath, port to starboard, contiguous, covering the
+  /// swath. Empty (the default): one sector of the preset's frequency, bandwidth and pulse.
+  std::vector<TxSectorPreset> tx_sectors;
 
   [[nodiscard]] double half_swath_deg() const noexcept { return 0.5 * swath_deg; }
+  /// The sectors with every 0 ("the preset's") resolved; one sector when none is configured.
+  [[nodiscard]] std::vector<TxSectorPreset> resolved_tx_sectors() const;
+  /// Index into resolved_tx_sectors() of the sector serving a beam pointing at beam_angle_deg.
+  [[nodiscard]] std::size_t tx_sector_of(double beam_angle_deg) const noexcept;
 };
 
 /// Loads a preset file. Throws model::ConfigError (file, line, key) on bad YAML, unknown keys,

@@ -24,6 +24,10 @@ struct Sonar::Impl {
   std::unique_ptr<core::TraceScratch> scratch;
   core::Ray sonar_ray;  // the sonar's own ray tracing (reused: no allocation)
   PingWork work;        // per-ray and per-beam arrays of the ping
+  // Per transmit sector: navigation, vessel state and arrays at its own transmit (sized once).
+  std::vector<NavAtTransmit> sector_nav;
+  std::vector<PingState> sector_state;
+  std::vector<ArrayGeometry> sector_arrays;
 };
 
 Sonar::Sonar(SonarConfig config, std::shared_ptr<const core::Tracer> tracer,
@@ -40,7 +44,17 @@ Sonar::Sonar(SonarConfig config, std::shared_ptr<const core::Tracer> tracer,
   const std::size_t beams = beam_angles_.size();
   const std::size_t rays = rays_.size();
   truth_.resize(beams);
+  // Transmit sectors: beams by angle, port to starboard, so each sector serves one beam range.
+  sectors_ = p.resolved_tx_sectors();
+  sector_first_beam_.assign(sectors_.size() + 1, beams);
+  for (std::size_t b = beams; b-- > 0;)
+    sector_first_beam_[p.tx_sector_of(rad2deg(beam_angles_[b]))] = b;
+  for (std::size_t k = sectors_.size(); k-- > 0;)  // a sector without beams: an empty range
+    sector_first_beam_[k] = std::min(sector_first_beam_[k], sector_first_beam_[k + 1]);
   Impl& m = *impl_;
+  m.sector_nav.resize(sectors_.size());
+  m.sector_state.resize(sectors_.size());
+  m.sector_arrays.resize(sectors_.size());
   m.errors = SensorErrorProcesses(config_.errors, config_.seed);
   m.twtt_engine.seed(derive_seed(config_.seed, kTwttNoiseStream));
   m.speckle_engine.seed(derive_seed(config_.seed, kSpeckleStream));
@@ -97,7 +111,8 @@ PingStatus Sonar::ping(model::UtcNs t_tx, const NavBuffer& nav, model::Ping& out
   const int swath = static_cast<int>(swath_counter_ % static_cast<std::uint64_t>(p.swaths_per_ping));
   if (swath == 0 && swath_counter_ > 0) ++ping_counter_;
   ++swath_counter_;
-  fill_ping_header(p, inst, t_tx, ping_counter_, swath, absorption_db_per_km_, beams, out);
+  fill_ping_header(p, inst, t_tx, ping_counter_, swath, absorption_db_per_km_, beams, sectors_,
+                   out);
 
   // Sensor errors, once per ping (see sonar.hpp); navigation at transmit.
   const SensorErrors errors = sample_sensor_errors(m.errors, t_tx);
@@ -105,9 +120,12 @@ PingStatus Sonar::ping(model::UtcNs t_tx, const NavBuffer& nav, model::Ping& out
   if (!at_tx.usable) {
     out.position_status = 1;
     out.attitude_status = 1;
+    std::size_t k = 0;
     for (std::size_t b = 0; b < beams; ++b) {
+      while (b >= sector_first_beam_[k + 1]) ++k;
       model::Sounding s;
       s.beam_index = static_cast<std::uint16_t>(b);
+      s.tx_sector = static_cast<std::uint8_t>(k);
       s.detection_type = model::DetectionType::rejected;
       s.detection_method = model::DetectionMethod::none;
       s.invalid_reason = model::InvalidReason::nav_invalid;
@@ -137,20 +155,51 @@ PingStatus Sonar::ping(model::UtcNs t_tx, const NavBuffer& nav, model::Ping& out
         p.frequency_hz, config_.water.temperature_c, config_.water.salinity_psu,
         arrays.origin_true_ned.z() + 0.5 * depth_below, config_.water.ph);
     out.absorption_db_per_km = static_cast<float>(absorption_db_per_km_);
-    out.tx_sectors.front().absorption_db_per_km = static_cast<float>(absorption_db_per_km_);
+    for (std::size_t k = 0; k < sectors_.size(); ++k)
+      out.tx_sectors[k].absorption_db_per_km = static_cast<float>(francois_garrison_db_per_km(
+          sectors_[k].centre_frequency_hz, config_.water.temperature_c,
+          config_.water.salinity_psu, arrays.origin_true_ned.z() + 0.5 * depth_below,
+          config_.water.ph));
   }
 
-  // Launches, trace, echoes.
-  LaunchInputs launch_in;
-  launch_in.nav = &nav;
-  launch_in.at_tx = &at_tx;
-  launch_in.state = &state;
-  launch_in.arrays = &arrays;
-  launch_in.config = &err;
-  launch_in.errors = &errors;
-  launch_in.t_tx_utc_ns = t_tx;
-  launch_in.depth_below_m = depth_below;
-  launch_beams(launch_in, beam_angles_, rays_, w.prev_twtt_s, w.steering, w.launches);
+  // Each sector transmits at its own time (transmit_delay_s after the first), from where the
+  // vessel then is, steered along track by its tilt. Soundings stay re the ping's reference point.
+  for (std::size_t k = 0; k < sectors_.size(); ++k) {
+    const model::UtcNs dt_ns = model::seconds_to_ns(sectors_[k].transmit_delay_s);
+    if (dt_ns == 0) {
+      m.sector_nav[k] = at_tx;
+      m.sector_state[k] = state;
+      m.sector_arrays[k] = arrays;
+    } else {
+      m.sector_nav[k] = read_nav(nav, t_tx + dt_ns, err.latency_s);
+      if (!m.sector_nav[k].usable) m.sector_nav[k] = at_tx;  // past the horizon: the first's
+      m.sector_state[k] = vessel_states(m.sector_nav[k], errors, err, terrain, inst,
+                                        config_.positions_at_antenna);
+      m.sector_arrays[k] = array_geometry(inst, errors, m.sector_state[k], true_svp_);
+    }
+    m.sector_arrays[k].tilt_rad += deg2rad(sectors_[k].tilt_deg);
+  }
+
+  // Launches (sector by sector, each at its transmit), trace, echoes.
+  const std::size_t n_rays = rays_.size();
+  for (std::size_t k = 0; k < sectors_.size(); ++k) {
+    const std::size_t b0 = sector_first_beam_[k];
+    const std::size_t nb = sector_first_beam_[k + 1] - b0;
+    if (nb == 0) continue;
+    LaunchInputs launch_in;
+    launch_in.nav = &nav;
+    launch_in.at_tx = &m.sector_nav[k];
+    launch_in.state = &m.sector_state[k];
+    launch_in.arrays = &m.sector_arrays[k];
+    launch_in.config = &err;
+    launch_in.errors = &errors;
+    launch_in.t_tx_utc_ns = t_tx + model::seconds_to_ns(sectors_[k].transmit_delay_s);
+    launch_in.depth_below_m = depth_below;
+    launch_beams(launch_in, std::span<const double>(beam_angles_).subspan(b0, nb), rays_,
+                 std::span<const double>(w.prev_twtt_s).subspan(b0, nb),
+                 std::span<BeamSteering>(w.steering).subspan(b0, nb),
+                 std::span<core::RayLaunch>(w.launches).subspan(b0 * n_rays, nb * n_rays));
+  }
   trace_rays(*tracer_, true_svp_, w.launches, w.hits, config_.trace_threads, *m.scratch);
   seabed_echoes(field, echo_model(p, absorption_db_per_km_), rays_, w.launches, w.hits, w.echoes);
 
@@ -158,15 +207,19 @@ PingStatus Sonar::ping(model::UtcNs t_tx, const NavBuffer& nav, model::Ping& out
   // Mean angle between adjacent beams: each beam's share of the seabed image.
   const double si_beam_spacing_rad =
       deg2rad(p.swath_deg) / static_cast<double>(std::max(1, p.beams_per_swath - 1));
-  double longest_twtt_s = 0.0;
+  double longest_twtt_s = 0.0;  // re the first sector's transmit
+  std::size_t k = 0;             // the beam's sector
   for (std::size_t b = 0; b < beams; ++b) {
+    while (b >= sector_first_beam_[k + 1]) ++k;
+    const ArrayGeometry& sector_arrays = m.sector_arrays[k];
     const BeamSteering& steer = w.steering[b];
     model::Sounding s;
     s.beam_index = static_cast<std::uint16_t>(b);
+    s.tx_sector = static_cast<std::uint8_t>(k);
     s.beam_angle_re_vertical_deg = static_cast<float>(rad2deg(beam_angles_[b]));
     s.beam_angle_re_rx_deg = static_cast<float>(
         rad2deg(std::asin(std::clamp(steer.steer_across_sin, -1.0, 1.0))));
-    s.along_angle_deg = static_cast<float>(rad2deg(arrays.tilt_rad));
+    s.along_angle_deg = static_cast<float>(rad2deg(sector_arrays.tilt_rad));
     BeamTruth& tr = truth_[b];
     tr = BeamTruth{};
     const auto reject = [&](model::InvalidReason why) {
@@ -185,7 +238,7 @@ PingStatus Sonar::ping(model::UtcNs t_tx, const NavBuffer& nav, model::Ping& out
     s.detection_method = d.method;
     const double twtt_true = d.twtt_s();
     w.prev_twtt_s[b] = twtt_true;
-    if (!within_gates(p, d, arrays.origin_true_ned)) {
+    if (!within_gates(p, d, sector_arrays.origin_true_ned)) {
       reject(model::InvalidReason::out_of_range);
       continue;
     }
@@ -200,8 +253,8 @@ PingStatus Sonar::ping(model::UtcNs t_tx, const NavBuffer& nav, model::Ping& out
 
     // The sonar's measurement: its intended beam through its SVP for the detected time.
     double z_surface_m = 0.0;
-    if (!measure_sounding(m.sonar_ray, sonar_svp_, arrays, state.belief, steer.intended_ned,
-                          twtt_meas, terrain, out, s, z_surface_m)) {
+    if (!measure_sounding(m.sonar_ray, sonar_svp_, sector_arrays, state.belief,
+                          steer.intended_ned, twtt_meas, terrain, out, s, z_surface_m)) {
       reject(model::InvalidReason::refracted);
       continue;
     }
@@ -217,7 +270,7 @@ PingStatus Sonar::ping(model::UtcNs t_tx, const NavBuffer& nav, model::Ping& out
     tr.p_surface = ned_to_surface(d.p_hit_ned - state.truth.p_ref_ned, state.truth.heading_grid_rad);
     tr.twtt_s = twtt_true;
     tr.incidence_rad = d.incidence_rad;
-    longest_twtt_s = std::max(longest_twtt_s, twtt_meas);
+    longest_twtt_s = std::max(longest_twtt_s, sectors_[k].transmit_delay_s + twtt_meas);
   }
 
   // Ping timing from the physics: the longest beam's travel time plus overhead.

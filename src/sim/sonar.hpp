@@ -146,6 +146,8 @@ class Sonar {
   core::SvpLayers sonar_svp_;
   bool sonar_svp_explicit_ = false;
   std::vector<double> beam_angles_;
+  std::vector<TxSectorPreset> sectors_;      // the preset's, resolved (at least one)
+  std::vector<std::size_t> sector_first_beam_;  // sector k serves beams [first[k], first[k + 1])
   std::vector<RayOffset> rays_;
   std::vector<BeamTruth> truth_;
   std::unique_ptr<Impl> impl_;  // error processes, scratch, per-ray buffers

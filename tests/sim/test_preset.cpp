@@ -129,3 +129,69 @@ TEST_CASE("Bad simulation configs name the nested key and its line", "[sim]") {
     CHECK(e.key() == "sonar");
   }
 }
+
+TEST_CASE("Preset transmit sectors parse, default to one, and bad layouts name the key",
+          "[sim]") {
+  const std::string base = "beams_per_swath: 11\nswath_deg: 120\nfrequency_hz: 300000\n"
+                           "min_frequency_hz: 200000\nmax_frequency_hz: 400000\n";
+  const sim::SonarPreset one = sim::parse_preset(base, "one.yaml");
+  CHECK(one.tx_sectors.empty());
+  REQUIRE(one.resolved_tx_sectors().size() == 1);
+  CHECK(one.resolved_tx_sectors()[0].centre_frequency_hz == 300000.0);
+  const sim::SonarPreset three = sim::parse_preset(
+      base + "tx_sectors:\n"
+             "  - {across_from_deg: -60, across_to_deg: -50, centre_frequency_hz: 260000}\n"
+             "  - {across_from_deg: -50, across_to_deg: 50, centre_frequency_hz: 320000, "
+             "transmit_delay_s: 0.01, tilt_deg: 1.5}\n"
+             "  - {across_from_deg: 50, across_to_deg: 60, centre_frequency_hz: 260000}\n",
+      "three.yaml");
+  REQUIRE(three.tx_sectors.size() == 3);
+  CHECK(three.tx_sectors[1].transmit_delay_s == 0.01);
+  CHECK(three.tx_sectors[1].tilt_deg == 1.5);
+  CHECK(three.tx_sector_of(-55.0) == 0);
+  CHECK(three.tx_sector_of(-50.0) == 1);
+  CHECK(three.tx_sector_of(60.0) == 2);
+  const auto fails = [&](const std::string& sectors, const std::string& what) {
+    INFO(sectors);
+    CHECK_THROWS_WITH(sim::parse_preset(base + sectors, "bad.yaml"),
+                      Catch::Contains("tx_sectors") && Catch::Contains(what));
+  };
+  fails("tx_sectors:\n  - {across_from_deg: -60, across_to_deg: 0}\n"
+        "  - {across_from_deg: 5, across_to_deg: 60}\n", "contiguous");
+  fails("tx_sectors:\n  - {across_from_deg: -40, across_to_deg: 60}\n", "cover the swath");
+  fails("tx_sectors:\n  - {across_from_deg: -60, across_to_deg: 60, centre_frequency_hz: 1e6}\n",
+        "min_frequency_hz");
+  fails("tx_sectors:\n  - {across_from_deg: -60, across_to_deg: 60, transmit_delay_s: 0.1}\n",
+        "transmit first");
+  fails("tx_sectors:\n  - {across_from_deg: -60, across_to_deg: 60, colour: red}\n", "colour");
+  fails("tx_sectors: 3\n", "list");
+}
+
+TEST_CASE("The Kongsberg presets carry the sector layouts of the real files", "[sim]") {
+  const auto load = [](const std::string& key) {
+    return sim::load_preset(sim::find_preset(key, {}, "test"));
+  };
+  // EM 2040 (300 kHz mode): the versionF sample's 3 sectors, 260 / 320 / 260 kHz, 101 us.
+  const sim::SonarPreset em2040 = load("em2040");
+  REQUIRE(em2040.tx_sectors.size() == 3);
+  CHECK(em2040.tx_sectors[0].centre_frequency_hz == 260000.0);
+  CHECK(em2040.tx_sectors[1].centre_frequency_hz == 320000.0);
+  CHECK(em2040.tx_sectors[2].centre_frequency_hz == 260000.0);
+  // EM 2040 (600 kHz mode): the versionH sample's 2 sectors, 575 / 605 kHz, 600 us.
+  const sim::SonarPreset em2040_600 = load("em2040_600khz");
+  REQUIRE(em2040_600.tx_sectors.size() == 2);
+  CHECK(em2040_600.tx_sectors[0].centre_frequency_hz == 575000.0);
+  CHECK(em2040_600.tx_sectors[1].centre_frequency_hz == 605000.0);
+  CHECK(em2040_600.resolved_tx_sectors()[0].signal_length_s == Approx(0.0006));
+  // The deep-water sonars transmit their sectors one after the other.
+  for (const char* key : {"em712", "em304"}) {
+    const sim::SonarPreset p = load(key);
+    INFO(key);
+    REQUIRE(p.tx_sectors.size() > 1);
+    double max_delay_s = 0.0;
+    for (const auto& t : p.tx_sectors) max_delay_s = std::max(max_delay_s, t.transmit_delay_s);
+    CHECK(max_delay_s > 0.0);
+  }
+  // The SeaBat T50 has one transmit fan.
+  CHECK(load("seabat_t50").resolved_tx_sectors().size() == 1);
+}

@@ -639,3 +639,64 @@ TEST_CASE("The second swath of a ping predicted past the newest sample is re-ref
   CHECK(dbl(referred.tx_sectors.front().transmit_delay_s) ==
         Approx(dbl(second.tx_sectors.front().transmit_delay_s) + 0.05).margin(1e-6));
 }
+
+TEST_CASE("Each transmit sector fires at its delay, steered by its tilt, on a flat seabed",
+          "[sim]") {
+  // Three sectors, the outer ones 40 and 80 ms after the centre's, tilted fore and aft; the
+  // vessel runs north at 5 m/s, so a delayed sector transmits 0.2 or 0.4 m further on.
+  const Scene scene(200.0);
+  sim::NavBuffer nav;
+  const double speed_m_s = 5.0;
+  test::fill_track(nav, *scene.terrain, kT0, 10.0, speed_m_s, [](double) { return 0.0; });
+  auto preset = test::test_preset(61, 60.0, 1);
+  sim::TxSectorPreset port, centre, stbd;
+  port.across_from_deg = -60.0;
+  port.across_to_deg = -21.0;  // between beams (2 deg apart, on even degrees)
+  port.transmit_delay_s = 0.08;
+  port.tilt_deg = -3.0;
+  centre.across_from_deg = -21.0;
+  centre.across_to_deg = 21.0;
+  stbd.across_from_deg = 21.0;
+  stbd.across_to_deg = 60.0;
+  stbd.transmit_delay_s = 0.04;
+  stbd.tilt_deg = 2.0;
+  stbd.centre_frequency_hz = 320'000.0;
+  preset.min_frequency_hz = 200'000.0;
+  preset.max_frequency_hz = 400'000.0;
+  preset.tx_sectors = {port, centre, stbd};
+  sim::Sonar sonar(config_of(preset), scene.tracer, scene.terrain, core::SvpLayers::constant(1500.0));
+  model::Ping ping;
+  REQUIRE(sonar.ping(kT0 + model::kNsPerSecond, nav, ping) == sim::PingStatus::ok);
+  REQUIRE(ping.tx_sectors.size() == 3);
+  CHECK(ping.tx_sectors[0].transmit_delay_s == Approx(0.08F));
+  CHECK(ping.tx_sectors[1].transmit_delay_s == 0.0F);
+  CHECK(ping.tx_sectors[2].transmit_delay_s == Approx(0.04F));
+  CHECK(ping.tx_sectors[2].centre_frequency_hz == 320'000.0F);
+  CHECK(ping.tx_sectors[1].centre_frequency_hz == static_cast<float>(preset.frequency_hz));
+  const double delay_s[] = {0.08, 0.0, 0.04};
+  const double tilt_deg[] = {-3.0, 0.0, 2.0};
+  REQUIRE(ping.valid_soundings() == 61);
+  std::size_t seen[3] = {0, 0, 0};
+  for (const model::Sounding& s : ping.soundings) {
+    const double beta_deg = static_cast<double>(s.beam_angle_re_vertical_deg);
+    const std::size_t k = beta_deg < -21.0 ? 0 : beta_deg < 21.0 ? 1 : 2;
+    INFO("beam " << s.beam_index << " at " << beta_deg << " deg");
+    REQUIRE(s.tx_sector == k);
+    ++seen[k];
+    // Straight rays steered by the tilt along and beta across (Mills cross array angles): the
+    // direction (sin t, sin b, sqrt(1 - sin^2 t - sin^2 b)) reaches the seabed after depth / z.
+    const double b = deg2rad(beta_deg), t = deg2rad(tilt_deg[k]);
+    const double cos_z = std::sqrt(1.0 - std::sin(t) * std::sin(t) - std::sin(b) * std::sin(b));
+    const double slant_m = scene.depth_m / cos_z;
+    CHECK(dbl(s.twtt_s) == Approx(2.0 * slant_m / 1500.0).margin(1e-6));  // re its own transmit
+    CHECK(dbl(s.along_angle_deg) == Approx(tilt_deg[k]).margin(1e-4));
+    // Along track re the ping's reference point: the vessel's run to the sector's transmit plus
+    // the tilt's offset on the seabed.
+    const double x_m = speed_m_s * delay_s[k] + slant_m * std::sin(t);
+    CHECK(dbl(s.x_m) == Approx(x_m).margin(2e-3));
+    CHECK(dbl(s.z_m) == Approx(scene.depth_m).margin(2e-3));
+  }
+  CHECK(seen[0] > 0);
+  CHECK(seen[1] > 0);
+  CHECK(seen[2] > 0);
+}
