@@ -309,6 +309,7 @@ class RecordingDecoder {
                                        (180.0 / std::numbers::pi));
               }
             }
+            restore_tx_sectors(geometry_, ping);  // sectors as far as 7004 states them
           }
           d.info.detail = "ping " + std::to_string(ping.ping_counter) + ", " +
                           std::to_string(ping.soundings.size()) + " soundings, " +

@@ -252,7 +252,47 @@ DecodeStatus decode_beam_geometry(const RecordView& v, BeamGeometry& out) {
   read_array(out.across_rad);
   read_array(out.width_along_rad);
   read_array(out.width_across_rad);
+  out.tx_delay_samples.clear();
+  if (r.ok() && r.remaining() >= static_cast<std::size_t>(n) * 4U) read_array(out.tx_delay_samples);
   return r.ok() ? DecodeStatus::ok : DecodeStatus::bad_length;
+}
+
+void restore_tx_sectors(const BeamGeometry& g, model::Ping& ping) {
+  if (g.tx_delay_samples.empty() || ping.soundings.empty() || ping.sample_rate_hz <= 0.0F) return;
+  for (const model::Sounding& s : ping.soundings)
+    if (s.beam_index >= g.tx_delay_samples.size() || s.beam_index >= g.along_rad.size()) return;
+  // At most 16 runs (Kongsberg's largest layouts are 9 per swath); more means per-beam angles
+  // that are no sector layout: the ping keeps its one sector.
+  constexpr std::size_t kMaxRuns = 16;
+  std::size_t runs = 0;
+  for (std::size_t i = 0; i < ping.soundings.size(); ++i) {
+    const std::uint16_t b = ping.soundings[i].beam_index;
+    const std::uint16_t p = i == 0 ? b : ping.soundings[i - 1].beam_index;
+    if (i == 0 || g.tx_delay_samples[b] != g.tx_delay_samples[p] || g.along_rad[b] != g.along_rad[p])
+      ++runs;
+  }
+  if (runs > kMaxRuns) return;
+  const model::TxSector like = ping.tx_sectors.empty() ? model::TxSector{} : ping.tx_sectors.front();
+  ping.tx_sectors.clear();
+  float delay = 0.0F, along = 0.0F;
+  for (model::Sounding& s : ping.soundings) {
+    const float d = g.tx_delay_samples[s.beam_index];
+    const float a = g.along_rad[s.beam_index];
+    if (s.detection_type == model::DetectionType::extra) {
+      s.tx_sector = ping.tx_sectors.empty() ? 0 : ping.tx_sectors.back().sector_index;
+      continue;
+    }
+    if (ping.tx_sectors.empty() || d != delay || a != along) {
+      model::TxSector t = like;
+      t.sector_index = static_cast<std::uint8_t>(std::min<std::size_t>(ping.tx_sectors.size(), 255));
+      t.transmit_delay_s = d / ping.sample_rate_hz;
+      t.tilt_deg = deg_f(a);
+      ping.tx_sectors.push_back(t);
+      delay = d;
+      along = a;
+    }
+    s.tx_sector = ping.tx_sectors.back().sector_index;
+  }
 }
 
 // ---- 7027 Raw Detection -------------------------------------------------------------------------

@@ -197,7 +197,14 @@ void encode_remote_reply(std::vector<std::uint8_t>& out, const RemoteReply& repl
 struct BeamGeometry {
   std::uint64_t sonar_id = 0;
   std::vector<float> along_rad, across_rad, width_along_rad, width_across_rad;
+  std::vector<float> tx_delay_samples;  ///< per beam, its sector's transmit delay in fractional
+                                        ///< samples (empty: the record has four arrays)
 };
+/// The transmit sectors 7004 implies (7k has no sector record): consecutive beams of one tx
+/// delay and along-track angle form a sector, numbered in beam order; each sector gets `like`'s
+/// signal fields, its tilt and its delay (delay samples / sample_rate_hz). Sets each sounding's
+/// tx_sector. Leaves `ping` alone when the geometry does not cover its beams.
+void restore_tx_sectors(const BeamGeometry& geometry, model::Ping& ping);
 [[nodiscard]] DecodeStatus decode_beam_geometry(const RecordView& v, BeamGeometry& out);
 /// 7027 into `ping`: ping counter, time, soundings; with optional data also position, heading,
 /// attitude and x/y/z. `waterline_z_m` converts the OD depths back to z re the reference point.

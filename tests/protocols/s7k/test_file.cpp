@@ -355,3 +355,37 @@ TEST_CASE("The s7k writer asks for a new file once its catalogue reaches the cap
   REQUIRE(d.size() == 8);
   CHECK(d.back().info.type == "7300");
 }
+
+TEST_CASE("A multi-sector ping keeps its sectors' beams, delays and tilts through 7004 and 7027",
+          "[protocol]") {
+  // 7k has no sector record; 7004 states each beam's along angle and transmit delay, which is
+  // as far as the format allows: three sectors, 16 ms apart, tilted, come back as three.
+  model::Ping ping = test7k::make_ping(21, 90, 3);
+  const float delay_s[] = {0.0F, 0.016F, 0.032F};
+  const float tilt_deg[] = {0.0F, -1.5F, 1.0F};
+  ping.tx_sectors.resize(3, ping.tx_sectors.front());
+  for (std::uint8_t k = 0; k < 3; ++k) {
+    ping.tx_sectors[k].sector_index = k;
+    ping.tx_sectors[k].transmit_delay_s = delay_s[k];
+    ping.tx_sectors[k].tilt_deg = tilt_deg[k];
+  }
+  for (model::Sounding& s : ping.soundings) {
+    s.tx_sector = static_cast<std::uint8_t>(s.beam_index / 30);
+    s.along_angle_deg = tilt_deg[s.tx_sector];
+  }
+  const std::vector<Decoded> d = decode_all(write_file({Record{ping}}));
+  const model::Ping* got = nullptr;
+  for (const Decoded& x : d)
+    if (const auto* p = std::get_if<model::Ping>(&x.record)) got = p;
+  REQUIRE(got != nullptr);
+  REQUIRE(got->tx_sectors.size() == 3);
+  for (std::size_t k = 0; k < 3; ++k) {
+    CHECK(got->tx_sectors[k].sector_index == k);
+    CHECK(got->tx_sectors[k].transmit_delay_s == Approx(delay_s[k]).margin(1e-6));
+    CHECK(got->tx_sectors[k].tilt_deg == Approx(tilt_deg[k]).margin(1e-4));
+    CHECK(got->tx_sectors[k].centre_frequency_hz == ping.tx_sectors.front().centre_frequency_hz);
+  }
+  REQUIRE(got->soundings.size() == ping.soundings.size());
+  for (std::size_t i = 0; i < ping.soundings.size(); ++i)
+    CHECK(got->soundings[i].tx_sector == ping.soundings[i].tx_sector);
+}
