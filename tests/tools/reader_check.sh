@@ -11,7 +11,8 @@
 #   many of each as mbemu decode counts, and its PingDataset as many complete pings as 7027s.
 # three: one live mbemud run (EM 2040 dual swath) recording .kmall, .all and .s7k at once; every
 #   sounding MB-System's mblist lists from the .kmall is matched by ping time, swath and beam in the
-#   .all and the .s7k and must agree within 2 cm in position and depth (each pair).
+#   .all and the .s7k and must agree within 2 cm in position and depth (each pair); the same for
+#   `mbemu simulate`'s EM 712 (sequential transmit sectors) over a flat 30 m seabed.
 # Prints CTest's skip marker (tests/skip.hpp) when SHARED_DIR's tools or data are absent.
 set -euo pipefail
 mode=$1 mbemud=$2 mbemu=$3 shared=$(realpath -m "$4")
@@ -153,7 +154,7 @@ fi
 "$mbbin/mblist" -F261 -I "${files[0]}" -MA -OT#XYz > "$dir/k.txt"
 "$mbbin/mblist" -F58 -I "${files[1]}" -MA -OT#XYz > "$dir/a.txt"
 "$mbbin/mblist" -F89 -I "${files[2]}" -MA -OT#XYz > "$dir/s.txt"
-python3 - "$dir/k.txt" "$dir/a.txt" "$dir/s.txt" <<'PY'
+cat > "$dir/compare.py" <<'PY'
 import calendar, math, sys
 
 def records(path):
@@ -223,3 +224,16 @@ print("FAILED: the three formats of one run disagree" if bad else
       "ok: .kmall, .all and .s7k agree within 2 cm horizontally and in depth")
 sys.exit(1 if bad else 0)
 PY
+python3 "$dir/compare.py" "$dir/k.txt" "$dir/a.txt" "$dir/s.txt"
+# Sequential transmit sectors: mbemu simulate's EM 712 (6 sectors per swath, 1.5 ms apart, dual
+# swath) over a flat 30 m seabed, the three formats through MB-System the same way.
+mkdir -p "$dir/em712"
+sed 's/^sonar: em2040/sonar: em712/' "$here/../../config/sim-example.yaml" > "$dir/em712/sim.yaml"
+"$mbemu" simulate --config "$dir/em712/sim.yaml" --terrain synthetic:flat:30 --pings 6 \
+  --nav "plan:65.3083176,-168.4078415;65.3076116,-168.3671228;speed_m_s=5" \
+  --out "$dir/em712/out" > "$dir/em712/simulate.log" 2>&1 || { cat "$dir/em712/simulate.log"; exit 1; }
+"$mbbin/mblist" -F261 -I "$dir/em712/out/line.kmall" -MA -OT#XYz > "$dir/em712/k.txt"
+"$mbbin/mblist" -F58 -I "$dir/em712/out/line.all" -MA -OT#XYz > "$dir/em712/a.txt"
+"$mbbin/mblist" -F89 -I "$dir/em712/out/line.s7k" -MA -OT#XYz > "$dir/em712/s.txt"
+echo "EM 712, sequential transmit sectors (mbemu simulate):"
+python3 "$dir/compare.py" "$dir/em712/k.txt" "$dir/em712/a.txt" "$dir/em712/s.txt"
