@@ -649,21 +649,14 @@ TEST_CASE("Each transmit sector fires at its delay, steered by its tilt, on a fl
   const double speed_m_s = 5.0;
   test::fill_track(nav, *scene.terrain, kT0, 10.0, speed_m_s, [](double) { return 0.0; });
   auto preset = test::test_preset(61, 60.0, 1);
-  sim::TxSectorPreset port, centre, stbd;
-  port.across_from_deg = -60.0;
-  port.across_to_deg = -21.0;  // between beams (2 deg apart, on even degrees)
-  port.transmit_delay_s = 0.08;
-  port.tilt_deg = -3.0;
-  centre.across_from_deg = -21.0;
-  centre.across_to_deg = 21.0;
-  stbd.across_from_deg = 21.0;
-  stbd.across_to_deg = 60.0;
-  stbd.transmit_delay_s = 0.04;
-  stbd.tilt_deg = 2.0;
-  stbd.centre_frequency_hz = 320'000.0;
+  // Edges at +-21 deg: between beams (2 deg apart, on even degrees).
+  preset.tx_sectors = {
+      {.across_from_deg = -60.0, .across_to_deg = -21.0, .tilt_deg = -3.0, .transmit_delay_s = 0.08},
+      {.across_from_deg = -21.0, .across_to_deg = 21.0},
+      {.across_from_deg = 21.0, .across_to_deg = 60.0, .centre_frequency_hz = 320'000.0,
+       .tilt_deg = 2.0, .transmit_delay_s = 0.04}};
   preset.min_frequency_hz = 200'000.0;
   preset.max_frequency_hz = 400'000.0;
-  preset.tx_sectors = {port, centre, stbd};
   sim::Sonar sonar(config_of(preset), scene.tracer, scene.terrain, core::SvpLayers::constant(1500.0));
   model::Ping ping;
   REQUIRE(sonar.ping(kT0 + model::kNsPerSecond, nav, ping) == sim::PingStatus::ok);
