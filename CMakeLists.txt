@@ -32,6 +32,7 @@ add_subdirectory(src/sim)
 add_subdirectory(drivers)
 add_subdirectory(protocols)
 add_subdirectory(src/daemon)
+add_subdirectory(src/web)
 add_subdirectory(tools)
 
 if(MBEMU_TESTS)

@@ -76,6 +76,13 @@ kcontroller:
   bind_address: 127.0.0.1
   port: 14002
 
+# The live web console (docs/web.md): open the URL with the token that mbemud logs at start
+# ("web console: http://127.0.0.1:8080/?token=..."); without the token the pages are read-only.
+web:
+  enabled: true
+  bind_address: 127.0.0.1
+  port: 8080
+
 status:
   log_interval_s: 1.0
   console_status: true

@@ -405,6 +405,22 @@ DaemonConfig read_root(const YAML::Node& root, const std::string& name, const st
     m.finish();
   }
   {
+    MapReader m = top.map("web");
+    auto& w = c.web;
+    w.line = m.line();
+    w.enabled = m.scalar<bool>("enabled", w.enabled);
+    w.bind.address = m.text("bind_address", w.bind.address);
+    if (w.bind.address.empty()) m.fail("bind_address", m.child("bind_address"), "address is empty");
+    w.bind.port = static_cast<std::uint16_t>(m.integer("port", w.bind.port, 0, 65535));
+    w.token = m.text("token", "");
+    const bool token_chars_ok =
+        w.token.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
+                                  "0123456789._~-") == std::string::npos;
+    if (m.has("token") && (w.token.size() < 16 || w.token.size() > 128 || !token_chars_ok))
+      m.fail("token", m.child("token"), "16 to 128 characters of A-Z a-z 0-9 . _ ~ -");
+    m.finish();
+  }
+  {
     MapReader m = top.map("faults");
     auto& f = c.faults;
     f.nav_dropout = m.scalar<bool>("nav_dropout", false);

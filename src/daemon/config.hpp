@@ -198,6 +198,16 @@ struct KControllerConfig {
   bool operator==(const KControllerConfig&) const = default;
 };
 
+/// The live web console (docs/web.md): HTTP and WebSocket on its own thread. Off unless asked;
+/// loopback only by default. Controls need the token (a random one at start when "").
+struct WebConfig {
+  bool enabled = false;
+  Endpoint bind{"127.0.0.1", 8080};  ///< port 0 = any free port (tests)
+  std::string token;                 ///< "" = random at start; else 16..128 of [A-Za-z0-9._~-]
+  int line = 0;                      ///< line of the section's first key (for later messages)
+  bool operator==(const WebConfig&) const = default;
+};
+
 /// Faults that can also be switched at run time through Modbus.
 struct FaultConfig {
   bool nav_dropout = false;          ///< the sonar stops seeing navigation input
@@ -245,6 +255,7 @@ struct DaemonConfig {
   OutputsConfig outputs;
   ModbusConfig modbus;
   KControllerConfig kcontroller;
+  WebConfig web;
   FaultConfig faults;
   StatusConfig status;
   ClockConfig clock;

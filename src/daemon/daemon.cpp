@@ -1,5 +1,8 @@
 #include "src/daemon/daemon.hpp"
 
+#include <pthread.h>
+#include <time.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -152,6 +155,7 @@ void Daemon::on_done(PingJob& job) {
       o->ping(ping);
     }
   }
+  if (ping_observer_) ping_observer_(ping);
   ++counters_.pings_out;
   const model::UtcNs sent = clock_.now_utc_ns();
   timing_.send_after_compute.add(sent - job.computed_utc_ns);
@@ -297,6 +301,14 @@ StatusView Daemon::status_view() const {
   v.kongsberg = kongsberg_;
   v.control = &control_;
   return v;
+}
+
+double Daemon::worker_cpu_s() const noexcept {
+  clockid_t id{};
+  if (pthread_getcpuclockid(worker_->native_thread(), &id) != 0) return -1.0;
+  timespec ts{};
+  if (clock_gettime(id, &ts) != 0) return -1.0;
+  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
 }
 
 std::string Daemon::status_line() const { return format_status_line(status_view()); }

@@ -104,6 +104,15 @@ class Daemon final : public NavSink {
   /// The K-Controller text handler whose counters the status log line shows (owned by the caller,
   /// outliving the daemon's status timer), or nullptr.
   void set_kongsberg(const KongsbergCommands* commands) noexcept { kongsberg_ = commands; }
+  /// Sees every ping handed to the outputs (the web console's feed), on the io thread, after the
+  /// outputs; it must be cheap (copy what it needs, format nothing). nullptr: none.
+  using PingObserver = std::function<void(const model::Ping&)>;
+  void set_ping_observer(PingObserver observer) { ping_observer_ = std::move(observer); }
+  /// What the status texts (and the web console's status page) show; its spans point into the
+  /// daemon: use it on the io thread, at once.
+  [[nodiscard]] StatusView status_view() const;
+  /// CPU time the ping worker's thread has used since it started (s); < 0 when unknown.
+  [[nodiscard]] double worker_cpu_s() const noexcept;
   /// The status line (what the console shows and the log prints each interval).
   [[nodiscard]] std::string status_line() const;
   /// The full status log line (the status timer writes it at info level).
@@ -143,7 +152,6 @@ class Daemon final : public NavSink {
   [[nodiscard]] bool withhold_datagram() noexcept;
   /// Applies a clock discipline decision; after a step the timers continue on the new time.
   void apply_clock(const ClockDecision& decision);
-  [[nodiscard]] StatusView status_view() const;
   [[nodiscard]] bool nav_refused() noexcept;
 
   boost::asio::io_context& io_;
@@ -163,6 +171,7 @@ class Daemon final : public NavSink {
   std::vector<std::unique_ptr<Output>> outputs_;
   std::unique_ptr<ModbusServer> modbus_;
   const KongsbergCommands* kongsberg_ = nullptr;
+  PingObserver ping_observer_;
   std::unique_ptr<PingWorker> worker_;
   std::unique_ptr<PingLoop> ping_loop_;
   std::unique_ptr<NavFanout> fanout_;

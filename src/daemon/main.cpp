@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <exception>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <string_view>
 
@@ -15,6 +16,7 @@
 #include "src/daemon/log.hpp"
 #include "src/daemon/mbemud.hpp"
 #include "src/model/config_error.hpp"
+#include "src/web/console.hpp"
 
 namespace {
 
@@ -118,11 +120,20 @@ int main(int argc, char** argv) {
     boost::asio::io_context io;
     RealClock clock;
     Mbemud mbemud(io, clock, config);
+    // The web console (docs/web.md): before the daemon starts, gone before the daemon is.
+    std::unique_ptr<mbemu::web::WebConsole> console;
+    if (config.web.enabled) {
+      console = std::make_unique<mbemu::web::WebConsole>(
+          io, mbemud.daemon(), mbemud.environment().terrain,
+          mbemu::web::server_config(config.web), config.file);
+      MBEMU_LOG(LogLevel::info, "web console: " << console->url());
+    }
     bool stopping = false;
     const auto stop = [&](const char* why) {
       if (stopping) return;
       stopping = true;
       MBEMU_LOG(LogLevel::info, "mbemud: " << why);
+      if (console) console->stop();
       mbemud.shutdown([&io] { io.stop(); });
     };
     boost::asio::signal_set signals(io, SIGINT, SIGTERM, SIGHUP);

@@ -30,5 +30,5 @@ mbemu_library(daemon SOURCES ${MBEMU_DAEMON_SOURCES}
   PRIVATE_DEPS mbemu_modbus)
 
 add_executable(mbemud ${CMAKE_CURRENT_LIST_DIR}/main.cpp)
-target_link_libraries(mbemud PRIVATE mbemu::daemon mbemu_warnings mbemu_opt)
+target_link_libraries(mbemud PRIVATE mbemu::daemon mbemu::web mbemu_warnings mbemu_opt)
 set_target_properties(mbemud PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
