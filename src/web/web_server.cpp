@@ -6,6 +6,8 @@
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
 
+#include <pthread.h>
+
 #include <algorithm>
 #include <chrono>
 #include <deque>
@@ -503,7 +505,10 @@ WebServer::WebServer(WebServerConfig config, ConsoleFeed& feed, WebBackend& back
   s.config.guard.port = s.port;  // Host and Origin name the port as bound
   s.accept();
   s.schedule_tick();
-  s.thread = std::thread([&s] { s.io.run(); });
+  s.thread = std::thread([&s] {
+    pthread_setname_np(pthread_self(), "mbemud-web");  // named for top, perf and the benchmark
+    s.io.run();
+  });
 }
 
 WebServer::~WebServer() { stop(); }
