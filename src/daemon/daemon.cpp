@@ -380,6 +380,10 @@ void Daemon::reload(const DaemonConfig& fresh) {
   if (!(fresh.outputs == config_.outputs)) restart += " outputs";
   if (!(fresh.modbus == config_.modbus)) restart += " modbus";
   if (!(fresh.kcontroller == config_.kcontroller)) restart += " kcontroller";
+  WebConfig wa = fresh.web;
+  WebConfig wb = config_.web;
+  wa.line = wb.line = 0;
+  if (!(wa == wb)) restart += " web";
   ClockConfig ka = fresh.clock;
   ClockConfig kb = config_.clock;
   ka.line = kb.line = 0;

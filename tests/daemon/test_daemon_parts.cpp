@@ -156,6 +156,20 @@ TEST_CASE("A SIGHUP keeps what Modbus set and names the ping settings that need 
   CHECK(line.find("need a restart: ping.job_slots ping.realtime_priority") != std::string::npos);
 }
 
+TEST_CASE("A SIGHUP that changes the web section names it as needing a restart", "[daemon]") {
+  LogLines log;
+  DaemonConfig cfg = base_config();
+  PartsRig rig(cfg);
+  rig.daemon->start();
+  DaemonConfig fresh = cfg;
+  fresh.web.enabled = true;
+  fresh.web.line = 42;  // where the key sits in the file is not a change
+  rig.daemon->reload(fresh);
+  const std::string line = log.last_with("reload:");
+  INFO(line);
+  CHECK(line.find("need a restart: web") != std::string::npos);
+}
+
 TEST_CASE("Shutdown waits for a ping still being computed, then sends it and closes", "[daemon]") {
   auto nav = std::make_shared<mbemu::sim::NavBuffer>(8192, 1.0);
   auto engine = std::make_unique<GateEngine>(nav);
