@@ -6,6 +6,10 @@ find_package(nanoflann REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(ZLIB REQUIRED)
+# Intel Embree 3 (libembree-dev): the `embree` tracing method, a peer for the benchmarks. Optional
+# (the method is built only when found); tools/setup.sh installs it, so CI always has it.
+find_package(embree 3 QUIET)
+set(MBEMU_HAVE_EMBREE ${embree_FOUND})
 
 # GeographicLib ships a find module outside CMake's default module path on Debian.
 find_path(GEOGRAPHICLIB_INCLUDE_DIR GeographicLib/Geodesic.hpp REQUIRED)

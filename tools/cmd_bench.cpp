@@ -238,7 +238,7 @@ int run_bench(const Args& args) {
   const std::optional<std::string> only_method = args.get("method");
   if (only_method && std::find(core::kTracerMethods.begin(), core::kTracerMethods.end(),
                                *only_method) == core::kTracerMethods.end())
-    throw UsageError("--method must be hasrm, dasrm or bvh");
+    throw UsageError("--method must be one of " + core::tracer_method_list());
   const long only_rays = args.integer_or("rays-per-beam", 0);
   if (only_rays < 0 || only_rays > 10'000) throw UsageError("--rays-per-beam must be 1..10000");
   const long only_threads = args.integer_or("threads", 0);

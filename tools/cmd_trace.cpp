@@ -74,7 +74,8 @@ int run_trace(const Args& args) {
   const std::string method = args.get_or("method", "hasrm");
   if (std::find(core::kTracerMethods.begin(), core::kTracerMethods.end(), method) ==
       core::kTracerMethods.end())
-    throw UsageError("--method must be hasrm, dasrm or bvh, not '" + method + "'");
+    throw UsageError("--method must be one of " + core::tracer_method_list() + ", not '" +
+                     method + "'");
   geo::TerrainOptions opts;
   opts.depth_positive = args.flag("depth-positive");
   const geo::Terrain terrain = geo::load_terrain(*args.get("terrain"), opts);
@@ -121,7 +122,7 @@ const Registrar kTrace({
     {{"terrain", "FILE", "terrain raster (GeoTIFF, BAG, ESRI ASCII, netCDF/GMT)", true},
      {"svp", "FILE", "sound velocity profile (CSV depth_m,speed_m_s; .asvp; CARIS .svp)", true},
      {"rays", "FILE", "rays CSV with header id,x0,y0,z0,dx,dy,dz", true},
-     {"method", "NAME", "hasrm (default), dasrm or bvh"},
+     {"method", "NAME", "hasrm (default), dasrm, bvh or embree (if built with Embree)"},
      {"out", "FILE", "output CSV (default: standard output)"},
      {"threads", "N", "worker threads (default: all cores)"},
      {"depth-positive", "", "the raster holds depth (positive down) instead of elevation"}},

@@ -4,5 +4,15 @@
 set(MBEMU_CORE_SOURCES)
 include(engine.cmake OPTIONAL)
 include(baselines.cmake OPTIONAL)
+set(MBEMU_CORE_PRIVATE_DEPS)
+if(MBEMU_HAVE_EMBREE)
+  # The Embree chord caster (a peer method for the benchmarks), built only when Embree is found.
+  list(APPEND MBEMU_CORE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/embree_tracer.cpp)
+  list(APPEND MBEMU_CORE_PRIVATE_DEPS embree)
+endif()
 mbemu_library(core SOURCES ${MBEMU_CORE_SOURCES}
-  PUBLIC_DEPS Eigen3::Eigen Threads::Threads nanoflann::nanoflann)
+  PUBLIC_DEPS Eigen3::Eigen Threads::Threads nanoflann::nanoflann
+  PRIVATE_DEPS ${MBEMU_CORE_PRIVATE_DEPS})
+if(MBEMU_HAVE_EMBREE)
+  target_compile_definitions(mbemu_core PUBLIC MBEMU_HAVE_EMBREE=1)
+endif()

@@ -3,6 +3,7 @@
 // Pure functions: noexcept, no allocation, thread safe for distinct rays.
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "src/core/hit.hpp"
@@ -110,6 +111,49 @@ struct MarchLimits {
     return false;
   }
   return !(field && start_below_seabed(*field, ray, hit));
+}
+
+/// Refines a chord hit on the exact arc: the chord from arc length s_a (point wa) to s_b (point
+/// wb) meets a plane (point v0, normal `normal`, any length) at chord fraction f_chord. Regula
+/// falsi (Illinois) on the signed distance to the plane, to 1e-7 m or 1e-7 m of arc, where the
+/// chord's ends lie on opposite sides; else (the plane met in the chords' overlap) the point at
+/// f_chord along the arc, or pb (the chord's end) if the ray does not reach it. out receives the
+/// point on the arc.
+inline void refine_on_arc(const Ray& ray, const Eigen::Vector3d& v0, const Eigen::Vector3d& normal,
+                          double s_a, const Eigen::Vector3d& wa, double s_b,
+                          const Eigen::Vector3d& wb, const RayPoint& pb, double f_chord,
+                          RayPoint& out) noexcept {
+  const double inv_norm = 1.0 / normal.norm();
+  auto plane_m = [&](const Eigen::Vector3d& p) { return normal.dot(p - v0) * inv_norm; };
+  double lo_s = s_a;
+  double hi_s = s_b;
+  double lo_d = plane_m(wa);
+  double hi_d = plane_m(wb);
+  double s_hit = s_a + f_chord * (s_b - s_a);
+  if (lo_d * hi_d < 0.0) {
+    int side = 0;
+    for (int k = 0; k < 40; ++k) {
+      s_hit = hi_s - hi_d * (hi_s - lo_s) / (hi_d - lo_d);
+      if (!ray.at_path_length(s_hit, out)) break;
+      const double d = plane_m(ray.position(out));
+      if (std::abs(d) < 1e-7 || hi_s - lo_s < 1e-7) break;
+      if ((d < 0.0) == (lo_d < 0.0)) {
+        lo_s = s_hit;
+        lo_d = d;
+        if (side == -1) hi_d *= 0.5;
+        side = -1;
+      } else {
+        hi_s = s_hit;
+        hi_d = d;
+        if (side == 1) lo_d *= 0.5;
+        side = 1;
+      }
+    }
+  }
+  if (!ray.at_path_length(s_hit, out)) {
+    s_hit = s_a + f_chord * (s_b - s_a);
+    if (!ray.at_path_length(s_hit, out)) out = pb;
+  }
 }
 
 }  // namespace mbemu::core

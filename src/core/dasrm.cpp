@@ -150,38 +150,8 @@ Hit DasrmTracer::march(const Ray& ray, BundledScratch& scratch) const noexcept {
         return hit;
       }
       // Refine on the arc: regula falsi (Illinois) on the signed distance to the plane.
-      const double inv_norm = 1.0 / normal.norm();
-      auto plane_m = [&](const Eigen::Vector3d& p) { return normal.dot(p - v0) * inv_norm; };
-      double lo_s = s_m;
-      double hi_s = sb_m;
-      double lo_d = plane_m(wa);
-      double hi_d = plane_m(wb);
-      double s_hit = s_m + best_f * (sb_m - s_m);
       RayPoint ph;
-      if (lo_d * hi_d < 0.0) {
-        int side = 0;
-        for (int k = 0; k < 40; ++k) {
-          s_hit = hi_s - hi_d * (hi_s - lo_s) / (hi_d - lo_d);
-          if (!ray.at_path_length(s_hit, ph)) break;
-          const double d = plane_m(ray.position(ph));
-          if (std::abs(d) < 1e-7 || hi_s - lo_s < 1e-7) break;
-          if ((d < 0.0) == (lo_d < 0.0)) {
-            lo_s = s_hit;
-            lo_d = d;
-            if (side == -1) hi_d *= 0.5;
-            side = -1;
-          } else {
-            hi_s = s_hit;
-            hi_d = d;
-            if (side == 1) lo_d *= 0.5;
-            side = 1;
-          }
-        }
-      }
-      if (!ray.at_path_length(s_hit, ph)) {
-        s_hit = s_m + best_f * (sb_m - s_m);
-        if (!ray.at_path_length(s_hit, ph)) ph = pb;
-      }
+      refine_on_arc(ray, v0, normal, s_m, wa, sb_m, wb, pb, best_f, ph);
       if (!limits.inside(ph.h_m)) {  // past the grid's edge or over a hole before this hit
         hit.status = limits.status_at(ph.h_m);
         return hit;

@@ -43,6 +43,10 @@ class HasrmTracer final : public BundledTracer {
 
   [[nodiscard]] std::unique_ptr<TraceScratch> make_scratch() const override;
   [[nodiscard]] const char* name() const noexcept override { return "hasrm"; }
+  /// The pyramid's levels above 0 (bytes).
+  [[nodiscard]] std::size_t memory_bytes() const noexcept override {
+    return pyramid_.memory_bytes();
+  }
 
   [[nodiscard]] const HeightField& field() const noexcept { return *field_; }
   [[nodiscard]] const MinPyramid& pyramid() const noexcept { return pyramid_; }

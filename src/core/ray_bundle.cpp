@@ -244,9 +244,14 @@ void BundledTracer::trace_many(std::span<const RayLaunch> rays, const SvpLayers&
     for (std::size_t k = 0; k < count; ++k)
       (void)bundle[k].init(svp, rays[first + k].p0_ned, rays[first + k].dir_ned);
     bundle.cover_depth(count, cover_m, floor_m);
-    for (std::size_t k = 0; k < count; ++k)
-      hits[first + k] = bundle[k].valid() ? march(bundle[k], sc) : Hit{};
+    march_bundle(count, hits.data() + first, sc);
   }
+}
+
+void BundledTracer::march_bundle(std::size_t count, Hit* hits,
+                                 BundledScratch& scratch) const noexcept {
+  for (std::size_t k = 0; k < count; ++k)
+    hits[k] = scratch.rays[k].valid() ? march(scratch.rays[k], scratch) : Hit{};
 }
 
 }  // namespace mbemu::core

@@ -59,11 +59,11 @@ class BundledScratch : public TraceScratch {
   RayBundle rays;  ///< trace() uses the first
 };
 
-/// A tracer built on bundles (HASRM, DASRM, the fixed-step BVH): trace_many takes the rays in
-/// groups of RayBundle::kMaxRays, initialises each from its launch, builds the group's tables
-/// together down to cover_depth_m(), then march()es each (a launch that init refuses gives
-/// Hit{}); trace() is a bundle of one, so both give the same hits bit for bit. make_scratch()
-/// must return a BundledScratch (or a class derived from it).
+/// A tracer built on bundles (HASRM, DASRM, the fixed-step BVH, Embree): trace_many takes the
+/// rays in groups of RayBundle::kMaxRays, initialises each from its launch, builds the group's
+/// tables together down to cover_depth_m(), then marches them (march_bundle; a launch that
+/// init refuses gives Hit{}); trace() is a bundle of one, so both give the same hits bit for
+/// bit. make_scratch() must return a BundledScratch (or a class derived from it).
 class BundledTracer : public Tracer {
  public:
   Hit trace(const RayLaunch& ray, const SvpLayers& svp,
@@ -82,6 +82,10 @@ class BundledTracer : public Tracer {
   }
   /// One ray's trace; `ray` is initialised and its table built to cover_depth_m().
   virtual Hit march(const Ray& ray, BundledScratch& scratch) const noexcept = 0;
+  /// The traces of rays [0, count) of scratch.rays into hits[0, count): march() for each valid
+  /// ray, Hit{} for the others (the default). A method that traces the bundle's rays together
+  /// (Embree's ray packets) overrides it; each hit must not depend on the bundle's other rays.
+  virtual void march_bundle(std::size_t count, Hit* hits, BundledScratch& scratch) const noexcept;
 };
 
 }  // namespace mbemu::core

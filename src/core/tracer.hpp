@@ -42,6 +42,10 @@ class Tracer {
   virtual void trace_many(std::span<const RayLaunch> rays, const SvpLayers& svp,
                           std::span<Hit> hits, TraceScratch& scratch) const noexcept;
   [[nodiscard]] virtual const char* name() const noexcept = 0;
+  /// Bytes of the method's own acceleration structure and buffers, beyond the height field it
+  /// shares (HASRM: the pyramid; Embree: its BVH and buffers); 0 where a method does not report
+  /// it.
+  [[nodiscard]] virtual std::size_t memory_bytes() const noexcept { return 0; }
   /// Unique per tracer object for the life of the process: trace_batch keeps each worker
   /// thread's scratch keyed on it, so that batches allocate nothing in steady state.
   [[nodiscard]] std::uint64_t instance_id() const noexcept { return instance_id_; }

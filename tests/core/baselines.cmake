@@ -1,4 +1,5 @@
-# Tests of the baselines (DASRM, BVH + AABB fixed step), seabed meshes and the scene tracer.
+# Tests of the baselines (DASRM, BVH + AABB fixed step), the Embree caster (skipped when built
+# without Embree), seabed meshes and the scene tracer.
 mbemu_add_test(test_core_baselines
   SOURCES
     ${CMAKE_CURRENT_LIST_DIR}/test_mesh.cpp
@@ -6,6 +7,7 @@ mbemu_add_test(test_core_baselines
     ${CMAKE_CURRENT_LIST_DIR}/test_dasrm.cpp
     ${CMAKE_CURRENT_LIST_DIR}/test_scene.cpp
     ${CMAKE_CURRENT_LIST_DIR}/test_hole_rule.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/test_embree.cpp
   LIBS mbemu::core mbemu_test_reference_tracer)
 
 # `mbemu bench --quick --json`: the JSON's shape, not its timings.
