@@ -16,3 +16,8 @@ mbemu_library(core SOURCES ${MBEMU_CORE_SOURCES}
 if(MBEMU_HAVE_EMBREE)
   target_compile_definitions(mbemu_core PUBLIC MBEMU_HAVE_EMBREE=1)
 endif()
+# No code here reads or traps on floating-point exception flags. Without this GCC may not
+# if-convert (so not vectorise) a loop in which it has moved an add into a branch: the layer
+# table kernel (ray_bundle.cpp) ran scalar. Values are unchanged (IEEE results, same
+# operations), only their scheduling; docs/performance.md has the A/B.
+target_compile_options(mbemu_core PRIVATE -fno-trapping-math)
