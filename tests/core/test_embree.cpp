@@ -9,6 +9,7 @@
 #include <memory>
 #include <vector>
 
+#include "src/core/ray.hpp"
 #include "src/core/synthetic_svp.hpp"
 #include "src/core/synthetic_terrain.hpp"
 #include "tests/core/reference_tracer.hpp"
@@ -136,6 +137,33 @@ TEST_CASE("The Embree caster generates no chord above the terrain and traces 16 
     CHECK(hits[k].path_m == Approx(range_m).epsilon(1e-9));
     CHECK(hits[k].t_oneway_s == Approx(range_m / 1500.0).epsilon(1e-9));
   }
+}
+
+TEST_CASE("The Embree caster's hits lie on the curved ray and on the triangles", "[core]") {
+  // A chord's own crossing lies on the triangle but off the arc by up to the chord's sag (mm in
+  // the strong thermocline); the refined hit lies on both, to the refinement's 1e-7 m.
+  const SvpLayers svp = thermocline_svp(3000.0);
+  int hits = 0;
+  for (const TerrainCase& terrain : baseline_terrains()) {
+    const HeightField& f = *terrain.field;
+    const EmbreeTracer embree(terrain.field);
+    auto scratch = embree.make_scratch();
+    for (const RayLaunch& launch : baseline_fan(f)) {
+      const Hit h = embree.trace(launch, svp, *scratch);
+      if (!h.ok()) continue;
+      ++hits;
+      Ray ray;
+      REQUIRE(ray.init(svp, launch.p0_ned, launch.dir_ned));
+      RayPoint at;
+      REQUIRE(ray.at_path_length(h.path_m, at));
+      INFO(terrain.name);
+      CHECK((ray.position(at) - h.p_ned).norm() < 1e-6);
+      CHECK(std::abs(at.t_s - h.t_oneway_s) < 1e-12);
+      HitStatus st = HitStatus::hit;
+      CHECK(h.p_ned.z() == Approx(triangulated_depth(f, h.p_ned.x(), h.p_ned.y(), st)).margin(1e-6));
+    }
+  }
+  CHECK(hits > 100);
 }
 
 TEST_CASE("The Embree caster reports its BVH and buffer memory", "[core]") {
