@@ -27,6 +27,7 @@ packages=(
   socat iproute2 zlib1g-dev
   nlohmann-json3-dev  # the web console's JSON (src/web)
   chromium npm        # the web console's browser tests (tests/web: puppeteer-core drives chromium)
+  libembree-dev  # the `embree` tracing method (src/core/embree_tracer.*), optional in CMake
   python3-bs4  # Sound Speed Manager's library imports it (tests ssm_*; its other packages: run.sh)
   # kmall.py and pyread7k (../shared/tools/{kmall,pyread7k}/deps.txt; tests interop_kmall_py,
   # interop_pyread7k): installed here so that no test spends its timeout in apt-get.
