@@ -29,6 +29,15 @@ std::string_view status_name(DecodeStatus s) noexcept {
   return "unknown";
 }
 
+std::string water_column_summary(const model::WaterColumn& wc) {
+  std::size_t max_samples = 0;
+  for (const model::WaterColumnBeam& b : wc.beams) max_samples = std::max<std::size_t>(max_samples, b.num_samples);
+  return "water column, ping " + std::to_string(wc.ping_counter) + ", fan " +
+         std::to_string(wc.rx_fan_index) + ", " + std::to_string(wc.beams.size()) + " beams, " +
+         std::to_string(wc.total_samples()) + " samples (up to " + std::to_string(max_samples) +
+         " per beam)";
+}
+
 namespace {
 
 std::array<const Codec*, 3> all_codecs() { return {&kmall_codec(), &all_codec(), &s7k_codec()}; }

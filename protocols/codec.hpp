@@ -18,6 +18,7 @@
 #include "src/model/nav.hpp"
 #include "src/model/ping.hpp"
 #include "src/model/svp.hpp"
+#include "src/model/water_column.hpp"
 
 namespace mbemu::protocols {
 
@@ -41,9 +42,13 @@ enum class DecodeStatus : std::uint8_t {
 using AttitudeBlock = std::vector<model::AttitudeSample>;
 
 /// What a datagram translates to. monostate: nothing format-neutral (e.g. a 7k 7200 header).
+/// WaterColumn: one receive fan's water column (KMALL #MWC, .all 'k' re-joined, 7k 7018 / 7042).
 using Record = std::variant<std::monostate, model::Ping, model::PositionSample, AttitudeBlock,
                             model::SoundVelocityProfile, model::SurfaceSoundSpeed,
-                            model::ClockSample, model::Installation>;
+                            model::ClockSample, model::Installation, model::WaterColumn>;
+
+/// "ping N, B beams, S samples" of a water column, for decode listings.
+[[nodiscard]] std::string water_column_summary(const model::WaterColumn& wc);
 
 struct DatagramInfo {
   std::size_t offset = 0;         ///< byte offset in the input

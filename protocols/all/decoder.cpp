@@ -1,5 +1,7 @@
 #include "protocols/all/decoder.hpp"
 
+#include "protocols/all/water_column.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -192,6 +194,62 @@ bool add_seabed_image(const std::vector<Frame>& frames, std::size_t at, const He
   return true;
 }
 
+/// Re-joins the 'k' datagrams of one ping (same counter, date and time, numbers 1..n in order):
+/// each part is reported without a record ("part k/n"), the last one with the whole water column.
+/// A part out of sequence drops the pending ping (reported as bad_field).
+class WaterColumnJoiner {
+ public:
+  void add(const Frame& f, Decoded& d) {
+    auto& wc = std::get<model::WaterColumn>(d.record);
+    ByteReader r(f.dg, kHeaderBytes);
+    const auto n = r.get<std::uint16_t>();
+    const auto k = r.get<std::uint16_t>();
+    if (n == 1) {
+      pending_ = false;
+      return;  // whole in one datagram
+    }
+    const bool same = pending_ && k == next_ && n == parts_ && f.header.counter == counter_ &&
+                      f.header.date == date_ && f.header.time_ms == time_ms_;
+    if (k == 1) {
+      whole_ = std::move(wc);
+      pending_ = true;
+      parts_ = n;
+      next_ = 2;
+      counter_ = f.header.counter;
+      date_ = f.header.date;
+      time_ms_ = f.header.time_ms;
+    } else if (same) {
+      append_water_column(whole_, wc);
+      ++next_;
+    } else {
+      pending_ = false;
+      d.record = std::monostate{};
+      d.info.status = DecodeStatus::bad_field;
+      d.info.detail += " (out of sequence: the ping's water column is dropped)";
+      return;
+    }
+    if (k == n) {
+      pending_ = false;
+      d.info.detail = water_column_summary(whole_) + ", re-joined from " + std::to_string(n) +
+                      " datagrams";
+      d.record = std::move(whole_);
+      whole_ = model::WaterColumn{};
+    } else {
+      d.record = std::monostate{};
+      d.info.detail += " (part kept)";
+    }
+  }
+
+ private:
+  model::WaterColumn whole_;
+  bool pending_ = false;
+  std::uint16_t parts_ = 0;
+  std::uint16_t next_ = 0;
+  std::uint16_t counter_ = 0;
+  std::uint32_t date_ = 0;
+  std::uint32_t time_ms_ = 0;
+};
+
 void set_ping_detail(Decoded& d) {
   const auto* p = std::get_if<model::Ping>(&d.record);
   if (p == nullptr) return;
@@ -313,6 +371,18 @@ void decode_datagram(std::span<const std::uint8_t> dg, std::size_t offset, Decod
       }
       break;
     }
+    case 'k': {
+      // One datagram of a ping's water column; decode_recording re-joins the parts.
+      model::WaterColumn wc;
+      WaterColumnPart part;
+      st = decode_water_column(v, wc, part);
+      if (st == DecodeStatus::ok) {
+        out.info.detail = water_column_summary(wc) + ", datagram " +
+                          std::to_string(part.datagram_number) + "/" + std::to_string(part.datagrams);
+        out.record = std::move(wc);
+      }
+      break;
+    }
     default:
       st = DecodeStatus::unsupported;
       out.info.detail = type_description(v.header.type);
@@ -350,6 +420,7 @@ void decode_recording(std::span<const std::uint8_t> bytes,
   Decoded d;
   Decoded partner;
   Decoded seabed;
+  WaterColumnJoiner water_column;
   for (std::size_t i = 0; i < frames.size(); ++i) {
     const Frame& f = frames[i];
     if (f.status != DecodeStatus::ok) {
@@ -370,6 +441,11 @@ void decode_recording(std::span<const std::uint8_t> bytes,
     }
     decode_datagram(f.dg, f.offset, ctx, d);
     d.info.size = f.size;
+    if (f.header.type == 'k' && std::holds_alternative<model::WaterColumn>(d.record)) {
+      water_column.add(f, d);
+      on_datagram(d);
+      continue;
+    }
     auto* ping = std::get_if<model::Ping>(&d.record);
     if (ping != nullptr && is_ping_type(f.header.type)) {
       // The other datagram of the same ping, when it follows at once.

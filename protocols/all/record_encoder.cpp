@@ -1,5 +1,7 @@
 #include "protocols/all/record_encoder.hpp"
 
+#include "protocols/all/water_column.hpp"
+
 #include "protocols/synthesis.hpp"
 
 #include <cmath>
@@ -119,6 +121,17 @@ void RecordEncoder::encode(const Record& record, const Emit& emit) {
           DatagramBuilder b(buf_, framing_);
           encode_clock(b, r, ids(), clock_counter_++);
           out(emit);
+        } else if constexpr (std::is_same_v<T, model::WaterColumn>) {
+          // As many 'k' as the ping's water column needs, each within a UDP payload.
+          start(r.t_utc_ns, emit);
+          const SystemIds sys{r.model_number, static_cast<std::uint16_t>(r.serial_number)};
+          const std::uint16_t n = water_column_datagrams(r);
+          std::size_t beam = 0;
+          for (std::uint16_t k = 1; k <= n; ++k) {
+            DatagramBuilder b(buf_, framing_);
+            beam = encode_water_column(b, r, sys, beam, k, n);
+            out(emit);
+          }
         }
       },
       record);

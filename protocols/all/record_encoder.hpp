@@ -16,7 +16,8 @@
 //                   interpolate between samples and need their times to increase), and a 'C'
 //                   once per second
 //   PositionSample 'P', AttitudeBlock 'A' (split every 65.5 s), SoundVelocityProfile 'U',
-//   SurfaceSoundSpeed 'G', ClockSample 'C'.
+//   SurfaceSoundSpeed 'G', ClockSample 'C', WaterColumn 'k' (as many as its beams need, each
+//   within a UDP payload: protocols/all/water_column.hpp).
 // One reused buffer; steady state does not allocate. Not thread safe.
 
 #include <cstdint>

@@ -9,6 +9,7 @@
 #include "protocols/kmall/encoder.hpp"
 #include "protocols/kmall/file_writer.hpp"
 #include "protocols/kmall/format.hpp"
+#include "protocols/kmall/water_column.hpp"
 
 namespace mbemu::protocols {
 namespace {
@@ -18,7 +19,8 @@ using model::UtcNs;
 /// Writes a .kmall recording: #IIP first (the installation given, or the first Installation
 /// record when it comes before anything else), #IOP before the first ping (from its settings),
 /// then one datagram per record. Attitude is grouped into #SKM datagrams of at most one second
-/// (at most 148 samples), and the samples held are written before each #MRZ, so that every ping
+/// (at most 148 samples), and the samples held are written before each #MRZ (and #MWC: one per
+/// WaterColumn record, after its ping's #MRZ as SIS orders them), so that every ping
 /// comes after the attitude received before it (as the UDP stream sends it). M datagrams are never partitioned in files. The later
 /// swaths of a multi-swath ping are written re its first swath (SwathReferencer).
 class KmallFileWriter final : public RecordSink {
@@ -69,6 +71,9 @@ class KmallFileWriter final : public RecordSink {
       kmall::encode_svt(*sv, id_, buf_);
     } else if (const auto* clock = std::get_if<model::ClockSample>(&record)) {
       kmall::encode_scl(*clock, id_, buf_);
+    } else if (const auto* wc = std::get_if<model::WaterColumn>(&record)) {
+      flush_attitude();
+      kmall::encode_mwc(*wc, buf_, revision_);
     }
     emit();
   }
@@ -91,6 +96,7 @@ class KmallFileWriter final : public RecordSink {
       UtcNs operator()(const model::SoundVelocityProfile& s) const { return s.t_utc_ns; }
       UtcNs operator()(const model::SurfaceSoundSpeed& s) const { return s.t_utc_ns; }
       UtcNs operator()(const model::ClockSample& c) const { return c.t_utc_ns; }
+      UtcNs operator()(const model::WaterColumn& w) const { return w.t_utc_ns; }
     };
     return std::visit(Visitor{}, record);
   }

@@ -7,6 +7,7 @@
 
 #include "protocols/byte_io.hpp"
 #include "protocols/kmall/partition.hpp"
+#include "protocols/kmall/water_column.hpp"
 #include "protocols/text_number.hpp"
 
 namespace mbemu::protocols::kmall {
@@ -516,6 +517,13 @@ Decoded decode_datagram(std::span<const std::uint8_t> d, std::size_t offset) {
       (void)parse_installation_text(text, inst);
       inst.model_number = h.echo_sounder_id;  // the header is authoritative
       out.record = std::move(inst);
+    }
+  } else if (type == "#MWC") {
+    model::WaterColumn wc;
+    st = decode_mwc(d, h, wc, why);
+    if (st == DecodeStatus::ok) {
+      why = water_column_summary(wc) + ", version " + std::to_string(h.version);
+      out.record = std::move(wc);
     }
   } else if (type == "#IOP") {
     std::string text;

@@ -25,7 +25,7 @@ namespace mbemu::protocols::kmall {
 /// Decodes one framed, unpartitioned datagram (exactly its bytes). `offset` is reported in info.
 /// Types decoded: #MRZ (versions 0-3) -> Ping, #SPO -> PositionSample, #SKM -> AttitudeBlock,
 /// #SVP -> SoundVelocityProfile, #SVT -> SurfaceSoundSpeed (its first sample), #SCL ->
-/// ClockSample, #IIP -> Installation, #IOP -> monostate (ok). Anything else: unsupported.
+/// ClockSample, #IIP -> Installation, #MWC (versions 0-2) -> WaterColumn, #IOP -> monostate (ok). Anything else: unsupported.
 [[nodiscard]] Decoded decode_datagram(std::span<const std::uint8_t> datagram, std::size_t offset);
 
 /// Walks `bytes` (a .kmall file or a concatenation of UDP payloads): calls on_datagram for every

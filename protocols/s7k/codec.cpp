@@ -134,6 +134,14 @@ void FileWriter::write(const Record& record) {
           } else {
             encode_installation(buf_, installation_, 0.0F, last_t_utc_ns_, source_);
           }
+        } else if constexpr (std::is_same_v<T, model::WaterColumn>) {
+          if (!started_) start(r.t_utc_ns, r.tx_sectors.empty() ? 0.0F : r.tx_sectors.front().centre_frequency_hz);
+          if (options_.water_column == WaterColumnRecord::compressed_7042) {
+            encode_compressed_water_column(buf_, r, options_.compressed, source_);
+          } else {
+            encode_beamformed(buf_, r, source_);
+          }
+          last_t_utc_ns_ = r.t_utc_ns;
         }
         // ClockSample, monostate: not carried by 7k files.
       },
@@ -218,6 +226,12 @@ namespace {
 
 constexpr model::UtcNs kSameTimeNs = 1'000'000;  // records within 1 ms describe the same instant
 
+std::string hex(std::uint32_t v) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "%x", v);
+  return buf;
+}
+
 std::string fmt(const char* format, double a, double b = 0.0, double c = 0.0) {
   char buf[160];
   std::snprintf(buf, sizeof buf, format, a, b, c);
@@ -279,12 +293,38 @@ class RecordingDecoder {
         settings_ = model::Ping{};
         s = decode_sonar_settings(v, settings_);
         have_settings_ = s == DecodeStatus::ok;
+        if (have_settings_) {
+          wc_ping_ = settings_.ping_counter;
+          wc_sample_rate_hz_ = settings_.sample_rate_hz;
+          wc_sound_speed_m_s_ = settings_.sound_speed_at_tx_m_s;
+        }
         d.info.detail = "sonar settings, ping " + std::to_string(settings_.ping_counter) +
                         fmt(", %.0f Hz, sound speed %.1f m/s",
                             settings_.tx_sectors.empty()
                                 ? 0.0
                                 : static_cast<double>(settings_.tx_sectors.front().centre_frequency_hz),
                             static_cast<double>(settings_.sound_speed_at_tx_m_s));
+        break;
+      }
+      case kBeamformed:
+      case kCompressedWaterColumn: {
+        model::WaterColumn wc;
+        wc.sample_rate_hz = wc_sample_rate_hz_;
+        wc.sound_speed_at_tx_m_s = wc_sound_speed_m_s_;
+        s = v.frame.record_type == kBeamformed ? decode_beamformed(v, wc)
+                                               : decode_compressed_water_column(v, wc);
+        if (s == DecodeStatus::ok) {
+          if (v.frame.record_type == kBeamformed && wc.ping_counter != wc_ping_)
+            wc.sample_rate_hz = 0.0F;  // no 7000 of this ping: the rate is unknown
+          if (v.frame.record_type == kCompressedWaterColumn) {
+            ByteReader fr(v.body, 24);
+            d.info.detail = "flags 0x" + hex(fr.get<std::uint32_t>()) + ", ";
+          }
+          wc.model_number = static_cast<std::uint16_t>(config_model_ != 0 ? config_model_ : v.frame.device_id);
+          d.info.detail += water_column_summary(wc) + ", record version " +
+                           std::to_string(v.frame.record_version);
+          d.record = std::move(wc);
+        }
         break;
       }
       case kBeamGeometry:
@@ -489,6 +529,9 @@ class RecordingDecoder {
   std::size_t merged_at_ = static_cast<std::size_t>(-1);
   model::UtcNs attitude_first_ = 0;
   model::UtcNs attitude_last_ = 0;
+  std::uint32_t wc_ping_ = 0;           // the last 7000's ping, sample rate and sound speed
+  float wc_sample_rate_hz_ = 0.0F;
+  float wc_sound_speed_m_s_ = 1500.0F;
 };
 
 }  // namespace

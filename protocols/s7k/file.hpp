@@ -14,6 +14,7 @@
 #include "protocols/codec.hpp"
 #include "protocols/swath_reference.hpp"
 #include "protocols/s7k/records.hpp"
+#include "protocols/s7k/water_column.hpp"
 
 namespace mbemu::protocols::s7k {
 
@@ -24,6 +25,9 @@ inline constexpr std::size_t kMaxCatalogEntries = 1'000'000;
 
 struct FileWriterOptions {
   bool recorded = true;         ///< DRF flags bit 15 ("recorded data")
+  /// What a WaterColumn record becomes: 7018 (default) or 7042 with `compressed`'s flags.
+  WaterColumnRecord water_column = WaterColumnRecord::beamformed_7018;
+  CompressedWaterColumnOptions compressed;
   std::uint16_t enumerator = 0;
   std::size_t max_catalog_entries = kMaxCatalogEntries;  ///< see kMaxCatalogEntries (>= 1)
 };
@@ -32,7 +36,7 @@ struct FileWriterOptions {
 /// Ping -> 7000, 7004, 7027 (+ a new 7030 when the ping's waterline differs from the last one);
 /// PositionSample -> 1003, 1015; AttitudeBlock -> 1016 (split at 255 samples / 65 s) then 1012
 /// and 1013 of its last sample; SoundVelocityProfile -> 1009; SurfaceSoundSpeed -> 7610;
-/// Installation -> 7030; ClockSample and monostate are not carried by 7k files and are skipped.
+/// Installation -> 7030; WaterColumn -> 7018 or 7042 (options.water_column); ClockSample and monostate are not carried by 7k files and are skipped.
 /// The 7200 is written before the first record (its time is that record's); finish() writes 7300.
 /// Because `out` cannot seek, the 7200's catalogue pointer stays zero in the bytes sent: after
 /// finish(), start_rewrite() is the 7200 with the pointer filled in from the offsets catalogued
@@ -87,7 +91,8 @@ bool finalize_file(const std::filesystem::path& path);
 /// Decodes a recording (see Codec::decode): 7000 and 7004 are remembered and joined with the
 /// following 7027 of the same ping into one Ping; 1003 and a 1015 of the same time become one
 /// position; 1012 (+ a 1013 of the same time) becomes an attitude sample unless a preceding 1016
-/// already holds that time; 7030 (+ 7001 serial) becomes the Installation.
+/// already holds that time; 7030 (+ 7001 serial) becomes the Installation; 7018 and 7042 become a
+/// WaterColumn (7018 with the sample rate and sound speed of the 7000 of the same ping).
 void decode_recording(std::span<const std::uint8_t> bytes,
                       const std::function<void(const Decoded&)>& on_datagram);
 

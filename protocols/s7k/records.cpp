@@ -30,15 +30,6 @@ constexpr std::size_t kCatalogRth = 14;          // Table 107
 constexpr std::size_t kCatalogEntry = 48;        // Table 108
 constexpr std::size_t kConfigDescription = 60;
 
-RecordFrame frame_for(std::uint32_t type, model::UtcNs t_utc_ns, const Source& src) {
-  RecordFrame f;
-  f.record_type = type;
-  f.t_utc_ns = t_utc_ns;
-  f.device_id = src.device_id;
-  f.enumerator = src.enumerator;
-  f.flags = static_cast<std::uint16_t>(kFlagChecksumValid | (src.recorded ? kFlagRecorded : 0));
-  return f;
-}
 
 void put_time(ByteWriter& w, model::UtcNs t) {
   const Time7k k = to_time7k(t);
@@ -114,6 +105,16 @@ std::string xml_escape(const std::string& s) {
 }
 
 }  // namespace
+
+RecordFrame frame_for(std::uint32_t type, model::UtcNs t_utc_ns, const Source& src) {
+  RecordFrame f;
+  f.record_type = type;
+  f.t_utc_ns = t_utc_ns;
+  f.device_id = src.device_id;
+  f.enumerator = src.enumerator;
+  f.flags = static_cast<std::uint16_t>(kFlagChecksumValid | (src.recorded ? kFlagRecorded : 0));
+  return f;
+}
 
 std::uint32_t device_id_for_model(std::uint32_t model_number) noexcept {
   for (const std::uint32_t id : k7kDevices) {

@@ -74,6 +74,9 @@ struct Source {
   bool recorded = false;  ///< DRF flags bit 15 (files: true; live network data: false)
 };
 
+/// The DRF of a record of `type` at `t_utc_ns` from `src` (checksum valid, recorded flag).
+[[nodiscard]] RecordFrame frame_for(std::uint32_t type, model::UtcNs t_utc_ns, const Source& src);
+
 // ---- Encoders (append one record each) ----------------------------------------------------------
 void encode_sonar_settings(std::vector<std::uint8_t>& out, const model::Ping& ping, const Source& src);
 void encode_beam_geometry(std::vector<std::uint8_t>& out, const model::Ping& ping, const Source& src);

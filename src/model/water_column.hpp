@@ -45,6 +45,7 @@ struct WaterColumn {
   float sound_speed_at_tx_m_s = 1500.0F;
   float heave_up_m = 0.0F;               ///< heave at transmit (up +)
   float tx_transducer_depth_m = 0.0F;
+  float tx_beamwidth_along_deg = 1.0F;   ///< along-track transmit beam width (#MWC, 7004)
   // Gain as the datagram states it: amplitude_cdb is the received level with this TVG applied,
   // TVG(r) = tvg_function_x * log10(r) + 2 * alpha * r + tvg_offset_db (Kongsberg convention,
   // alpha from Ping::absorption_db_per_km); 7k records carry it in their gain fields.
