@@ -1,6 +1,6 @@
 # Protocol codec tests: one executable per format (test_protocols_<fmt>), each registered by the
 # format's own tests.cmake so that the three codec folders stay independent.
-foreach(fmt kmall all s7k)
+foreach(fmt kmall all s7k water_column)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${fmt}/tests.cmake OPTIONAL)
 endforeach()
 # MB-System reading mbemu's recordings (skips where MB-System is not installed).

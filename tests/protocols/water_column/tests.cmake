@@ -1,0 +1,4 @@
+# Water-column codec tests across the three formats (included from tests/protocols/CMakeLists.txt).
+mbemu_add_test(test_protocols_water_column
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_water_column_codecs.cpp
+  LIBS mbemu::protocols)
