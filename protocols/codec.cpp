@@ -51,8 +51,12 @@ const Codec* codec_for_name(std::string_view name) {
 }
 
 const Codec* codec_for_path(std::string_view path) {
-  for (const Codec* c : all_codecs())
+  // The recording's extension, or its water-column companion's (".kmwcd", ".wcd").
+  for (const Codec* c : all_codecs()) {
     if (path.size() > c->extension.size() && path.ends_with(c->extension)) return c;
+    const std::string_view wc = c->water_column_extension;
+    if (!wc.empty() && path.size() > wc.size() && path.ends_with(wc)) return c;
+  }
   return nullptr;
 }
 

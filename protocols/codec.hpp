@@ -98,6 +98,11 @@ struct Codec {
   /// the file back. nullptr where nothing is needed. Returns false for a file that is not of this
   /// format. A writer that keeps its file open uses RecordSink::start_rewrite() instead.
   bool (*finalize_file)(const std::filesystem::path& path) = nullptr;
+  /// Where a recorder puts WaterColumn records: a companion file with this extension and the
+  /// same name beside the recording (".kmwcd" beside ".kmall" as SIS 5 does, ".wcd" beside
+  /// ".all" as SIS 4 does), written through this codec's own writer; empty: in the recording
+  /// itself (".s7k").
+  std::string_view water_column_extension = {};
 };
 
 // Each format provides its codec (protocols/<format>/codec.cpp).

@@ -120,6 +120,14 @@ std::string json_fields(const protocols::Record& r) {
     j += ",\"raw\":" + json_string(c->raw_sentence);
   } else if (const auto* in = std::get_if<model::Installation>(&r)) {
     j += ",\"model\":" + json_string(in->model_name) + ",\"serial\":" + std::to_string(in->serial_number);
+  } else if (const auto* wc = std::get_if<model::WaterColumn>(&r)) {
+    j += ",\"ping_counter\":" + std::to_string(wc->ping_counter);
+    j += ",\"rx_fan\":" + std::to_string(wc->rx_fan_index);
+    j += ",\"beams\":" + std::to_string(wc->beams.size());
+    j += ",\"samples\":" + std::to_string(wc->total_samples());
+    j += ",\"sample_rate_hz\":" + json_number(static_cast<double>(wc->sample_rate_hz), 1);
+    j += ",\"phase_bits\":" + std::to_string(wc->phase == model::WaterColumnPhase::off ? 0
+                                               : wc->phase == model::WaterColumnPhase::bits8 ? 8 : 16);
   }
   return j;
 }
@@ -147,6 +155,9 @@ std::string text_fields(const protocols::Record& r) {
     os << c->raw_sentence;
   } else if (const auto* in = std::get_if<model::Installation>(&r)) {
     os << in->model_name << " serial " << in->serial_number;
+  } else if (const auto* wc = std::get_if<model::WaterColumn>(&r)) {
+    os << "water column ping " << wc->ping_counter << "  " << wc->beams.size() << " beams  "
+       << wc->total_samples() << " samples";
   }
   return os.str();
 }
@@ -197,13 +208,14 @@ int run_decode(const Args& args) {
       return;
     }
     const bool is_ping = std::holds_alternative<model::Ping>(d.record);
-    if (!(all || is_ping || (!ok && d.info.status != protocols::DecodeStatus::unsupported))) return;
+    const bool is_wc = std::holds_alternative<model::WaterColumn>(d.record);  // beams, samples, version
+    if (!(all || is_ping || is_wc || (!ok && d.info.status != protocols::DecodeStatus::unsupported))) return;
     char head[160];
     std::snprintf(head, sizeof head, "%10zu  %-5s %-6s %-27s %7zu  %-12s ", d.info.offset,
                   std::string(protocols::format_name(d.info.format)).c_str(), d.info.type.c_str(),
                   time_text(d.info.t_utc_ns).c_str(), d.info.size, ok ? "ok" : status.c_str());
     std::cout << head << text_fields(d.record);
-    if (!ok || (all && !d.info.detail.empty())) std::cout << "  " << d.info.detail;
+    if (!ok || is_wc || (all && !d.info.detail.empty())) std::cout << "  " << d.info.detail;
     std::cout << '\n';
   });
   if (!json) {
@@ -221,7 +233,7 @@ const Registrar registrar{Command{
     "list the datagrams of a .kmall, .all or .s7k recording",
     "FILE",
     {{"json", "", "JSON Lines: one object per datagram"},
-     {"all", "", "one line per datagram (default: pings, errors and a summary)"}},
+     {"all", "", "one line per datagram (default: pings, water columns, errors and a summary)"}},
     &run_decode}};
 
 }  // namespace

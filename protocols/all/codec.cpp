@@ -43,7 +43,7 @@ std::unique_ptr<RecordSink> make_writer(std::function<void(std::span<const std::
 }  // namespace
 
 const Codec& all_codec() {
-  static const Codec codec{Format::all, ".all", &sniff, &decode, &make_writer};
+  static const Codec codec{Format::all, ".all", &sniff, &decode, &make_writer, nullptr, ".wcd"};
   return codec;
 }
 

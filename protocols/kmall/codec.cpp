@@ -153,7 +153,8 @@ std::unique_ptr<RecordSink> kmall::make_file_writer(
 }
 
 const Codec& kmall_codec() {
-  static const Codec codec{Format::kmall, ".kmall", &sniff_kmall, &decode_kmall, &make_kmall_writer};
+  static const Codec codec{Format::kmall, ".kmall", &sniff_kmall, &decode_kmall, &make_kmall_writer,
+                           nullptr, ".kmwcd"};
   return codec;
 }
 

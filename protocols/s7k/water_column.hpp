@@ -45,6 +45,7 @@ struct CompressedWaterColumnOptions {
   std::uint8_t downsampling_divisor = 1;  ///< 2 .. 15 when downsampling is on (else ignored)
   /// The flags field these options give.
   [[nodiscard]] std::uint32_t flags() const noexcept;
+  bool operator==(const CompressedWaterColumnOptions&) const = default;
 };
 
 /// Which record a WaterColumn becomes in .s7k files and for 7k clients.

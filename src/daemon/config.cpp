@@ -252,6 +252,27 @@ InputConfig read_input(MapReader m, const std::string& base_dir) {
 }
 
 // `kmall_revision: F|G|H|I` (default I, the newest MB-System and kmall.py read).
+// The 7k water-column record and its 7042 flags, from the map `key` of `m`.
+S7kWaterColumnConfig read_s7k_water_column(MapReader& m, std::string_view key) {
+  S7kWaterColumnConfig w;
+  if (!m.has(key)) return w;
+  MapReader r = m.map(key);
+  namespace s7 = protocols::s7k;
+  if (r.choice("record", {"7018", "7042"}) == "7042") w.record = s7::WaterColumnRecord::compressed_7042;
+  w.compressed.magnitude_only = r.scalar<bool>("magnitude_only", false);
+  w.compressed.eight_bit = r.scalar<bool>("eight_bit", false);
+  w.compressed.truncate_after_bottom = r.scalar<bool>("truncate_after_bottom", false);
+  const std::string ds = r.choice("downsampling", {"none", "middle", "peak", "average"});
+  w.compressed.downsampling = ds == "middle"    ? s7::Downsampling::middle
+                              : ds == "peak"    ? s7::Downsampling::peak
+                              : ds == "average" ? s7::Downsampling::average
+                                                : s7::Downsampling::none;
+  w.compressed.downsampling_divisor =
+      static_cast<std::uint8_t>(r.integer("downsampling_divisor", 2, 2, 15));
+  r.finish();
+  return w;
+}
+
 protocols::kmall::Revision read_kmall_revision(MapReader& m) {
   protocols::kmall::Revision r = protocols::kmall::kDefaultRevision;
   (void)protocols::kmall::parse_revision(m.choice("kmall_revision", {"I", "F", "G", "H"}), r);
@@ -354,6 +375,7 @@ DaemonConfig read_root(const YAML::Node& root, const std::string& name, const st
       c.outputs.s7k_server.max_clients = static_cast<int>(s.integer("max_clients", 8, 1, 64));
       c.outputs.s7k_server.idle_timeout_s = s.number("idle_timeout_s", 30.0, 0.0, 86'400.0);
       c.outputs.s7k_server.altitude = s.scalar<bool>("altitude", false);
+      c.outputs.s7k_server.water_column = read_s7k_water_column(s, "water_column");
       s.finish();
     }
     {
@@ -378,6 +400,7 @@ DaemonConfig read_root(const YAML::Node& root, const std::string& name, const st
       rec.rotate_after_s = r.number("rotate_after_s", rec.rotate_after_s, 0.0, 1e7);
       rec.rotate_after_mb = r.number("rotate_after_mb", rec.rotate_after_mb, 0.0, 1e6);
       rec.kmall_revision = read_kmall_revision(r);
+      rec.s7k_water_column = read_s7k_water_column(r, "s7k_water_column");
       r.finish();
     }
     c.outputs.position_rate_hz = m.number("position_rate_hz", c.outputs.position_rate_hz, 0.1, 1000.0);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "protocols/kmall/format.hpp"
+#include "protocols/s7k/water_column.hpp"
 
 namespace mbemu::daemon {
 
@@ -147,12 +148,21 @@ struct UdpOutputConfig {
   bool operator==(const UdpOutputConfig&) const = default;
 };
 
+/// What a WaterColumn becomes for 7k clients and in .s7k files (`water_column:` under
+/// `outputs.s7k_server` and `s7k_water_column:` under `outputs.recording`).
+struct S7kWaterColumnConfig {
+  protocols::s7k::WaterColumnRecord record = protocols::s7k::WaterColumnRecord::beamformed_7018;
+  protocols::s7k::CompressedWaterColumnOptions compressed;  ///< 7042 flags
+  bool operator==(const S7kWaterColumnConfig&) const = default;
+};
+
 struct S7kServerConfig {
   bool enabled = false;
   Endpoint bind{"127.0.0.1", 7000};
   int max_clients = 8;
   double idle_timeout_s = 30.0;  ///< close clients idle this long (see protocols/s7k/server.hpp); 0 = never
   bool altitude = false;         ///< serve 1006 (a vehicle-mounted sonar: the installation cannot say)
+  S7kWaterColumnConfig water_column;  ///< 7018 (default) or 7042 to subscribers
   bool operator==(const S7kServerConfig&) const = default;
 };
 
@@ -166,6 +176,7 @@ struct RecordingConfig {
   double rotate_after_mb = 1024.0; ///< or after this size (MB = 10^6 bytes; 0 = never)
   /// KMALL format revision of .kmall files (`kmall_revision: F|G|H|I`).
   protocols::kmall::Revision kmall_revision = protocols::kmall::kDefaultRevision;
+  S7kWaterColumnConfig s7k_water_column;  ///< 7018 (default) or 7042 in .s7k files
   int line = 0;                    ///< line of the section's first key (for later messages)
   bool operator==(const RecordingConfig&) const = default;
 };

@@ -160,6 +160,18 @@ void Daemon::on_done(PingJob& job) {
   maybe_finish_shutdown();
 }
 
+void Daemon::send_water_column(const model::WaterColumn& wc) {
+  for (auto& o : outputs_) {
+    if (withhold_datagram()) {
+      o->count_injected_loss();
+      ++counters_.injected_losses;
+    } else {
+      o->water_column(wc);
+    }
+  }
+  ++counters_.water_columns_out;
+}
+
 bool Daemon::nav_refused() noexcept {
   if (shutting_down_) return true;
   if (!control_.state().faults.nav_dropout) return false;

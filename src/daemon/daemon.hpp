@@ -104,6 +104,10 @@ class Daemon final : public NavSink {
   /// The K-Controller text handler whose counters the status log line shows (owned by the caller,
   /// outliving the daemon's status timer), or nullptr.
   void set_kongsberg(const KongsbergCommands* commands) noexcept { kongsberg_ = commands; }
+  /// Hands one receive fan's water column to every output (after its ping: call it once the
+  /// ping went out): KMALL #MWC over UDP, .all 'k' over UDP, 7018 to subscribed 7k clients, the
+  /// recordings' .kmwcd / .wcd / .s7k. The datagram-loss fault withholds it like a ping.
+  void send_water_column(const model::WaterColumn& wc);
   /// The status line (what the console shows and the log prints each interval).
   [[nodiscard]] std::string status_line() const;
   /// The full status log line (the status timer writes it at info level).

@@ -14,8 +14,10 @@
 #include "protocols/kmall/file_writer.hpp"
 #include "protocols/kmall/format.hpp"
 #include "protocols/kmall/udp_sender.hpp"
+#include "protocols/kmall/water_column.hpp"
 #include "protocols/s7k/records.hpp"
 #include "protocols/s7k/server.hpp"
+#include "protocols/s7k/water_column.hpp"
 #include "src/daemon/log.hpp"
 #include "src/daemon/recording_writer.hpp"
 #include "src/model/config_error.hpp"
@@ -121,6 +123,12 @@ class KmallUdpOutput final : public Output {
     protocols::kmall::encode_scl(c, id_, buf_);
     (void)sender_.send(buf_);
   }
+  /// One #MWC per receive fan; above 64 000 bytes the sender partitions it (EMdgmMpartition).
+  void water_column(const model::WaterColumn& wc) override {
+    wc_buf_.clear();
+    protocols::kmall::encode_mwc(wc, wc_buf_, revision_);
+    (void)sender_.send(wc_buf_);
+  }
   void count_injected_loss() noexcept override { ++injected_; }
   [[nodiscard]] OutputCounters counters() const override {
     const auto& s = sender_.stats();
@@ -196,6 +204,7 @@ class KmallUdpOutput final : public Output {
   protocols::kmall::Identity id_;
   protocols::SwathReferencer swaths_;  // later swaths of a ping re its first, as a PU sends them
   std::vector<std::uint8_t> buf_;
+  std::vector<std::uint8_t> wc_buf_;   // the #MWC (its own buffer: it is far bigger than the rest)
   std::uint64_t injected_ = 0;
 };
 
@@ -217,6 +226,11 @@ class AllUdpOutput final : public Output {
   }
   void svp(const model::SoundVelocityProfile& p) override { send_as(p); }
   void clock(const model::ClockSample& c) override { send_as(c); }
+  /// The 'k' datagrams of the fan, each within a UDP payload.
+  void water_column(const model::WaterColumn& wc) override {
+    std::get<model::WaterColumn>(wc_rec_) = wc;  // its own record: vectors keep their capacity
+    sender_.send(wc_rec_);
+  }
   void count_injected_loss() noexcept override { ++injected_; }
   [[nodiscard]] OutputCounters counters() const override {
     const auto& s = sender_.stats();
@@ -247,6 +261,7 @@ class AllUdpOutput final : public Output {
   std::string name_ = "all_udp";
   protocols::all::UdpSender sender_;
   protocols::Record rec_;
+  protocols::Record wc_rec_{model::WaterColumn{}};
   std::uint64_t injected_ = 0;
 };
 
@@ -254,11 +269,13 @@ class AllUdpOutput final : public Output {
 class S7kServerOutput final : public Output {
  public:
   S7kServerOutput(boost::asio::io_context& io, protocols::s7k::ServerOptions options,
-                  const S7kSonarFacts& sonar, bool altitude, Clock& clock)
+                  const S7kSonarFacts& sonar, bool altitude, const S7kWaterColumnConfig& water_column,
+                  Clock& clock)
       : server_(io, with_clock(std::move(options), clock), latest_.provider()),
         clock_(clock),
         sonar_(sonar),
-        altitude_(altitude) {
+        altitude_(altitude),
+        water_column_(water_column) {
     server_.start();
     buf_.reserve(1 << 16);
   }
@@ -339,6 +356,17 @@ class S7kServerOutput final : public Output {
     protocols::s7k::encode_ctd(buf_, p, p.t_utc_ns != 0 ? p.t_utc_ns : clock_.now_utc_ns(), src_);
     out();
   }
+  /// 7018 (or 7042, outputs.s7k_server.water_column) to the clients subscribed to it; records
+  /// over the packet size go out fragmented.
+  void water_column(const model::WaterColumn& wc) override {
+    wc_buf_.clear();
+    if (water_column_.record == protocols::s7k::WaterColumnRecord::compressed_7042) {
+      protocols::s7k::encode_compressed_water_column(wc_buf_, wc, water_column_.compressed, src_);
+    } else {
+      protocols::s7k::encode_beamformed(wc_buf_, wc, src_);
+    }
+    (void)server_.publish(wc_buf_);  // not kept for 1050: a single-record request gets the ping's
+  }
   void count_injected_loss() noexcept override { ++injected_; }
   [[nodiscard]] OutputCounters counters() const override {
     const auto s = server_.counters();
@@ -397,11 +425,13 @@ class S7kServerOutput final : public Output {
   Clock& clock_;
   S7kSonarFacts sonar_;
   bool altitude_ = false;
+  S7kWaterColumnConfig water_column_;
   protocols::s7k::Source src_;
   model::Installation inst_;
   model::SoundVelocityProfile svp_;
   double last_heading_deg_ = std::numeric_limits<double>::quiet_NaN();  ///< NaN until known
   std::vector<std::uint8_t> buf_;
+  std::vector<std::uint8_t> wc_buf_;  // the 7018
   std::uint64_t injected_ = 0;
 };
 
@@ -465,6 +495,9 @@ class RecordingOutput final : public Output {
   void clock(const model::ClockSample& c) override {
     if (recording_) (void)writer_.push(c);
   }
+  void water_column(const model::WaterColumn& wc) override {
+    if (recording_) (void)writer_.push(wc);
+  }
   void count_injected_loss() noexcept override { ++injected_; }
   [[nodiscard]] OutputCounters counters() const override {
     const RecordingWriterCounters w = writer_.counters();
@@ -477,6 +510,8 @@ class RecordingOutput final : public Output {
     if (w.dropped_queue_full > 0)
       c.detail += ", queue full " + std::to_string(w.dropped_queue_full);
     if (w.write_errors > 0) c.detail += ", write errors " + std::to_string(w.write_errors);
+    if (w.dropped_water_column > 0)
+      c.detail += ", water column dropped " + std::to_string(w.dropped_water_column);
     return c;
   }
   void close() noexcept override { writer_.close(); }
@@ -547,7 +582,7 @@ std::unique_ptr<Output> make_s7k_server_output(boost::asio::io_context& io,
   o.max_clients = static_cast<std::size_t>(config.max_clients);
   o.idle_timeout_s = config.idle_timeout_s;
   return with_key(config_file, "outputs.s7k_server", [&] {
-    return std::make_unique<S7kServerOutput>(io, o, sonar, config.altitude, clock);
+    return std::make_unique<S7kServerOutput>(io, o, sonar, config.altitude, config.water_column, clock);
   });
 }
 

@@ -16,6 +16,7 @@
 #include "src/model/nav.hpp"
 #include "src/model/ping.hpp"
 #include "src/model/svp.hpp"
+#include "src/model/water_column.hpp"
 
 namespace mbemu::daemon {
 
@@ -83,6 +84,9 @@ class Output {
   virtual void svp(const model::SoundVelocityProfile& profile) = 0;
   /// A clock message the sonar clock used (KMALL #SCL, .all 'C'; 7k has none: ignored).
   virtual void clock(const model::ClockSample& /*clock*/) {}
+  /// One receive fan's water column (after its ping): KMALL #MWC, .all 'k', 7k 7018 / 7042, and
+  /// the recordings' water-column files. Outputs without water column ignore it.
+  virtual void water_column(const model::WaterColumn& /*wc*/) {}
   /// The recording control (ControlState::recording): a recording closes its file complete when
   /// switched off and records nothing until switched on, then starts a new file. Others ignore it.
   virtual void set_recording(bool /*on*/) {}

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "protocols/kmall/file_writer.hpp"
+#include "protocols/s7k/file.hpp"
 #include "src/daemon/log.hpp"
 #include "src/daemon/outputs.hpp"
 
@@ -20,7 +21,11 @@ RecordingWriter::RecordingWriter(const protocols::Codec& codec, RecordingConfig 
                                  std::size_t queue_records)
     : codec_(codec), config_(std::move(config)), ship_(std::move(ship_name)), clock_(clock),
       name_(std::move(name)), slots_(queue_records == 0 ? kDefaultQueueRecords : queue_records),
-      thread_([this] { run(); }) {}
+      water_columns_(kWaterColumnSlots, protocols::Record{model::WaterColumn{}}),
+      thread_([this] { run(); }) {
+  free_water_columns_.reserve(kWaterColumnSlots);
+  for (std::size_t i = 0; i < kWaterColumnSlots; ++i) free_water_columns_.push_back(kWaterColumnSlots - 1 - i);
+}
 
 RecordingWriter::~RecordingWriter() { close(); }
 
@@ -97,6 +102,27 @@ bool RecordingWriter::push(const model::ClockSample& clock) {
   return push_as(Kind::clock, &Slot::clock, clock);
 }
 
+bool RecordingWriter::push(const model::WaterColumn& wc) {
+  std::size_t index = 0;
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (stop_ || count_ == slots_.size() || free_water_columns_.empty()) {
+      dropped_.fetch_add(1, std::memory_order_relaxed);
+      if (!stop_ && count_ != slots_.size())
+        dropped_water_column_.fetch_add(1, std::memory_order_relaxed);
+      return false;
+    }
+    index = free_water_columns_.back();
+    free_water_columns_.pop_back();
+  }
+  // Neither the pool entry nor slots_[tail_] is visible to the writer until commit().
+  std::get<model::WaterColumn>(water_columns_[index]) = wc;  // vectors keep their capacity
+  Slot& s = slots_[tail_];
+  s.water_column = index;
+  commit(s, Kind::water_column);
+  return true;
+}
+
 bool RecordingWriter::end_file() {
   Slot* s = claim();
   if (s == nullptr) return false;
@@ -123,6 +149,7 @@ RecordingWriterCounters RecordingWriter::counters() const {
   c.dropped_queue_full = dropped_.load(std::memory_order_relaxed);
   c.write_errors = write_errors_.load(std::memory_order_relaxed);
   c.files_closed = files_closed_.load(std::memory_order_relaxed);
+  c.dropped_water_column = dropped_water_column_.load(std::memory_order_relaxed);
   return c;
 }
 
@@ -227,6 +254,12 @@ void RecordingWriter::process(Slot& slot) {
     case Kind::end_file:
       close_file();
       return;
+    case Kind::water_column: {
+      write_water_column(water_columns_[slot.water_column], t);
+      const std::lock_guard<std::mutex> lock(mutex_);
+      free_water_columns_.push_back(slot.water_column);
+      return;
+    }
     case Kind::position:
     case Kind::attitude:
     case Kind::clock:
@@ -301,9 +334,17 @@ bool RecordingWriter::open_or_keep(model::UtcNs t_utc_ns) {
     unflushed_ = true;
   };
   // .kmall files are written in the configured KMALL revision (recording.kmall_revision).
-  sink_ = codec_.format == protocols::Format::kmall
-              ? protocols::kmall::make_file_writer(out, installation_, config_.kmall_revision)
-              : codec_.make_writer(out, installation_);
+  if (codec_.format == protocols::Format::kmall) {
+    sink_ = protocols::kmall::make_file_writer(out, installation_, config_.kmall_revision);
+  } else if (codec_.format == protocols::Format::s7k) {
+    // 7018 or 7042 (recording.s7k_water_column), otherwise as s7k_codec().make_writer.
+    protocols::s7k::FileWriterOptions options;
+    options.water_column = config_.s7k_water_column.record;
+    options.compressed = config_.s7k_water_column.compressed;
+    sink_ = std::make_unique<protocols::s7k::FileWriter>(out, installation_, options);
+  } else {
+    sink_ = codec_.make_writer(out, installation_);
+  }
   MBEMU_LOG(LogLevel::info, name_ << ": recording to " << path_);
   if (have_svp_) write(last_svp_, t_utc_ns);  // every file carries the profile in use
   return true;
@@ -312,11 +353,67 @@ bool RecordingWriter::open_or_keep(model::UtcNs t_utc_ns) {
 void RecordingWriter::maybe_flush(model::UtcNs t_utc_ns) {
   if (file_ == nullptr || !unflushed_ || t_utc_ns - last_flush_utc_ns_ < kFlushIntervalNs) return;
   if (std::fflush(file_) != 0) write_errors_.fetch_add(1, std::memory_order_relaxed);
+  if (wc_file_ != nullptr && std::fflush(wc_file_) != 0)
+    write_errors_.fetch_add(1, std::memory_order_relaxed);
   last_flush_utc_ns_ = t_utc_ns;
   unflushed_ = false;
 }
 
+void RecordingWriter::write_water_column(const protocols::Record& record, model::UtcNs t_utc_ns) {
+  if (codec_.water_column_extension.empty()) {
+    write(record, t_utc_ns);  // in the recording itself
+    return;
+  }
+  if (!open_or_keep(t_utc_ns) || !open_water_column_file()) return;
+  try {
+    wc_sink_->write(record);
+    records_.fetch_add(1, std::memory_order_relaxed);
+  } catch (const std::exception& e) {
+    write_errors_.fetch_add(1, std::memory_order_relaxed);
+    MBEMU_LOG(LogLevel::debug, name_ << ": water column not written: " << e.what());
+  }
+}
+
+bool RecordingWriter::open_water_column_file() {
+  if (wc_file_ != nullptr) return true;
+  // The recording's name with the water-column extension, e.g. 0000_..._MBEMU.kmwcd.
+  wc_path_ = std::filesystem::path(path_).replace_extension(codec_.water_column_extension).string();
+  wc_file_ = std::fopen(wc_path_.c_str(), "wb");
+  if (wc_file_ == nullptr) {
+    write_errors_.fetch_add(1, std::memory_order_relaxed);
+    if (!open_failed_logged_) MBEMU_LOG(LogLevel::error, name_ << ": cannot create " << wc_path_);
+    open_failed_logged_ = true;
+    return false;
+  }
+  std::setvbuf(wc_file_, nullptr, _IOFBF, 1 << 20);
+  auto out = [this](std::span<const std::uint8_t> b) {
+    if (std::fwrite(b.data(), 1, b.size(), wc_file_) != b.size())
+      write_errors_.fetch_add(1, std::memory_order_relaxed);
+    bytes_.fetch_add(b.size(), std::memory_order_relaxed);
+  };
+  wc_sink_ = codec_.format == protocols::Format::kmall
+                 ? protocols::kmall::make_file_writer(out, installation_, config_.kmall_revision)
+                 : codec_.make_writer(out, installation_);
+  MBEMU_LOG(LogLevel::info, name_ << ": water column to " << wc_path_);
+  return true;
+}
+
+void RecordingWriter::close_water_column_file() noexcept {
+  if (wc_file_ == nullptr) return;
+  try {
+    wc_sink_->finish();
+  } catch (...) {
+    write_errors_.fetch_add(1, std::memory_order_relaxed);
+  }
+  wc_sink_.reset();
+  if (std::fclose(wc_file_) != 0) write_errors_.fetch_add(1, std::memory_order_relaxed);
+  wc_file_ = nullptr;
+  files_closed_.fetch_add(1, std::memory_order_relaxed);
+  MBEMU_LOG(LogLevel::info, name_ << ": closed " << wc_path_);
+}
+
 void RecordingWriter::close_file() noexcept {
+  close_water_column_file();
   if (file_ == nullptr) return;
   try {
     sink_->finish();

@@ -42,12 +42,17 @@ struct RecordingWriterCounters {
   std::uint64_t dropped_queue_full = 0;  ///< records not queued: the ring was full
   std::uint64_t write_errors = 0;        ///< codec refusals, short writes, open/close failures
   std::uint64_t files_closed = 0;        ///< files completed and closed
+  /// Water columns not queued: all kWaterColumnSlots were waiting (also counted in
+  /// dropped_queue_full).
+  std::uint64_t dropped_water_column = 0;
 };
 
 class RecordingWriter {
  public:
   /// Default ring size (records): about 3 s of a 50 Hz dual-swath sonar with navigation.
   static constexpr std::size_t kDefaultQueueRecords = 256;
+  /// Water columns queued at most (each up to some MB: 400 beams x 1500 samples with phase).
+  static constexpr std::size_t kWaterColumnSlots = 8;
 
   /// Starts the writer thread. `queue_records` 0 means kDefaultQueueRecords. Files go to config.directory (which must
   /// exist) as recording_file_name(line, t, ship, codec.extension), line counting up from 0.
@@ -72,6 +77,12 @@ class RecordingWriter {
   /// Recorded, and written again at the start of every later file.
   bool push(const model::SoundVelocityProfile& profile);
   bool push(const model::ClockSample& clock);
+  /// A receive fan's water column, after its ping: into the codec's water-column companion file
+  /// (Codec::water_column_extension: <same name>.kmwcd / .wcd, opened with the first one and
+  /// closed with the recording), or into the recording itself (.s7k). Water columns are big, so
+  /// they wait in a pool of their own of kWaterColumnSlots (full: dropped and counted); their
+  /// place in the ring keeps their order among the other records. Never a rotation point.
+  bool push(const model::WaterColumn& wc);
   /// Completes and closes the current file when the writer reaches this mark (recording paused);
   /// the next record opens a new file (the next line number) with the installation and profile.
   bool end_file();
@@ -92,7 +103,8 @@ class RecordingWriter {
   void sync();
 
  private:
-  enum class Kind : std::uint8_t { installation, ping, position, attitude, svp, clock, end_file };
+  enum class Kind : std::uint8_t { installation, ping, position, attitude, svp, clock, end_file,
+                                   water_column };
   /// One ring entry: a Record per kind, each holding its alternative for good (no reallocation
   /// when consecutive slots carry different kinds).
   struct Slot {
@@ -107,6 +119,7 @@ class RecordingWriter {
     protocols::Record sss{model::SurfaceSoundSpeed{}};
     protocols::Record clock{model::ClockSample{}};
     model::Installation installation;
+    std::size_t water_column = 0;  ///< Kind::water_column: its index in water_columns_
   };
 
   Slot* claim();
@@ -121,6 +134,9 @@ class RecordingWriter {
   bool open_or_keep(model::UtcNs t_utc_ns);
   void maybe_flush(model::UtcNs t_utc_ns);
   void close_file() noexcept;
+  void write_water_column(const protocols::Record& record, model::UtcNs t_utc_ns);
+  bool open_water_column_file();
+  void close_water_column_file() noexcept;
 
   const protocols::Codec& codec_;
   const RecordingConfig config_;
@@ -148,7 +164,11 @@ class RecordingWriter {
   std::atomic<std::uint64_t> dropped_{0};
   std::atomic<std::uint64_t> write_errors_{0};
   std::atomic<std::uint64_t> files_closed_{0};
+  std::atomic<std::uint64_t> dropped_water_column_{0};
   std::string current_;  ///< guarded by mutex_
+  // Water columns: the pool and its free indices (guarded by mutex_).
+  std::vector<protocols::Record> water_columns_;
+  std::vector<std::size_t> free_water_columns_;
 
   // Writer thread state.
   model::Installation installation_;
@@ -166,6 +186,9 @@ class RecordingWriter {
   bool last_ping_complete_ = true;  ///< no ping since the file opened, or its last swath written
   std::uint32_t last_ping_counter_ = 0;
   bool open_failed_logged_ = false;
+  std::unique_ptr<protocols::RecordSink> wc_sink_;  ///< the companion file's writer
+  std::FILE* wc_file_ = nullptr;
+  std::string wc_path_;
 
   std::thread thread_;  ///< last: starts after everything above is built
 };

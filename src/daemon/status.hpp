@@ -25,6 +25,7 @@ struct DaemonCounters {
   std::uint64_t deadlines = 0;       ///< scheduler firings while pinging
   std::uint64_t pings_submitted = 0;
   std::uint64_t pings_out = 0;       ///< pings handed to the outputs
+  std::uint64_t water_columns_out = 0;  ///< receive fans of water column handed to the outputs
   std::uint64_t missed = 0;          ///< deadlines skipped because the loop woke too late
   std::uint64_t overruns = 0;        ///< deadlines with every job still in flight
   std::uint64_t skipped_stale = 0;   ///< deadlines not pinged: navigation stale (on_stale stop)

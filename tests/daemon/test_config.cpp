@@ -242,3 +242,24 @@ TEST_CASE("outputs kmall_revision chooses the KMALL revision, I by default", "[d
   const auto all = reject(std::string(kGood) + "  all_udp:\n    kmall_revision: I\n");
   CHECK(all.key() == "outputs.all_udp.kmall_revision");
 }
+
+TEST_CASE("The 7k water-column record is 7018 by default, or 7042 with its flags", "[daemon]") {
+  namespace s7 = mbemu::protocols::s7k;
+  const DaemonConfig d = parse_config(kGood, "good.yaml", "/etc/mbemu");
+  CHECK(d.outputs.s7k_server.water_column.record == s7::WaterColumnRecord::beamformed_7018);
+  CHECK(d.outputs.recording.s7k_water_column.record == s7::WaterColumnRecord::beamformed_7018);
+  const DaemonConfig c = parse_config(
+      std::string(kGood) +
+          "  s7k_server:\n    water_column: {record: 7042, eight_bit: true, magnitude_only: true,"
+          " downsampling: peak, downsampling_divisor: 4, truncate_after_bottom: true}\n",
+      "good.yaml", "/etc/mbemu");
+  const auto& w = c.outputs.s7k_server.water_column;
+  CHECK(w.record == s7::WaterColumnRecord::compressed_7042);
+  CHECK(w.compressed.flags() == (s7::k7042TruncateAfterBottom | s7::k7042MagnitudeOnly |
+                                 s7::k7042EightBit | (4U << 4U) | 0x200U));
+  const auto bad = reject(std::string(kGood) + "  s7k_server:\n    water_column: {record: 7019}\n");
+  CHECK(bad.key() == "outputs.s7k_server.water_column.record");
+  const auto div = reject(std::string(kGood) +
+                          "  s7k_server:\n    water_column: {downsampling_divisor: 16}\n");
+  CHECK(div.key() == "outputs.s7k_server.water_column.downsampling_divisor");
+}
