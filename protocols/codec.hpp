@@ -112,7 +112,8 @@ struct Codec {
 
 /// The codec of a format name ("kmall", "all", "s7k"); nullptr for any other name.
 [[nodiscard]] const Codec* codec_for_name(std::string_view name);
-/// The codec whose extension ends `path` (".kmall", ".all", ".s7k"); nullptr for none.
+/// The codec whose extension ends `path` (".kmall", ".all", ".s7k", or a water-column companion
+/// ".kmwcd", ".wcd"); nullptr for none.
 [[nodiscard]] const Codec* codec_for_path(std::string_view path);
 /// The format of a recording: the codec whose sniff accepts its first 64 KiB; when none does (a
 /// corrupt start), the codec that decodes the most datagrams of it as ok; nullptr when none

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "protocols/byte_io.hpp"
+#include "protocols/kmall/m_body.hpp"
 #include "protocols/kmall/partition.hpp"
 #include "protocols/kmall/water_column.hpp"
 #include "protocols/text_number.hpp"
@@ -45,25 +46,21 @@ DecodeStatus decode_mrz(std::span<const std::uint8_t> d, const Header& h, model:
                         std::string& why) {
   ByteReader r(d);
   const std::size_t end = d.size() - kTrailerBytes;
-  if (r.peek_at<std::uint16_t>(kPartitionOffset) != 1 ||
-      r.peek_at<std::uint16_t>(kPartitionOffset + 2) != 1) {
-    why = "partition is not 1/1 (a UDP part: re-join before decoding)";
-    return DecodeStatus::bad_partition;
-  }
-  const std::size_t body_bytes = r.peek_at<std::uint16_t>(kMBodyOffset);
-  p.ping_counter = r.peek_at<std::uint16_t>(kMBodyOffset + 2);
-  p.rx_fans_per_ping = r.peek_at<std::uint8_t>(kMBodyOffset + 4);
-  p.rx_fan_index = r.peek_at<std::uint8_t>(kMBodyOffset + 5);
-  p.swaths_per_ping = r.peek_at<std::uint8_t>(kMBodyOffset + 6);
-  p.swath_along_position = r.peek_at<std::uint8_t>(kMBodyOffset + 7);
+  MBody mb;
+  std::size_t pi = 0;  // pingInfo follows the common part
+  if (const DecodeStatus s = read_m_body(d, mb, pi, why); s != DecodeStatus::ok) return s;
+  p.ping_counter = mb.ping_counter;
+  p.rx_fans_per_ping = mb.rx_fans_per_ping;
+  p.rx_fan_index = mb.rx_fan_index;
+  p.swaths_per_ping = mb.swaths_per_ping;
+  p.swath_along_position = mb.swath_along_position;
   p.t_utc_ns = h.t_utc_ns;
   p.model_number = h.echo_sounder_id;
   p.system_id = h.system_id;
 
   // pingInfo: 144 bytes in version 0, 152 from version 1; the fields used are in both.
-  const std::size_t pi = kMBodyOffset + body_bytes;
   const std::size_t pi_bytes = r.peek_at<std::uint16_t>(pi);
-  if (body_bytes < kMBodyBytes || pi_bytes < 144 || pi + pi_bytes > end) {
+  if (pi_bytes < 144 || pi + pi_bytes > end) {
     why = "pingInfo size " + std::to_string(pi_bytes);
     return DecodeStatus::bad_field;
   }

@@ -6,6 +6,7 @@
 
 #include "protocols/byte_io.hpp"
 #include "protocols/kmall/format.hpp"
+#include "protocols/kmall/m_body.hpp"
 
 namespace mbemu::protocols::kmall {
 namespace {
@@ -99,20 +100,9 @@ void encode_mrz(const model::Ping& ping, std::vector<std::uint8_t>& out, Revisio
     (t.waveform == 0 ? any_cw : any_fm) = true;
   }
 
-  // EMdgmMpartition: files and unsplit datagrams are part 1 of 1.
-  w.put<std::uint16_t>(1);
-  w.put<std::uint16_t>(1);
-  // EMdgmMbody.
-  w.put<std::uint16_t>(kMBodyBytes);
-  w.put<std::uint16_t>(static_cast<std::uint16_t>(ping.ping_counter & 0xFFFFU));
-  w.put<std::uint8_t>(ping.rx_fans_per_ping);
-  w.put<std::uint8_t>(ping.rx_fan_index);
-  w.put<std::uint8_t>(ping.swaths_per_ping);
-  w.put<std::uint8_t>(ping.swath_along_position);
-  w.put<std::uint8_t>(0);  // txTransducerInd: TRAI_TX1
-  w.put<std::uint8_t>(0);  // rxTransducerInd: TRAI_RX1
-  w.put<std::uint8_t>(1);  // numRxTransducers
-  w.put<std::uint8_t>(0);  // algorithmType
+  // EMdgmMpartition (files and unsplit datagrams are part 1 of 1) and EMdgmMbody.
+  put_m_body(w, {ping.ping_counter, ping.rx_fans_per_ping, ping.rx_fan_index, ping.swaths_per_ping,
+                 ping.swath_along_position});
 
   // pingInfo (152 bytes; 144 in rev F).
   w.put<std::uint16_t>(v0 ? kPingInfoBytesV0 : kPingInfoBytes);

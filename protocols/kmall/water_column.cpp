@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "protocols/byte_io.hpp"
+#include "protocols/kmall/m_body.hpp"
 #include "protocols/water_column_levels.hpp"
 
 namespace mbemu::protocols::kmall {
@@ -26,18 +27,8 @@ void encode_mwc(const model::WaterColumn& wc, std::vector<std::uint8_t>& out, Re
   const std::size_t start =
       begin_datagram(w, "#MWC", version, wc.system_id, wc.model_number, wc.t_utc_ns);
   // EMdgmMpartition (whole datagram) and EMdgmMbody.
-  w.put<std::uint16_t>(1);
-  w.put<std::uint16_t>(1);
-  w.put<std::uint16_t>(kMBodyBytes);
-  w.put<std::uint16_t>(static_cast<std::uint16_t>(wc.ping_counter & 0xFFFFU));
-  w.put<std::uint8_t>(wc.rx_fans_per_ping);
-  w.put<std::uint8_t>(wc.rx_fan_index);
-  w.put<std::uint8_t>(wc.swaths_per_ping);
-  w.put<std::uint8_t>(wc.swath_along_position);
-  w.put<std::uint8_t>(0);  // txTransducerInd
-  w.put<std::uint8_t>(0);  // rxTransducerInd
-  w.put<std::uint8_t>(1);  // numRxTransducers
-  w.put<std::uint8_t>(0);  // algorithmType
+  put_m_body(w, {wc.ping_counter, wc.rx_fans_per_ping, wc.rx_fan_index, wc.swaths_per_ping,
+                 wc.swath_along_position});
   // EMdgmMWCtxInfo.
   const std::size_t n_tx = std::min<std::size_t>(wc.tx_sectors.size(), 65535);
   w.put<std::uint16_t>(kMwcTxInfoBytes);
@@ -102,26 +93,22 @@ DecodeStatus decode_mwc(std::span<const std::uint8_t> d, const Header& h, model:
     return DecodeStatus::bad_length;
   }
   const std::size_t end = d.size() - kTrailerBytes;
-  if (r.peek_at<std::uint16_t>(kPartitionOffset) != 1 ||
-      r.peek_at<std::uint16_t>(kPartitionOffset + 2) != 1) {
-    why = "partition is not 1/1 (a UDP part: re-join before decoding)";
-    return DecodeStatus::bad_partition;
-  }
-  const std::size_t body_bytes = r.peek_at<std::uint16_t>(kMBodyOffset);
-  wc.ping_counter = r.peek_at<std::uint16_t>(kMBodyOffset + 2);
-  wc.rx_fans_per_ping = r.peek_at<std::uint8_t>(kMBodyOffset + 4);
-  wc.rx_fan_index = r.peek_at<std::uint8_t>(kMBodyOffset + 5);
-  wc.swaths_per_ping = r.peek_at<std::uint8_t>(kMBodyOffset + 6);
-  wc.swath_along_position = r.peek_at<std::uint8_t>(kMBodyOffset + 7);
+  MBody mb;
+  std::size_t tx = 0;  // txInfo follows the common part
+  if (const DecodeStatus s = read_m_body(d, mb, tx, why); s != DecodeStatus::ok) return s;
+  wc.ping_counter = mb.ping_counter;
+  wc.rx_fans_per_ping = mb.rx_fans_per_ping;
+  wc.rx_fan_index = mb.rx_fan_index;
+  wc.swaths_per_ping = mb.swaths_per_ping;
+  wc.swath_along_position = mb.swath_along_position;
   wc.t_utc_ns = h.t_utc_ns;
   wc.model_number = h.echo_sounder_id;
   wc.system_id = h.system_id;
   // txInfo and sectors.
-  const std::size_t tx = kMBodyOffset + body_bytes;
   const std::size_t tx_bytes = r.peek_at<std::uint16_t>(tx);
   const std::size_t n_tx = r.peek_at<std::uint16_t>(tx + 2);
   const std::size_t sector_bytes = r.peek_at<std::uint16_t>(tx + 4);
-  if (body_bytes < kMBodyBytes || tx_bytes < kMwcTxInfoBytes || sector_bytes < kMwcTxSectorBytes ||
+  if (tx_bytes < kMwcTxInfoBytes || sector_bytes < kMwcTxSectorBytes ||
       tx + tx_bytes + n_tx * sector_bytes > end) {
     why = "txInfo or sector sizes exceed the datagram";
     return DecodeStatus::bad_field;

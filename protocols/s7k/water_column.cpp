@@ -34,6 +34,14 @@ Sample7k sample_at(const model::WaterColumn& wc, const model::WaterColumnBeam& b
   return out;
 }
 
+/// The head both records' RTH start with: sonar id, ping number, multi-ping sequence, beams.
+std::size_t read_rth_head(ByteReader& r, model::WaterColumn& wc) noexcept {
+  wc.serial_number = static_cast<std::uint32_t>(r.get<std::uint64_t>());
+  wc.ping_counter = r.get<std::uint32_t>();
+  r.skip(2);  // multi-ping sequence
+  return r.get<std::uint16_t>();
+}
+
 std::uint16_t beams_of(const model::WaterColumn& wc) noexcept {
   return static_cast<std::uint16_t>(std::min<std::size_t>(wc.beams.size(), 65535));
 }
@@ -84,10 +92,7 @@ DecodeStatus decode_beamformed(const RecordView& v, model::WaterColumn& wc) {
   wc.sample_rate_hz = rate;
   wc.sound_speed_at_tx_m_s = speed;
   ByteReader r(v.body);
-  wc.serial_number = static_cast<std::uint32_t>(r.get<std::uint64_t>());
-  wc.ping_counter = r.get<std::uint32_t>();
-  r.skip(2);
-  const std::size_t n_beams = r.get<std::uint16_t>();
+  const std::size_t n_beams = read_rth_head(r, wc);
   const std::size_t n_samples = r.get<std::uint32_t>();
   r.skip(32);
   if (!r.ok()) return DecodeStatus::bad_length;
@@ -184,10 +189,7 @@ DecodeStatus decode_compressed_water_column(const RecordView& v, model::WaterCol
   wc.clear();
   wc.sound_speed_at_tx_m_s = speed;
   ByteReader r(v.body);
-  wc.serial_number = static_cast<std::uint32_t>(r.get<std::uint64_t>());
-  wc.ping_counter = r.get<std::uint32_t>();
-  r.skip(2);
-  const std::size_t n_beams = r.get<std::uint16_t>();
+  const std::size_t n_beams = read_rth_head(r, wc);
   r.skip(8);  // nominal and compressed sample counts (each beam states its own)
   const std::uint32_t flags = r.get<std::uint32_t>();
   const std::uint32_t first = r.get<std::uint32_t>();

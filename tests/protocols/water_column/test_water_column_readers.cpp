@@ -8,17 +8,20 @@
 //  - kmall.py (../shared/tools/kmall/read-all.py) reads every #MWC without an error;
 //  - Teledyne's pyread7k (../shared/tools/pyread7k/read-all.py) reads every 7018 and decodes
 //    its amplitudes, paired with the 7000 / 7004 of its ping.
+// `mbemu convert` carries the water column .kmall -> .all -> .s7k -> .kmall through the model.
 // Each reader that is absent makes its case SKIPPED (tests/skip.hpp). MBEMU_WC_KEEP=1 keeps the
 // files (their directory is printed).
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <unistd.h>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <functional>
 #include <span>
 #include <utility>
@@ -250,4 +253,53 @@ TEST_CASE("pyread7k reads every 7018 of the .s7k and decodes its amplitudes", "[
   CHECK(rc == 0);
   CHECK(out.find("\"beamformed\": " + std::to_string(kPings)) != std::string::npos);
   CHECK(out.find("\"errors\": {}") != std::string::npos);
+}
+
+TEST_CASE("mbemu convert carries the water column through .kmall, .all and .s7k", "[protocol][tools]") {
+  const fs::path tool = fs::path(MBEMU_BUILD_DIR) / "mbemu";
+  if (!fs::exists(tool)) MBEMU_SKIP(tool << " not built");
+  const Recordings r;
+  // Fans of the original, by ping counter.
+  auto fans_of = [](const fs::path& file) {
+    std::ifstream f(file, std::ios::binary);
+    const std::vector<std::uint8_t> bytes{std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+    std::vector<model::WaterColumn> out;
+    const protocols::Codec* codec = protocols::detect_codec(bytes);
+    REQUIRE(codec != nullptr);
+    codec->decode(bytes, [&](const protocols::Decoded& d) {
+      if (const auto* wc = std::get_if<model::WaterColumn>(&d.record)) out.push_back(*wc);
+    });
+    return out;
+  };
+  const std::vector<model::WaterColumn> original = fans_of(r.kmall_with_mwc);
+  REQUIRE(original.size() == kPings);
+  fs::path from = r.kmall_with_mwc;
+  for (const char* ext : {".all", ".s7k", ".kmall"}) {
+    const fs::path to = r.dir / (std::string("leg") + ext);
+    int rc = 0;
+    const std::string out = capture("'" + tool.string() + "' convert " + quoted(from) + " " + quoted(to) + " 2>&1", rc);
+    INFO(from.filename().string() << " -> " << to.filename().string() << ": " << out);
+    REQUIRE(rc == 0);
+    const std::vector<model::WaterColumn> got = fans_of(to);
+    REQUIRE(got.size() == kPings);
+    for (std::size_t p = 0; p < kPings; ++p) {
+      CHECK(got[p].ping_counter == original[p].ping_counter);
+      REQUIRE(got[p].beams.size() == original[p].beams.size());
+      // Every sample of every beam at its range, within two 0.5 dB steps (0.5 dB rounding, then
+      // the 7k magnitude's, then 0.5 dB again).
+      int worst = 0;
+      for (std::size_t i = 0; i < original[p].beams.size(); ++i) {
+        const model::WaterColumnBeam& a = original[p].beams[i];
+        const model::WaterColumnBeam& b = got[p].beams[i];
+        REQUIRE(b.start_range_samples <= a.start_range_samples);
+        const std::uint32_t shift = a.start_range_samples - b.start_range_samples;
+        REQUIRE(b.num_samples >= a.num_samples + shift);
+        for (std::uint32_t k = 0; k < a.num_samples; ++k)
+          worst = std::max(worst, std::abs(original[p].amplitude_cdb[a.first_sample + k] -
+                                           got[p].amplitude_cdb[b.first_sample + shift + k]));
+      }
+      CHECK(worst <= 50);
+    }
+    from = to;
+  }
 }

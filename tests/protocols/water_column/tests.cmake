@@ -7,3 +7,4 @@ mbemu_add_test(test_protocols_water_column
 mbemu_add_test(test_protocols_water_column_readers
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_water_column_readers.cpp
   LIBS mbemu::protocols)
+add_dependencies(test_protocols_water_column_readers mbemu)  # the convert case runs the tool
