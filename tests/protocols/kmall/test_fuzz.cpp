@@ -217,8 +217,9 @@ TEST_CASE("Datagram types without a translation are listed as unsupported with t
           "[protocol]") {
   std::vector<std::uint8_t> b;
   protocols::ByteWriter w(b);
-  const std::size_t start = km::begin_datagram(w, "#MWC", 2, 1, 2040, test::kT0);
-  w.put<std::uint16_t>(1);  // partition 1 of 1, as in a file
+  // #CHE (compatibility heave) is not translated (#MWC, the example before, now is).
+  const std::size_t start = km::begin_datagram(w, "#CHE", 0, 1, 2040, test::kT0);
+  w.put<std::uint16_t>(1);
   w.put<std::uint16_t>(1);
   w.zeros(33);
   const std::size_t size = km::end_datagram(w, start);
@@ -227,7 +228,7 @@ TEST_CASE("Datagram types without a translation are listed as unsupported with t
   std::vector<protocols::Decoded> out;
   km::decode_stream(b, [&](const protocols::Decoded& d) { out.push_back(d); });
   REQUIRE(out.size() == 2);
-  CHECK(out[0].info.type == "#MWC");
+  CHECK(out[0].info.type == "#CHE");
   CHECK(out[0].info.status == protocols::DecodeStatus::unsupported);
   CHECK(out[0].info.t_utc_ns == test::kT0);
   CHECK(out[0].info.size == 64);
