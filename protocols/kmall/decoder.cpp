@@ -49,11 +49,7 @@ DecodeStatus decode_mrz(std::span<const std::uint8_t> d, const Header& h, model:
   MBody mb;
   std::size_t pi = 0;  // pingInfo follows the common part
   if (const DecodeStatus s = read_m_body(d, mb, pi, why); s != DecodeStatus::ok) return s;
-  p.ping_counter = mb.ping_counter;
-  p.rx_fans_per_ping = mb.rx_fans_per_ping;
-  p.rx_fan_index = mb.rx_fan_index;
-  p.swaths_per_ping = mb.swaths_per_ping;
-  p.swath_along_position = mb.swath_along_position;
+  set_fan_identity(mb, p);
   p.t_utc_ns = h.t_utc_ns;
   p.model_number = h.echo_sounder_id;
   p.system_id = h.system_id;

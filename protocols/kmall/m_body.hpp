@@ -22,6 +22,16 @@ struct MBody {
   std::uint8_t swath_along_position = 0;
 };
 
+/// Sets the fan identity of a decoded Ping or WaterColumn (the members of the same names).
+template <typename T>
+void set_fan_identity(const MBody& b, T& out) noexcept {
+  out.ping_counter = b.ping_counter;
+  out.rx_fans_per_ping = b.rx_fans_per_ping;
+  out.rx_fan_index = b.rx_fan_index;
+  out.swaths_per_ping = b.swaths_per_ping;
+  out.swath_along_position = b.swath_along_position;
+}
+
 /// Writes partition 1/1 and the 12-byte EMdgmMbody (transducer 0 / 0, one rx transducer,
 /// algorithm 0).
 inline void put_m_body(ByteWriter& w, const MBody& b) {

@@ -96,11 +96,7 @@ DecodeStatus decode_mwc(std::span<const std::uint8_t> d, const Header& h, model:
   MBody mb;
   std::size_t tx = 0;  // txInfo follows the common part
   if (const DecodeStatus s = read_m_body(d, mb, tx, why); s != DecodeStatus::ok) return s;
-  wc.ping_counter = mb.ping_counter;
-  wc.rx_fans_per_ping = mb.rx_fans_per_ping;
-  wc.rx_fan_index = mb.rx_fan_index;
-  wc.swaths_per_ping = mb.swaths_per_ping;
-  wc.swath_along_position = mb.swath_along_position;
+  set_fan_identity(mb, wc);
   wc.t_utc_ns = h.t_utc_ns;
   wc.model_number = h.echo_sounder_id;
   wc.system_id = h.system_id;

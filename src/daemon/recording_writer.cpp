@@ -336,8 +336,9 @@ bool RecordingWriter::open_or_keep(model::UtcNs t_utc_ns) {
   // .kmall files are written in the configured KMALL revision (recording.kmall_revision).
   if (codec_.format == protocols::Format::kmall) {
     sink_ = protocols::kmall::make_file_writer(out, installation_, config_.kmall_revision);
-  } else if (codec_.format == protocols::Format::s7k) {
-    // 7018 or 7042 (recording.s7k_water_column), otherwise as s7k_codec().make_writer.
+  } else if (codec_.format == protocols::Format::s7k &&
+             !(config_.s7k_water_column == S7kWaterColumnConfig{})) {
+    // 7042 (recording.s7k_water_column); otherwise the codec's writer, which writes 7018.
     protocols::s7k::FileWriterOptions options;
     options.water_column = config_.s7k_water_column.record;
     options.compressed = config_.s7k_water_column.compressed;
