@@ -10,6 +10,7 @@
 #include "protocols/kmall/file_writer.hpp"
 #include "protocols/kmall/format.hpp"
 #include "protocols/kmall/skm_batcher.hpp"
+#include "protocols/kmall/water_column.hpp"
 
 namespace mbemu::protocols {
 namespace {
@@ -22,7 +23,8 @@ using model::UtcNs;
 /// most 148 samples) stamped with their first sample's time, as a PU writes them, and never
 /// split around a ping (kmall::SkmBatcher): a reader ordering by header time has the samples on
 /// both sides of every ping. M datagrams are never partitioned in files. The later swaths of a
-/// multi-swath ping are written re its first swath (SwathReferencer).
+/// multi-swath ping are written re its first swath (SwathReferencer). A WaterColumn record becomes one
+/// #MWC, written after its ping's #MRZ as SIS orders them.
 class KmallFileWriter final : public RecordSink {
  public:
   KmallFileWriter(std::function<void(std::span<const std::uint8_t>)> out,
@@ -69,6 +71,8 @@ class KmallFileWriter final : public RecordSink {
       kmall::encode_svt(*sv, id_, buf_);
     } else if (const auto* clock = std::get_if<model::ClockSample>(&record)) {
       kmall::encode_scl(*clock, id_, buf_);
+    } else if (const auto* wc = std::get_if<model::WaterColumn>(&record)) {
+      kmall::encode_mwc(*wc, buf_, revision_);
     }
     emit();
   }
@@ -91,6 +95,7 @@ class KmallFileWriter final : public RecordSink {
       UtcNs operator()(const model::SoundVelocityProfile& s) const { return s.t_utc_ns; }
       UtcNs operator()(const model::SurfaceSoundSpeed& s) const { return s.t_utc_ns; }
       UtcNs operator()(const model::ClockSample& c) const { return c.t_utc_ns; }
+      UtcNs operator()(const model::WaterColumn& w) const { return w.t_utc_ns; }
     };
     return std::visit(Visitor{}, record);
   }
@@ -140,7 +145,8 @@ std::unique_ptr<RecordSink> kmall::make_file_writer(
 }
 
 const Codec& kmall_codec() {
-  static const Codec codec{Format::kmall, ".kmall", &sniff_kmall, &decode_kmall, &make_kmall_writer};
+  static const Codec codec{Format::kmall, ".kmall", &sniff_kmall, &decode_kmall, &make_kmall_writer,
+                           nullptr, ".kmwcd"};
   return codec;
 }
 

@@ -113,6 +113,10 @@ class Daemon final : public NavSink {
   [[nodiscard]] StatusView status_view() const;
   /// CPU time the ping worker's thread has used since it started (s); < 0 when unknown.
   [[nodiscard]] double worker_cpu_s() const noexcept;
+  /// Hands one receive fan's water column to every output (after its ping: call it once the
+  /// ping went out): KMALL #MWC over UDP, .all 'k' over UDP, 7018 to subscribed 7k clients, the
+  /// recordings' .kmwcd / .wcd / .s7k. The datagram-loss fault withholds it like a ping.
+  void send_water_column(const model::WaterColumn& wc);
   /// The status line (what the console shows and the log prints each interval).
   [[nodiscard]] std::string status_line() const;
   /// The full status log line (the status timer writes it at info level).
