@@ -51,12 +51,25 @@ double backscatter_db(double incidence_rad, double bs_normal_db, double bs_obliq
   return 10.0 * std::log10(spec + lambert);
 }
 
+double seabed_patch_area_m2(double range_m, double cos_incidence, double solid_angle_sr) noexcept {
+  const double r = std::max(range_m, 1.0);
+  return r * r * solid_angle_sr / std::max(cos_incidence, 1e-3);
+}
+
+double echo_re_source(double bs_lin, double area_m2, double range_m,
+                      double absorption_db_per_km) noexcept {
+  const double r = std::max(range_m, 1.0);
+  const double r2 = r * r;
+  // Two-way absorption: 10^(-2 alpha r / 10^4) = exp(-(2 alpha ln 10 / 10^4) r).
+  return bs_lin * area_m2 / (r2 * r2) * std::exp(-2.0 * absorption_db_per_km * std::log(10.0) * 1e-4 * r);
+}
+
 double ensonified_area_m2(double range_m, double incidence_rad, double width_along_rad,
                           double width_across_rad, double pulse_length_s,
                           double sound_speed_m_s) noexcept {
   const double r = std::max(range_m, 1.0);
   const double th = std::min(std::fabs(incidence_rad), 1.55);
-  const double beam_limited = r * width_along_rad * r * width_across_rad / std::max(std::cos(th), 1e-3);
+  const double beam_limited = seabed_patch_area_m2(r, std::cos(th), width_along_rad * width_across_rad);
   const double s = std::sin(th);
   if (s < 1e-6) return beam_limited;
   const double pulse_limited = r * width_along_rad * sound_speed_m_s * pulse_length_s / (2.0 * s);

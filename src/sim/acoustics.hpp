@@ -25,8 +25,23 @@ namespace mbemu::sim {
 [[nodiscard]] double backscatter_db(double incidence_rad, double bs_normal_db,
                                     double bs_oblique_db, double specular_width_rad) noexcept;
 
-/// Ensonified seabed area (m^2) of one beam: the smaller of the beam-limited footprint and the
-/// pulse-limited one, at slant range range_m and incidence incidence_rad.
+/// The seabed area (m^2) a solid angle solid_angle_sr of the beam stands for at slant range
+/// range_m (at least 1 m) and incidence of cosine cos_incidence (at least 1e-3):
+/// r^2 Omega / cos i.
+[[nodiscard]] double seabed_patch_area_m2(double range_m, double cos_incidence,
+                                          double solid_angle_sr) noexcept;
+
+/// The sonar equation of a patch of seabed: its echo intensity re the source level (linear,
+/// 10 log10 of it = BS + 10 log A - 2 TL): bs_lin A r^-4 10^(-2 alpha r / 10^4), with bs_lin the
+/// linear backscatter strength, A = area_m2, r = range_m (at least 1 m, as transmission_loss_db)
+/// and alpha = absorption_db_per_km. Used for each ray's echo (its patch: seabed_patch_area_m2
+/// of its share of the beam) and for the beam's (ensonified_area_m2).
+[[nodiscard]] double echo_re_source(double bs_lin, double area_m2, double range_m,
+                                    double absorption_db_per_km) noexcept;
+
+/// Ensonified seabed area (m^2) of one beam: the smaller of the beam-limited footprint
+/// (seabed_patch_area_m2 of the beam's width_along x width_across) and the pulse-limited one,
+/// at slant range range_m and incidence incidence_rad.
 [[nodiscard]] double ensonified_area_m2(double range_m, double incidence_rad, double width_along_rad,
                                         double width_across_rad, double pulse_length_s,
                                         double sound_speed_m_s) noexcept;

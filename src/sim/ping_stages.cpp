@@ -303,8 +303,8 @@ EchoModel echo_model(const SonarPreset& p, double absorption_db_per_km) noexcept
   m.bs_oblique_lin = std::pow(10.0, 0.1 * p.bs_oblique_db);
   const double spec_w = deg2rad(p.specular_width_deg);
   m.inv_two_w2_per_rad2 = 1.0 / (2.0 * spec_w * spec_w);
-  // Two-way absorption as an exponent: 10^(-2 a r / 10^4) = exp(-(2 a ln 10 / 10^4) r).
-  m.absorption_np_per_m = 2.0 * absorption_db_per_km * std::log(10.0) * 1e-4;
+  m.beam_solid_angle_sr = deg2rad(p.beam_width_along_deg) * deg2rad(p.beam_width_across_deg);
+  m.absorption_db_per_km = absorption_db_per_km;
   return m;
 }
 
@@ -351,14 +351,12 @@ void seabed_echoes(const core::HeightField& field, const EchoModel& model,
     const double inc = std::acos(ci);
     echo.cos_incidence = ci;
     echo.incidence_rad = inc;
-    // Per-ray energy (linear, relative): beam pattern, backscatter (the same law as
-    // backscatter_db), two-way spherical spreading r^-4 and absorption.
-    const double bs_lin = model.bs_normal_lin * std::exp(-inc * inc * model.inv_two_w2_per_rad2) +
-                          model.bs_oblique_lin * ci * ci;
-    const double r = std::max(h.path_m, 1.0);
-    const double r2 = r * r;
-    echo.energy = pattern[i % n_rays].weight * bs_lin *
-                  std::exp(-model.absorption_np_per_m * r) / (r2 * r2);
+    // The backscatter law of backscatter_db, linear.
+    echo.bs_lin = model.bs_normal_lin * std::exp(-inc * inc * model.inv_two_w2_per_rad2) +
+                  model.bs_oblique_lin * ci * ci;
+    const RayOffset& ray = pattern[i % n_rays];
+    const double area_m2 = seabed_patch_area_m2(h.path_m, ci, ray.share * model.beam_solid_angle_sr);
+    echo.energy = ray.weight * echo_re_source(echo.bs_lin, area_m2, h.path_m, model.absorption_db_per_km);
   }
 }
 
@@ -438,8 +436,9 @@ EchoLevel echo_level(const SonarPreset& p, double absorption_db_per_km,
                                          p.pulse_length_s, l.c_mean_m_s);
   l.bs_db = backscatter_db(d.incidence_rad, p.bs_normal_db, p.bs_oblique_db,
                            deg2rad(p.specular_width_deg));
-  const double el_db = p.source_level_db - 2.0 * transmission_loss_db(d.path_m, absorption_db_per_km) +
-                       l.bs_db + 10.0 * std::log10(area);
+  const double echo_lin =
+      echo_re_source(std::pow(10.0, 0.1 * l.bs_db), area, d.path_m, absorption_db_per_km);
+  const double el_db = p.source_level_db + 10.0 * std::log10(echo_lin);
   l.snr_db = el_db - p.noise_level_db;
   // Echo spread: the across-track footprint seen in range, plus the pulse.
   l.spread_s = 2.0 * d.path_m * w_across * std::tan(std::min(d.incidence_rad, 1.4)) / l.c_mean_m_s;

@@ -179,13 +179,14 @@ void trace_rays(const core::Tracer& tracer, const core::SvpLayers& svp,
                 std::span<const core::RayLaunch> launches, std::span<core::Hit> hits,
                 unsigned threads, core::TraceScratch& scratch);
 
-/// The seabed's echo law for one ping: backscatter (acoustics.hpp's law, linear) and two-way
-/// absorption.
+/// The seabed's echo law for one ping: the backscatter law (acoustics.hpp's, linear), the beam's
+/// solid angle and the absorption.
 struct EchoModel {
   double bs_normal_lin = 0.0;    ///< 10^(bs_normal_db / 10)
   double bs_oblique_lin = 0.0;   ///< 10^(bs_oblique_db / 10)
   double inv_two_w2_per_rad2 = 0.0;  ///< 1 / (2 specular_width^2)
-  double absorption_np_per_m = 0.0;  ///< two-way: energy scales with exp(-this * r)
+  double beam_solid_angle_sr = 0.0;  ///< beam_width_along x beam_width_across
+  double absorption_db_per_km = 0.0;
 };
 [[nodiscard]] EchoModel echo_model(const SonarPreset& preset, double absorption_db_per_km) noexcept;
 
@@ -193,8 +194,12 @@ struct EchoModel {
 struct RayEcho {
   double cos_incidence = 0.0;  ///< cos of the incidence on the seabed (bilinear cell normal)
   double incidence_rad = 0.0;
-  double energy = 0.0;  ///< relative linear echo energy: pattern weight, backscatter, r^-4,
-                        ///< absorption (the amplitude detection's weight)
+  double bs_lin = 0.0;         ///< backscatter strength at the incidence (linear)
+  /// Echo intensity re the source level (linear) of the seabed the ray stands for: the sonar
+  /// equation (echo_re_source) of its patch, seabed_patch_area_m2 of its share of the beam's
+  /// solid angle (so proportional to r^2 / cos i), times its two-way pattern weight. The
+  /// amplitude detection's weight; the rays' sum is the beam-limited echo of the beam.
+  double energy = 0.0;
 };
 
 /// cos(incidence) of a ray's arrival at its hit on the bilinear surface of the hit's cell (a
@@ -203,7 +208,7 @@ struct RayEcho {
                                    const Eigen::Vector3d& launch_dir_ned) noexcept;
 
 /// The echoes of every ray of the ping (rays per beam = pattern.size(); ray k of each beam has
-/// the pattern weight pattern[k].weight).
+/// the pattern weight pattern[k].weight and the share pattern[k].share of the beam).
 void seabed_echoes(const core::HeightField& field, const EchoModel& model,
                    std::span<const RayOffset> pattern, std::span<const core::RayLaunch> launches,
                    std::span<const core::Hit> hits, std::span<RayEcho> echoes) noexcept;
@@ -236,7 +241,8 @@ struct BeamDetection {
                                         std::span<const core::Hit> hits,
                                         std::span<const RayEcho> echoes) noexcept;
 
-/// The sonar equation on a detection.
+/// The sonar equation on a detection: echo_re_source of the beam's ensonified area
+/// (ensonified_area_m2) at the detected range and incidence.
 struct EchoLevel {
   double c_mean_m_s = 0.0;  ///< mean sound speed along the path
   double bs_db = 0.0;       ///< backscatter strength at the incidence

@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Geometry>
@@ -77,27 +78,67 @@ TEST_CASE("Equidistant beams are evenly spaced on a flat seabed, equiangular in 
 }
 
 TEST_CASE("Rays cover the beam's cone with the axis first", "[sim]") {
-  const int n = GENERATE(1, 4, 25, 400);
+  const int n = GENERATE(1, 2, 4, 25, 400);
   const auto rays = ray_offsets(n, 0.01, 0.02);
-  REQUIRE(rays.size() == static_cast<std::size_t>(n));
+  // n = 1: the axis alone; else the axis (share 0, for phase detection) and n fan rays.
+  REQUIRE(rays.size() == static_cast<std::size_t>(n == 1 ? 1 : n + 1));
   CHECK(rays[0].along_rad == 0.0);
   CHECK(rays[0].across_rad == 0.0);
   CHECK(rays[0].weight == 1.0);
-  double mean_a = 0, mean_c = 0;
+  CHECK(rays[0].share == (n == 1 ? 1.0 : 0.0));
+  double shares = 0.0;
   for (const RayOffset& r : rays) {
     const double e = std::pow(r.along_rad / 0.01, 2) + std::pow(r.across_rad / 0.02, 2);
     CHECK(e <= 1.0 + 1e-12);
     CHECK(r.weight == Approx(std::exp(-2.0 * std::log(2.0) * e)));
-    mean_a += r.along_rad;
-    mean_c += r.across_rad;
+    shares += r.share;
   }
-  // Symmetric: the centroid is the axis.
-  CHECK(std::fabs(mean_a / n) < 1e-15);
-  CHECK(std::fabs(mean_c / n) < 1e-15);
-  // Spread evenly over the ellipse: the mean squared normalised radius of a uniform disc is 1/2.
-  if (n >= 25) {
-    double r2 = 0;
-    for (const RayOffset& r : rays) r2 += std::pow(r.along_rad / 0.01, 2) + std::pow(r.across_rad / 0.02, 2);
-    CHECK(r2 / n == Approx(0.5).margin(0.05));
+  CHECK(std::fabs(shares - 1.0) < 1e-12);
+}
+
+TEST_CASE("For every ray count 1 to 400 the fan's mean direction and second moment are the "
+          "cone's",
+          "[sim]") {
+  // The cone: the uniform disc in units of the half widths. Mean (0, 0); second moment 1/4 along
+  // and across, no cross term (mean squared radius 1/2). One ray cannot have a spread (n = 1:
+  // the axis), two can only have the disc's mean squared radius; from three on, all of it.
+  const double ha = 0.01, hc = 0.02;
+  int mismatches = 0;
+  for (int n = 1; n <= 400; ++n) {
+    const auto rays = ray_offsets(n, ha, hc);
+    double m_a = 0, m_c = 0, m_aa = 0, m_cc = 0, m_ac = 0;
+    for (const RayOffset& r : rays) {
+      const double a = r.along_rad / ha, c = r.across_rad / hc;
+      m_a += r.share * a;
+      m_c += r.share * c;
+      m_aa += r.share * a * a;
+      m_cc += r.share * c * c;
+      m_ac += r.share * a * c;
+    }
+    bool ok = std::fabs(m_a) < 1e-12 && std::fabs(m_c) < 1e-12;
+    if (n >= 2) ok = ok && std::fabs(m_aa + m_cc - 0.5) < 1e-12;
+    if (n >= 3) ok = ok && std::fabs(m_aa - 0.25) < 1e-12 && std::fabs(m_cc - 0.25) < 1e-12 &&
+                     std::fabs(m_ac) < 1e-12;
+    if (!ok) {
+      ++mismatches;
+      INFO("n = " << n << ": mean (" << m_a << ", " << m_c << "), second moment (" << m_aa << ", "
+                  << m_cc << ", " << m_ac << ")");
+      CHECK(ok);
+    }
+  }
+  CHECK(mismatches == 0);
+}
+
+TEST_CASE("Fan rings hold every ray, at least three a ring from three rays on", "[sim]") {
+  for (std::size_t n = 1; n <= 400; ++n) {
+    const auto rings = fan_rings(n);
+    std::size_t sum = 0, smallest = n;
+    for (const std::size_t m : rings) {
+      sum += m;
+      smallest = std::min(smallest, m);
+    }
+    INFO("n = " << n);
+    CHECK(sum == n);
+    if (n >= 3) CHECK(smallest >= 3);
   }
 }

@@ -44,6 +44,44 @@ core::SvpLayers gradient_svp() {
   return core::SvpLayers(z, c);
 }
 
+
+/// The energy centroid (slant range, m) of one beam's echo over a flat seabed depth_m below the
+/// transducer, in straight rays (an upright sonar, no errors), by dense quadrature over the beam's
+/// -3 dB cone; independent of the sonar's fan and stages. A direction at offsets (a, c) from the
+/// beam axis (along: a = u_a half_along; across, widened by 1 / cos of the steering as the
+/// sonar does: c = u_c half_across / cos beta, (u_a, u_c) over the unit disc) echoes with the
+/// sonar equation: two-way pattern exp(-2 ln2 (u_a^2 + u_c^2)) x backscatter law x the seabed
+/// area per solid angle r^2 / cos i x r^-4 x two-way absorption, times the solid angle per
+/// offset element cos a cos c / n_z. Flat: the incidence is the direction's angle from the
+/// vertical, r = depth / n_z.
+double echo_centroid_range_m(const sim::SonarPreset& p, double beta_rad, double depth_m,
+                             double absorption_db_per_km) {
+  const double half_a = 0.5 * deg2rad(p.beam_width_along_deg);
+  const double half_c = 0.5 * deg2rad(p.beam_width_across_deg) / std::max(std::cos(beta_rad), 0.1);
+  const double w = deg2rad(p.specular_width_deg);
+  const double bs_n = std::pow(10.0, 0.1 * p.bs_normal_db), bs_o = std::pow(10.0, 0.1 * p.bs_oblique_db);
+  const double alpha_np_per_m = 2.0 * absorption_db_per_km * 1e-3 * std::log(10.0) / 10.0;
+  constexpr int kRadial = 400, kAround = 720;  // midpoint rule in r and angle
+  double sum_e = 0.0, sum_er = 0.0;
+  for (int i = 0; i < kRadial; ++i) {
+    const double rho = (i + 0.5) / kRadial;
+    for (int k = 0; k < kAround; ++k) {
+      const double phi = 2.0 * sim::kPi * (k + 0.5) / kAround;
+      const double a = rho * std::cos(phi) * half_a;
+      const double c = beta_rad + rho * std::sin(phi) * half_c;
+      const double nz = std::sqrt(1.0 - std::sin(a) * std::sin(a) - std::sin(c) * std::sin(c));
+      const double inc = std::acos(nz);
+      const double r = depth_m / nz;
+      const double bs = bs_n * std::exp(-inc * inc / (2.0 * w * w)) + bs_o * nz * nz;
+      const double e = rho * std::exp(-2.0 * std::log(2.0) * rho * rho) * bs * (r * r / nz) /
+                       std::pow(r, 4) * std::exp(-alpha_np_per_m * r) * std::cos(a) * std::cos(c) / nz;
+      sum_e += e;
+      sum_er += e * r;
+    }
+  }
+  return sum_er / sum_e;
+}
+
 }  // namespace
 
 TEST_CASE("With no errors and the true SVP a centre ray measures a flat seabed to under 1 mm",
@@ -76,7 +114,38 @@ TEST_CASE("With no errors and the true SVP a centre ray measures a flat seabed t
   }
 }
 
-TEST_CASE("Footprint errors of a wide beam grow with the number of rays and the beam angle",
+TEST_CASE("On a flat seabed the amplitude detection's range is the centroid of the beam's echo",
+          "[sim]") {
+  // Straight rays to a flat seabed 200 m down; 2 x 2 degree beams out to 60 degrees. The
+  // detected range (half the noise-free TWTT at 1500 m/s) is the energy-weighted mean of the
+  // rays; the reference integrates the same sonar equation over the cone densely
+  // (echo_centroid_range_m). Tolerance 1 cm: the 400-ray fan's sampling error (3 mm at 60
+  // degrees), against a centroid 4.07 m short of the axis' range at 60 degrees.
+  const Scene scene(200.0);
+  sim::NavBuffer nav;
+  test::fill_track(nav, *scene.terrain, kT0, 10.0, 0.0, [](double) { return 0.0; });
+  auto preset = test::test_preset(31, 60.0, 400, sim::DetectionMode::energy_weighted);
+  preset.beam_width_across_deg = 2.0;
+  preset.beam_width_along_deg = 2.0;
+  sim::Sonar sonar(config_of(preset), scene.tracer, scene.terrain, core::SvpLayers::constant(1500.0));
+  model::Ping ping;
+  REQUIRE(sonar.ping(kT0 + model::kNsPerSecond, nav, ping) == sim::PingStatus::ok);
+  double worst_m = 0.0;
+  for (std::size_t b = 0; b < ping.soundings.size(); ++b) {
+    const sim::BeamTruth& t = sonar.last_truth()[b];
+    REQUIRE(t.valid);
+    const double beta = sonar.beam_angles_rad()[b];
+    const double centroid_m = echo_centroid_range_m(preset, beta, 200.0, sonar.absorption_db_per_km());
+    const double detected_m = 0.5 * t.twtt_s * 1500.0;
+    INFO("beam " << b << " at " << sim::rad2deg(beta) << " deg: detected " << detected_m
+                 << " m, centroid " << centroid_m << " m, axis " << 200.0 / std::cos(beta) << " m");
+    CHECK(std::fabs(detected_m - centroid_m) < 0.01);
+    worst_m = std::max(worst_m, std::fabs(detected_m - centroid_m));
+  }
+  CHECK(worst_m < 0.01);
+}
+
+TEST_CASE("Footprint errors of a wide beam grow away from nadir as the echo's centroid says",
           "[sim]") {
   const Scene scene(200.0);
   sim::NavBuffer nav;
@@ -89,15 +158,22 @@ TEST_CASE("Footprint errors of a wide beam grow with the number of rays and the 
   REQUIRE(sonar.ping(kT0 + model::kNsPerSecond, nav, ping) == sim::PingStatus::ok);
   const model::Sounding& nadir = ping.soundings[15];
   const model::Sounding& outer = ping.soundings[30];
-  const double err_nadir = std::fabs(dbl(nadir.z_m) - 200.0);
-  const double err_outer = std::fabs(dbl(outer.z_m) - 200.0);
-  // A footprint spreads over range: the energy-weighted travel time differs from the axis'
-  // one while the sonar traces its nominal angle; the effect grows away from nadir. Bound:
-  // the range spread over half a 2-degree beam at 60 degrees, 200 m * (1/cos(61) - 1/cos(60)),
-  // seen vertically (cos 60).
-  CHECK(err_outer > err_nadir);
-  CHECK(err_outer > 1e-3);
-  CHECK(err_outer < 0.5 * 200.0 * (1.0 / std::cos(deg2rad(61.0)) - 1.0 / std::cos(deg2rad(60.0))));
+  const double err_nadir = dbl(nadir.z_m) - 200.0;
+  const double err_outer = dbl(outer.z_m) - 200.0;
+  // The energy-weighted travel time is the echo's centroid while the sonar converts it along
+  // its nominal angle: the depth error is (centroid - axis range) cos(beta). The echo's centroid
+  // lies short of the axis' range (the near side of the footprint echoes more), so the outer
+  // soundings read shallow: at 60 degrees -2.04 m, at nadir 5 mm deep. Margin 8 cm: the 25-ray
+  // fan's sampling error (its centroid and the dense integral's differ by 0.11 m of range at 60
+  // degrees, 0.055 m of depth), with half as much again for other beam geometries; the float
+  // sounding adds 0.03 mm.
+  const double beta = sonar.beam_angles_rad()[30];
+  const double expected_m =
+      (echo_centroid_range_m(preset, beta, 200.0, sonar.absorption_db_per_km()) - 200.0 / std::cos(beta)) *
+      std::cos(beta);
+  CHECK(expected_m < -2.0);
+  CHECK(std::fabs(err_outer) > 10.0 * std::fabs(err_nadir));
+  CHECK(err_outer == Approx(expected_m).margin(0.08));
 }
 
 TEST_CASE("An amplitude beam whose echoes all underflow is rejected for its SNR, not lost in NaN",
