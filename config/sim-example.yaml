@@ -28,7 +28,8 @@ water: {temperature_c: 10.0, salinity_psu: 35.0, ph: 8.0}
 
 # Error models. Each channel is a sum of optional parts, in the channel's unit:
 #   bias, white_sigma, gauss_markov_sigma + gauss_markov_tau_s,
-#   random_walk_sigma_per_sqrt_s, sine_amplitude + sine_period_s + sine_phase_deg.
+#   random_walk_sigma_per_sqrt_s, sine_amplitude + sine_period_s + sine_phase_deg (phase at
+#   the Unix epoch; continuous across midnight).
 errors:
   roll_deg: {bias: 0.01, white_sigma: 0.01, gauss_markov_sigma: 0.01, gauss_markov_tau_s: 30}
   pitch_deg: {white_sigma: 0.01}

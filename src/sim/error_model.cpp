@@ -1,6 +1,7 @@
 #include "src/sim/error_model.hpp"
 
 #include <cmath>
+#include <cstdint>
 
 #include "src/sim/frames.hpp"
 
@@ -38,9 +39,18 @@ double ErrorProcess::sample(model::UtcNs t_utc_ns) noexcept {
   if (!active_) return 0.0;
   double e = spec_.bias;
   if (spec_.sine_amplitude != 0.0 && spec_.sine_period_s > 0.0) {
-    const double t_s = static_cast<double>(t_utc_ns % (86'400 * model::kNsPerSecond)) * 1e-9;
-    e += spec_.sine_amplitude *
-         std::sin(2.0 * kPi * t_s / spec_.sine_period_s + deg2rad(spec_.sine_phase_deg));
+    // Phase from the Unix epoch, continuous at every instant: whole seconds reduced modulo the
+    // period (fmod of an integer-valued double below 2^53 is exact), then the fraction added.
+    std::int64_t whole_s = t_utc_ns / model::kNsPerSecond;
+    std::int64_t frac_ns = t_utc_ns % model::kNsPerSecond;
+    if (frac_ns < 0) {
+      frac_ns += model::kNsPerSecond;
+      --whole_s;
+    }
+    const double cycles =
+        (std::fmod(static_cast<double>(whole_s), spec_.sine_period_s) + static_cast<double>(frac_ns) * 1e-9) /
+        spec_.sine_period_s;
+    e += spec_.sine_amplitude * std::sin(2.0 * kPi * cycles + deg2rad(spec_.sine_phase_deg));
   }
   const bool gm = spec_.gauss_markov_sigma != 0.0 && spec_.gauss_markov_tau_s > 0.0;
   const bool rw = spec_.random_walk_sigma_per_sqrt_s != 0.0;

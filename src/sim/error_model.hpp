@@ -24,7 +24,7 @@ struct ErrorSpec {
   double random_walk_sigma_per_sqrt_s = 0.0;  ///< random walk density (u / sqrt(s))
   double sine_amplitude = 0.0;          ///< (u)
   double sine_period_s = 10.0;          ///< (s), > 0
-  double sine_phase_deg = 0.0;
+  double sine_phase_deg = 0.0;          ///< phase at the Unix epoch (1970-01-01T00:00:00Z)
   [[nodiscard]] bool active() const noexcept {
     return bias != 0.0 || white_sigma != 0.0 || gauss_markov_sigma != 0.0 ||
            random_walk_sigma_per_sqrt_s != 0.0 || sine_amplitude != 0.0;

@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -81,6 +82,31 @@ TEST_CASE("A sinusoid error follows its amplitude, period and phase", "[sim]") {
     const double t_s = 0.1 * k;
     CHECK(p.sample(k * kDt) == Approx(0.3 * std::cos(2.0 * sim::kPi * t_s / 4.0)).margin(1e-12));
   }
+}
+
+TEST_CASE("A sinusoid error keeps its phase across UTC midnight", "[sim]") {
+  // A 7 s period does not divide a day (86 400 s = 6 mod 7 s). The reference phase is exact in
+  // integers: (t mod 7 s) / 7 s since the Unix epoch.
+  sim::ErrorSpec s;
+  s.sine_amplitude = 1.0;
+  s.sine_period_s = 7.0;
+  sim::ErrorProcess p(s, 1, 1);
+  const model::UtcNs midnight = model::from_civil(2024, 6, 2, 0, 0, 0);  // day 19 876 since 1970
+  REQUIRE(midnight % model::kNsPerDay == 0);
+  constexpr model::UtcNs kPeriodNs = 7 * model::kNsPerSecond;
+  double worst = 0.0;
+  for (int k = -30; k <= 30; ++k) {  // 3 s either side, every 0.1 s
+    const model::UtcNs t = midnight + k * kDt;
+    const double ref = std::sin(2.0 * sim::kPi * static_cast<double>(t % kPeriodNs) /
+                                static_cast<double>(kPeriodNs));
+    worst = std::max(worst, std::fabs(p.sample(t) - ref));
+  }
+  CHECK(worst < 1e-9);
+  // Continuous: 1 ns before midnight and at midnight differ by at most 2 pi A (1 ns) / 7 s.
+  sim::ErrorProcess q(s, 1, 1);
+  const double before = q.sample(midnight - 1);
+  const double at = q.sample(midnight);
+  CHECK(std::fabs(at - before) < 1e-9);
 }
 
 TEST_CASE("Standard normal deviates are platform independent and standard", "[sim]") {
