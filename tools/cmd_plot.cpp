@@ -145,8 +145,10 @@ struct Axes {
   }
 };
 
+/// A colour bar of height h at (x, y): hi at the top, lo at the bottom, `ticks` labelled values
+/// (ends included, at least 2), the unit above.
 void colour_bar(Svg& s, double x, double y, double h, double lo, double hi, bool signed_map,
-                const std::string& label) {
+                const std::string& label, int ticks = 2) {
   const int n = 50;
   for (int k = 0; k < n; ++k) {
     const double f = 1.0 - (k + 0.5) / n;
@@ -154,12 +156,27 @@ void colour_bar(Svg& s, double x, double y, double h, double lo, double hi, bool
     s.rect(x, y + h * k / n, 12, h / n + 0.5, hex(c));
   }
   s.rect(x, y, 12, h, "none", "black");
-  std::ostringstream a, b;
-  a << hi;
-  b << lo;
-  s.text(x + 16, y + 8, a.str(), 10, "start");
-  s.text(x + 16, y + h, b.str(), 10, "start");
+  ticks = std::max(ticks, 2);
+  for (int k = 0; k < ticks; ++k) {
+    const double f = static_cast<double>(k) / (ticks - 1);  // 0 at the top
+    const double v = hi + f * (lo - hi);
+    const double yy = y + f * h;
+    s.line(x + 12, yy, x + 15, yy, "black", 1);
+    std::ostringstream t;
+    t << (std::fabs(v) < 1e-12 ? 0.0 : v);
+    s.text(x + 17, yy + 3.5, t.str(), 10, "start");
+  }
   s.text(x + 6, y - 6, label, 10);
+}
+
+/// A symmetric colour-scale limit for signed values up to max_abs: 1, 2 or 5 times a power of
+/// ten, at least max_abs.
+double nice_limit(double max_abs) {
+  if (!(max_abs > 0.0)) return 1.0;
+  const double p = std::pow(10.0, std::floor(std::log10(max_abs)));
+  for (const double m : {1.0, 2.0, 5.0, 10.0})
+    if (m * p >= max_abs) return m * p;
+  return 10.0 * p;
 }
 
 // ---------------------------------------------------------------- the simulations
@@ -382,7 +399,7 @@ void figure11(const fs::path& out) {
   }
   // (b-d) errors of a line of pings north along y = 0.
   const char* letters[] = {"(b)", "(c)", "(d)"};
-  double emax = 0.0;
+  std::array<double, 3> emax{};
   std::vector<std::vector<std::array<double, 3>>> maps(3);
   for (int k = 0; k < 3; ++k) {
     sim::SonarConfig cfg = paper_config(128, 1.0, 16);
@@ -401,20 +418,23 @@ void figure11(const fs::path& out) {
         if (!std::isfinite(truth) || x < xa0 || x > xa1) continue;
         const double err = static_cast<double>(so.z_m) - truth;
         maps[static_cast<std::size_t>(k)].push_back({x, y, err});
-        emax = std::max(emax, std::fabs(err));
+        emax[static_cast<std::size_t>(k)] = std::max(emax[static_cast<std::size_t>(k)], std::fabs(err));
       }
     }
   }
-  emax = std::ceil(emax);
+  // Colour scales: (b) its own (its errors are a tenth of the others'); (c) and (d) one shared
+  // scale, so that the two SVP errors compare. Each map has its bar beside it.
+  const double scale_b = nice_limit(emax[0]);
+  const double scale_cd = nice_limit(std::max(emax[1], emax[2]));
   for (int k = 0; k < 3; ++k) {
     const Axes ax = panel(k + 1);
+    const double scale = k == 0 ? scale_b : scale_cd;
     s.rect(ax.px, ax.py, ax.pw, ax.ph, "#d9d9d9");
     for (const auto& p : maps[static_cast<std::size_t>(k)])
-      s.rect(ax.X(p[1]) - 1.2, ax.Y(p[0]) - 1.2, 2.4, 2.4, hex(diverging(p[2] / emax)));
+      s.rect(ax.X(p[1]) - 1.2, ax.Y(p[0]) - 1.2, 2.4, 2.4, hex(diverging(p[2] / scale)));
     ax.draw(s, "east (m)", "north (m)", std::string(letters[k]) + " error, " + kCases[k].name);
+    colour_bar(s, ax.px + ax.pw + 4, ax.py + 40, 200, -scale, scale, true, "m", 5);
   }
-  const Axes last = panel(3);
-  colour_bar(s, last.px + last.pw + 4, last.py + 40, 200, -emax, emax, true, "m");
   s.text(645, 455, "Figure 11: depth error (measured minus true, deeper +) of a simulated line "
                    "over random terrain (mean 500 m, 10 m cells, 128 beams, 120 deg)", 12);
   s.save(out);
