@@ -124,3 +124,32 @@ TEST_CASE("A ray 20 m above a hole in a 50 m flat field hits the seabed beyond i
     }
   }
 }
+
+TEST_CASE("A ray that would turn above the seabed but leaves the grid first is out_of_grid in "
+          "every method, the triangulated reference included",
+          "[core]") {
+  // Flat 50 m over 1 km; speed 1500 m/s at the surface rising 1.2 /s to 1560 m/s at 50 m.
+  // A ray launched 80 degrees from the vertical (p = sin 80 / 1500) turns where c = 1 / p,
+  // 19.3 m deep, 220 m (R cos 80, R = 1 / (p g) = 1269 m) from its start: above the seabed.
+  std::vector<float> z(kNodes * kNodes, static_cast<float>(kSeabedM));
+  const auto field = std::make_shared<const HeightField>(kNodes, kNodes, 0.0, 0.0, kCellM, std::move(z));
+  const std::vector<double> depth = {0.0, 50.0, 500.0};
+  const std::vector<double> speed = {1500.0, 1560.0, 1560.0};
+  const SvpLayers svp(depth, speed);
+  const double t = 80.0 * std::numbers::pi / 180.0;
+  const char* names[] = {"hasrm", "dasrm", "bvh", "reference", "triangulated reference"};
+  // 10 m from the east edge (y = 1000 m), heading east: it leaves the grid before it turns.
+  const RayLaunch near_edge{Eigen::Vector3d(500.0, 990.0, 5.0), Eigen::Vector3d(0.0, std::sin(t), std::cos(t))};
+  const std::vector<Hit> out = all_methods(field, svp, near_edge);
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    INFO(names[k]);
+    CHECK(out[k].status == HitStatus::out_of_grid);
+  }
+  // From the middle it turns inside the grid.
+  const RayLaunch middle{Eigen::Vector3d(500.0, 300.0, 5.0), Eigen::Vector3d(0.0, std::sin(t), std::cos(t))};
+  const std::vector<Hit> turns = all_methods(field, svp, middle);
+  for (std::size_t k = 0; k < turns.size(); ++k) {
+    INFO(names[k]);
+    CHECK(turns[k].status == HitStatus::turned);
+  }
+}

@@ -79,6 +79,19 @@ inline core::Hit triangulated_reference(const core::HeightField& f, const core::
   double s_top = 0.0;
   if (shallowest > launch.p0_ned.z()) {
     if (!ray.at_depth(shallowest, pt)) {
+      // The ray turns above every node: no hit is possible, but it may leave the grid (or
+      // reach a hole at or below its top) before it turns. Walk its projection to the turn
+      // (every 0.5 m of arc, at most the grid's diagonal twice over).
+      const double bound_m =
+          2.0 * f.cell_m() * static_cast<double>(f.rows() + f.cols()) + 1.0;
+      for (double s_walk = 0.0; s_walk < bound_m && ray.at_path_length(s_walk, pt); s_walk += 0.5) {
+        double g = 0.0;
+        const core::HitStatus st = status_at(g);
+        if (st != core::HitStatus::hit) {
+          hit.status = st;
+          return hit;
+        }
+      }
       hit.status = core::HitStatus::turned;
       return hit;
     }
