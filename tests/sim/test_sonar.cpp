@@ -105,12 +105,33 @@ TEST_CASE("With no errors and the true SVP a centre ray measures a flat seabed t
     CHECK(std::fabs(dbl(s.x_m) - t.p_surface.x()) < 1e-3);
     CHECK(t.p_surface.z() == Approx(scene.depth_m).margin(1e-6));
   }
-  // With straight rays the across distance is depth * tan(angle) (independent of the sonar).
-  if (!bent) {
-    for (const model::Sounding& s : ping.soundings) {
-      const double beta = deg2rad(static_cast<double>(s.beam_angle_re_vertical_deg));
-      CHECK(dbl(s.y_m) == Approx(scene.depth_m * std::tan(beta)).margin(2e-3));
+  // Independent of core::Ray (which both the test tracer and the sonar use): with straight
+  // rays the across distance is depth tan(beta) and the TWTT 2 depth / (c cos beta); in the
+  // constant gradient c = c0 + g z (g = -0.05 /s) each ray is a circular arc: with
+  // p = sin(beta) / c0 and sin(theta) = p c(depth), the across distance is
+  // (cos beta - cos theta) / (p g) and the one-way time ln(tan(theta / 2) / tan(beta / 2)) / g
+  // (at nadir ln(c(depth) / c0) / g).
+  const double c0 = bent ? 1520.0 : 1500.0, g = bent ? -0.05 : 0.0;
+  const double c_bottom = c0 + g * scene.depth_m;
+  for (std::size_t b = 0; b < ping.soundings.size(); ++b) {
+    const model::Sounding& s = ping.soundings[b];
+    const double beta = sonar.beam_angles_rad()[b];
+    double y_m = 0.0, t_s = 0.0;
+    if (!bent) {
+      y_m = scene.depth_m * std::tan(beta);
+      t_s = scene.depth_m / (c0 * std::cos(beta));
+    } else if (beta == 0.0) {
+      t_s = std::log(c_bottom / c0) / g;
+    } else {
+      const double p = std::sin(std::fabs(beta)) / c0;
+      const double theta = std::asin(p * c_bottom);
+      y_m = std::copysign((std::cos(beta) - std::cos(theta)) / (p * g), beta);
+      t_s = std::log(std::tan(0.5 * theta) / std::tan(0.5 * std::fabs(beta))) / g;
     }
+    INFO("beam " << b << " at " << sim::rad2deg(beta) << " deg");
+    CHECK(dbl(s.y_m) == Approx(y_m).margin(2e-3));
+    CHECK(sonar.last_truth()[b].p_surface.y() == Approx(y_m).margin(1e-3));
+    CHECK(dbl(s.twtt_s) == Approx(2.0 * t_s).margin(2e-7));
   }
 }
 
