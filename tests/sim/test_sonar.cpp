@@ -82,6 +82,29 @@ double echo_centroid_range_m(const sim::SonarPreset& p, double beta_rad, double 
   return sum_er / sum_e;
 }
 
+/// One ping of 31 energy-weighted 2 x 2 degree beams over +-60 degrees, `rays` a beam, straight
+/// rays to a flat seabed 200 m down, no errors.
+struct WideBeamPing {
+  explicit WideBeamPing(int rays)
+      : scene(200.0), preset(wide_preset(rays)),
+        sonar(config_of(preset), scene.tracer, scene.terrain, core::SvpLayers::constant(1500.0)) {
+    test::fill_track(nav, *scene.terrain, kT0, 10.0, 0.0, [](double) { return 0.0; });
+    status = sonar.ping(kT0 + model::kNsPerSecond, nav, ping);
+  }
+  static sim::SonarPreset wide_preset(int rays) {
+    auto p = test::test_preset(31, 60.0, rays, sim::DetectionMode::energy_weighted);
+    p.beam_width_across_deg = 2.0;
+    p.beam_width_along_deg = 2.0;
+    return p;
+  }
+  Scene scene;
+  sim::SonarPreset preset;
+  sim::NavBuffer nav;
+  sim::Sonar sonar;
+  model::Ping ping;
+  sim::PingStatus status = sim::PingStatus::nav_invalid;
+};
+
 }  // namespace
 
 TEST_CASE("With no errors and the true SVP a centre ray measures a flat seabed to under 1 mm",
@@ -142,15 +165,11 @@ TEST_CASE("On a flat seabed the amplitude detection's range is the centroid of t
   // rays; the reference integrates the same sonar equation over the cone densely
   // (echo_centroid_range_m). Tolerance 1 cm: the 400-ray fan's sampling error (3 mm at 60
   // degrees), against a centroid 4.07 m short of the axis' range at 60 degrees.
-  const Scene scene(200.0);
-  sim::NavBuffer nav;
-  test::fill_track(nav, *scene.terrain, kT0, 10.0, 0.0, [](double) { return 0.0; });
-  auto preset = test::test_preset(31, 60.0, 400, sim::DetectionMode::energy_weighted);
-  preset.beam_width_across_deg = 2.0;
-  preset.beam_width_along_deg = 2.0;
-  sim::Sonar sonar(config_of(preset), scene.tracer, scene.terrain, core::SvpLayers::constant(1500.0));
-  model::Ping ping;
-  REQUIRE(sonar.ping(kT0 + model::kNsPerSecond, nav, ping) == sim::PingStatus::ok);
+  const WideBeamPing run(400);
+  const sim::SonarPreset& preset = run.preset;
+  const sim::Sonar& sonar = run.sonar;
+  const model::Ping& ping = run.ping;
+  REQUIRE(run.status == sim::PingStatus::ok);
   double worst_m = 0.0;
   for (std::size_t b = 0; b < ping.soundings.size(); ++b) {
     const sim::BeamTruth& t = sonar.last_truth()[b];
@@ -168,17 +187,10 @@ TEST_CASE("On a flat seabed the amplitude detection's range is the centroid of t
 
 TEST_CASE("Footprint errors of a wide beam grow away from nadir as the echo's centroid says",
           "[sim]") {
-  const Scene scene(200.0);
-  sim::NavBuffer nav;
-  test::fill_track(nav, *scene.terrain, kT0, 10.0, 0.0, [](double) { return 0.0; });
-  auto preset = test::test_preset(31, 60.0, 25, sim::DetectionMode::energy_weighted);
-  preset.beam_width_across_deg = 2.0;
-  preset.beam_width_along_deg = 2.0;
-  sim::Sonar sonar(config_of(preset), scene.tracer, scene.terrain, core::SvpLayers::constant(1500.0));
-  model::Ping ping;
-  REQUIRE(sonar.ping(kT0 + model::kNsPerSecond, nav, ping) == sim::PingStatus::ok);
-  const model::Sounding& nadir = ping.soundings[15];
-  const model::Sounding& outer = ping.soundings[30];
+  const WideBeamPing run(25);
+  REQUIRE(run.status == sim::PingStatus::ok);
+  const model::Sounding& nadir = run.ping.soundings[15];
+  const model::Sounding& outer = run.ping.soundings[30];
   const double err_nadir = dbl(nadir.z_m) - 200.0;
   const double err_outer = dbl(outer.z_m) - 200.0;
   // The energy-weighted travel time is the echo's centroid while the sonar converts it along
@@ -188,9 +200,9 @@ TEST_CASE("Footprint errors of a wide beam grow away from nadir as the echo's ce
   // fan's sampling error (its centroid and the dense integral's differ by 0.11 m of range at 60
   // degrees, 0.055 m of depth), with half as much again for other beam geometries; the float
   // sounding adds 0.03 mm.
-  const double beta = sonar.beam_angles_rad()[30];
+  const double beta = run.sonar.beam_angles_rad()[30];
   const double expected_m =
-      (echo_centroid_range_m(preset, beta, 200.0, sonar.absorption_db_per_km()) - 200.0 / std::cos(beta)) *
+      (echo_centroid_range_m(run.preset, beta, 200.0, run.sonar.absorption_db_per_km()) - 200.0 / std::cos(beta)) *
       std::cos(beta);
   CHECK(expected_m < -2.0);
   CHECK(std::fabs(err_outer) > 10.0 * std::fabs(err_nadir));
