@@ -9,10 +9,12 @@
 //   3. where that steering really points: the TRUE attitude (transmit plane at transmit, receive
 //      cone at each beam's receive time) and TRUE mounting angles; a surface-sound-speed error
 //      scales the steering sines (beam steering error);
-//   4. rays spread over each beam's cone, traced through the TRUE SVP to the terrain (a
-//      core::Tracer: HASRM, DASRM or BVH);
-//   5. bottom detection per beam (first arrival, energy-weighted mean, centre ray; amplitude
-//      inside, phase outside by default), travel-time noise from SNR and echo spread;
+//   4. rays spread evenly over each beam's cone (beam_fan.hpp: n fan rays of equal share plus
+//      the axis ray), traced through the TRUE SVP to the terrain (a core::Tracer: HASRM, DASRM
+//      or BVH);
+//   5. bottom detection per beam (first arrival, energy-weighted mean with each ray weighted
+//      by the sonar equation of the seabed it stands for, centre ray; amplitude inside, phase
+//      outside by default), travel-time noise from SNR and echo spread;
 //   6. the sounding as the sonar computes it: its nominal beam angle ray-traced through ITS SVP
 //      for the detected travel time (core::point_at_time), from its believed transducer
 //      position, reported re the reference point in the surface frame (x forward, y starboard,
