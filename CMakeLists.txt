@@ -21,6 +21,7 @@ if(MBEMU_CCACHE)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${MBEMU_CCACHE})
 endif()
 
+include(GNUInstallDirs)  # CMAKE_INSTALL_*DIR: the sim's installed-preset lookup, installation
 include(cmake/mbemu_targets.cmake)
 include(cmake/mbemu_deps.cmake)
 
@@ -42,3 +43,6 @@ endif()
 if(MBEMU_FUZZ OR MBEMU_TESTS)
   add_subdirectory(fuzz)
 endif()
+
+# cmake --install and the .deb (docs/install.md).
+include(cmake/mbemu_install.cmake)

@@ -25,6 +25,7 @@ packages=(
   libeigen3-dev libgdal-dev libgeographiclib-dev libnanoflann-dev
   libyaml-cpp-dev libboost-dev libmodbus-dev catch2
   socat iproute2 zlib1g-dev
+  dpkg-dev file  # cpack's .deb: dpkg-shlibdeps finds its Depends (test install_deb, docs/install.md)
   python3-bs4  # Sound Speed Manager's library imports it (tests ssm_*; its other packages: run.sh)
   # kmall.py and pyread7k (../shared/tools/{kmall,pyread7k}/deps.txt; tests interop_kmall_py,
   # interop_pyread7k): installed here so that no test spends its timeout in apt-get.

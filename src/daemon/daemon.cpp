@@ -1,5 +1,7 @@
 #include "src/daemon/daemon.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -29,6 +31,7 @@ Daemon::Daemon(boost::asio::io_context& io, Clock& clock, DaemonConfig config,
       if (in.pps == PpsLine::dcd) pps_input_ = in.name;
     discipline_ = std::make_unique<ClockDiscipline>(config_.clock, pps_input_);
   }
+  stdout_is_terminal_ = is_terminal(STDOUT_FILENO);
   status_timer_ = clock_.make_timer(io_);
   worker_ = std::make_unique<PingWorker>(
       io_, *engine_, static_cast<std::size_t>(config_.ping.job_slots),
@@ -387,7 +390,7 @@ void Daemon::on_status() {
   rate_.update(now, counters_.pings_out);
   if (discipline_ && !pps_input_.empty()) discipline_->check_pps_fresh(sonar_clock_.base().now_utc_ns());
   if (log_enabled(LogLevel::info)) log_write(LogLevel::info, status_log_line());
-  if (config_.status.console_status) {
+  if (config_.status.console_status && stdout_is_terminal_) {
     std::printf("\r\033[K%s", status_line().c_str());
     std::fflush(stdout);
   }
@@ -427,7 +430,7 @@ void Daemon::maybe_finish_shutdown() {
   for (auto& o : outputs_) o->close();
   worker_->stop();
   shut_down_ = true;
-  if (config_.status.console_status) {
+  if (config_.status.console_status && stdout_is_terminal_) {
     std::printf("\r\033[K%s\n", status_line().c_str());
     std::fflush(stdout);
   }

@@ -178,6 +178,9 @@ class Daemon final : public NavSink {
   bool started_ = false;
   bool shutting_down_ = false;
   bool shut_down_ = false;
+  /// stdout is a terminal (at construction): status.console_status writes only there, so that
+  /// a service's journal or a redirected file gets no carriage-return status lines.
+  bool stdout_is_terminal_ = false;
   std::function<void()> shutdown_done_;
 };
 

@@ -1,5 +1,9 @@
 #include "src/daemon/log.hpp"
 
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -14,6 +18,20 @@ std::atomic<std::uint8_t> g_log_level{static_cast<std::uint8_t>(LogLevel::info)}
 }  // namespace detail
 
 namespace {
+
+std::atomic<LogFormat> g_log_format{LogFormat::timestamped};
+
+/// sd-daemon(3) priority of a level (syslog's: debug 7, info 6, warning 4, error 3).
+char journal_priority(LogLevel level) noexcept {
+  switch (level) {
+    case LogLevel::debug: return '7';
+    case LogLevel::info: return '6';
+    case LogLevel::warning: return '4';
+    case LogLevel::error:
+    case LogLevel::off: return '3';
+  }
+  return '6';
+}
 
 constexpr std::size_t kStderrQueueLines = 1024;
 
@@ -157,14 +175,51 @@ void set_log_sink(LogSink s) {
   sink() = std::move(s);
 }
 
-void log_write(LogLevel level, std::string_view message) {
-  const auto now = std::chrono::system_clock::now().time_since_epoch();
-  const model::UtcNs t_utc_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(now).count();
-  std::string line = model::to_iso8601(t_utc_ns);
-  line += ' ';
+void set_log_format(LogFormat format) noexcept {
+  g_log_format.store(format, std::memory_order_relaxed);
+}
+
+std::string format_log_line(LogFormat format, LogLevel level, std::int64_t t_utc_ns,
+                            std::string_view message) {
+  std::string line;
+  if (format == LogFormat::journal) {
+    line = {'<', journal_priority(level), '>'};
+  } else {
+    line = model::to_iso8601(t_utc_ns);
+    line += ' ';
+  }
   line += log_level_name(level);
   line += ": ";
   line += message;
+  return line;
+}
+
+bool is_journal_stream(int fd, const char* journal_stream) noexcept {
+  if (journal_stream == nullptr) return false;
+  const std::string_view text(journal_stream);
+  const std::size_t colon = text.find(':');
+  if (colon == std::string_view::npos) return false;
+  unsigned long long device = 0;
+  unsigned long long inode = 0;
+  const char* dev_end = text.data() + colon;
+  const char* ino_end = text.data() + text.size();
+  const auto d = std::from_chars(text.data(), dev_end, device);
+  const auto i = std::from_chars(dev_end + 1, ino_end, inode);
+  if (d.ec != std::errc() || d.ptr != dev_end || i.ec != std::errc() || i.ptr != ino_end)
+    return false;
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) return false;
+  return static_cast<unsigned long long>(st.st_dev) == device &&
+         static_cast<unsigned long long>(st.st_ino) == inode;
+}
+
+bool is_terminal(int fd) noexcept { return ::isatty(fd) == 1; }
+
+void log_write(LogLevel level, std::string_view message) {
+  const auto now = std::chrono::system_clock::now().time_since_epoch();
+  const model::UtcNs t_utc_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(now).count();
+  const std::string line =
+      format_log_line(g_log_format.load(std::memory_order_relaxed), level, t_utc_ns, message);
   const std::lock_guard<std::mutex> lock(sink_mutex());
   if (sink()) {
     sink()(level, line);

@@ -41,7 +41,21 @@ void set_log_level(LogLevel level) noexcept;
 using LogSink = std::function<void(LogLevel, std::string_view line)>;
 void set_log_sink(LogSink sink);
 
-/// Writes one line through the sink, prefixed with the wall-clock time and the level.
+/// How a line starts. `timestamped`: "2026-12-17T12:00:00.000000000Z info: ..." (a terminal or a
+/// file). `journal`: "<6>info: ..." — the sd-daemon priority prefix (debug 7, info 6, warning 4,
+/// error 3) and no time, which journald adds itself (stderr connected to the journal).
+enum class LogFormat : std::uint8_t { timestamped, journal };
+void set_log_format(LogFormat format) noexcept;
+/// One log line (without newline) of `message` at `level`, written at t_utc_ns.
+[[nodiscard]] std::string format_log_line(LogFormat format, LogLevel level, std::int64_t t_utc_ns,
+                                          std::string_view message);
+/// True when `fd` is the stream systemd connected to the journal: `journal_stream` is the value
+/// of $JOURNAL_STREAM ("DEVICE:INODE", may be nullptr) and matches fstat(fd).
+[[nodiscard]] bool is_journal_stream(int fd, const char* journal_stream) noexcept;
+/// True when `fd` is a terminal (the console status line is written only there).
+[[nodiscard]] bool is_terminal(int fd) noexcept;
+
+/// Writes one line through the sink, formatted by format_log_line (the format last set).
 void log_write(LogLevel level, std::string_view message);
 /// Blocks until every line queued for stderr is written.
 void log_flush();

@@ -3,6 +3,8 @@
 
 #include "src/daemon/asio.hpp"  // first: see its comment
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -106,6 +108,9 @@ int main(int argc, char** argv) {
     const std::string& wanted = log_level.empty() ? config.status.log_level : log_level;
     if (!parse_log_level(wanted, level)) return usage_error("--log-level: unknown level '" + wanted + "'");
     set_log_level(level);
+    // Under systemd (stderr is the journal): priority prefixes, no time stamps of our own.
+    if (is_journal_stream(STDERR_FILENO, std::getenv("JOURNAL_STREAM")))
+      set_log_format(LogFormat::journal);
     if (check_only) {
       const Environment env = load_environment(config);
       std::cout << config_path << ": configuration OK\n  sonar: " << env.sonar.preset.model_name

@@ -33,6 +33,16 @@ const char* to_string(Vendor v) noexcept {
 
 std::string source_config_dir() { return MBEMU_SOURCE_CONFIG_DIR; }
 
+std::string installed_config_dir() {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) return {};
+  const fs::path dir = exe.parent_path() / ".." / MBEMU_INSTALL_DATADIR / "mbemu" / "config";
+  if (!fs::is_directory(dir / "sonars", ec)) return {};
+  return fs::weakly_canonical(dir, ec).string();
+}
+
 namespace {
 
 DetectionMode parse_detection(const detail::YamlMap& m, const std::string& key,
@@ -171,6 +181,8 @@ std::string find_preset(const std::string& name_or_path, const std::vector<std::
     throw model::ConfigError(referrer, 0, "sonar", "no preset file '" + name_or_path + "'");
   }
   std::vector<std::string> dirs = config_dirs;
+  if (const std::string installed = installed_config_dir(); !installed.empty())
+    dirs.push_back(installed);
   if (!source_config_dir().empty()) dirs.push_back(source_config_dir());
   std::string tried;
   for (const std::string& d : dirs) {

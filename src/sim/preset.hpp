@@ -81,12 +81,16 @@ void validate_preset(const SonarPreset& preset, const std::string& name);
 
 /// The preset file for a name or path: a path (with '/' or ending in .yaml) as given; a name
 /// ("em2040") looked up as <dir>/sonars/<name>.yaml in each of `config_dirs`, then in the
-/// source tree's config/. Throws model::ConfigError (file = `referrer`) when not found.
+/// installed config/ (installed_config_dir), then in the source tree's config/. Throws
+/// model::ConfigError (file = `referrer`) when not found.
 [[nodiscard]] std::string find_preset(const std::string& name_or_path,
                                       const std::vector<std::string>& config_dirs,
                                       const std::string& referrer = "");
 /// The source tree's config directory (for the built-in lookup).
 [[nodiscard]] std::string source_config_dir();
+/// The installed config directory of the running program: <its bin/>/../share/mbemu/config
+/// (cmake --install, docs/install.md), or "" when there is none (a build tree).
+[[nodiscard]] std::string installed_config_dir();
 
 [[nodiscard]] const char* to_string(BeamSpacing s) noexcept;
 [[nodiscard]] const char* to_string(DetectionMode m) noexcept;

@@ -6,12 +6,21 @@
 
 #include <catch2/catch.hpp>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <memory>
+#include <string>
 
 #include "src/daemon/clock.hpp"
 #include "src/daemon/daemon.hpp"
 #include "tests/daemon/doubles.hpp"
+#include "tests/daemon/e2e_support.hpp"
+#include "tests/skip.hpp"
 
 using mbemu::daemon::Daemon;
 using mbemu::daemon::DaemonConfig;
@@ -204,4 +213,66 @@ TEST_CASE("Shutdown waits for pings in flight and closes every output", "[daemon
   const std::size_t n = rig.out->pings.size();
   rig.run_to(kT0 + 2'000 * kMs);
   CHECK(rig.out->pings.size() == n);
+}
+
+namespace {
+
+/// Runs a daemon with status.console_status for 3 s of simulated time (three status ticks, then
+/// shutdown) with its stdout on `fd`; stdout is restored afterwards.
+void run_console_daemon_with_stdout_on(int fd) {
+  std::fflush(stdout);
+  const int saved = ::dup(STDOUT_FILENO);
+  ::dup2(fd, STDOUT_FILENO);
+  {
+    DaemonConfig c = base_config();
+    c.status.console_status = true;
+    Rig rig(c);
+    rig.run_to(kT0 + 100 * kMs);
+    rig.daemon->start();
+    rig.run_to(kT0 + 3'000 * kMs);
+    rig.daemon->shutdown(nullptr);
+    mbemu::test::settle(rig.io, *rig.daemon);
+  }
+  std::fflush(stdout);
+  ::dup2(saved, STDOUT_FILENO);
+  ::close(saved);
+}
+
+}  // namespace
+
+TEST_CASE("The console status line is not written when stdout is not a terminal", "[daemon]") {
+  // A service's journal, or a redirected file: no carriage-return status lines in it.
+  const auto dir = mbemu::test::temp_dir("mbemu-console");
+  const auto file = dir / "stdout.txt";
+  const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  REQUIRE(fd >= 0);
+  run_console_daemon_with_stdout_on(fd);
+  ::close(fd);
+  const auto bytes = mbemu::test::read_file(file);
+  const std::string text(bytes.begin(), bytes.end());
+  CHECK(text.find("pings") == std::string::npos);
+  CHECK(text.find('\r') == std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("The console status line is written when stdout is a terminal", "[daemon]") {
+  const int master = ::posix_openpt(O_RDWR | O_NOCTTY);
+  if (master < 0 || ::grantpt(master) != 0 || ::unlockpt(master) != 0) {
+    if (master >= 0) ::close(master);
+    MBEMU_SKIP("no pseudo-terminal here (posix_openpt)");
+  }
+  const int terminal = ::open(::ptsname(master), O_RDWR | O_NOCTTY);
+  REQUIRE(terminal >= 0);
+  run_console_daemon_with_stdout_on(terminal);
+  ::close(terminal);
+  ::fcntl(master, F_SETFL, ::fcntl(master, F_GETFL) | O_NONBLOCK);
+  std::string text;
+  char buf[4096];
+  for (int i = 0; i < 64; ++i) {  // what the daemon wrote is already in the terminal's buffer
+    const ssize_t n = ::read(master, buf, sizeof buf);
+    if (n <= 0) break;
+    text.append(buf, static_cast<std::size_t>(n));
+  }
+  ::close(master);
+  CHECK(text.find("\r\033[Kpinging | pings") != std::string::npos);
 }

@@ -26,3 +26,13 @@ foreach(mode kmall s7k three)
   set_tests_properties(${name_${mode}} PROPERTIES SKIP_REGULAR_EXPRESSION "MBEMU-SKIPPED:"
     TIMEOUT 400 LABELS "interop;slow")
 endforeach()
+
+# The installed copy and the .deb (install_check.sh, docs/install.md): cmake --install into a
+# temporary prefix and the installed mbemud run on its installed configuration; cpack's .deb
+# (control fields, file list); systemd-analyze verify on the unit. Nothing is installed system-wide.
+foreach(mode prefix deb unit)
+  add_test(NAME install_${mode}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_check.sh ${mode} ${PROJECT_BINARY_DIR})
+  set_tests_properties(install_${mode} PROPERTIES SKIP_REGULAR_EXPRESSION "MBEMU-SKIPPED:"
+    TIMEOUT 300 LABELS install RESOURCE_LOCK mbemu_install_staging)
+endforeach()
