@@ -1,5 +1,6 @@
 #include "src/daemon/config.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -7,6 +8,7 @@
 #include <set>
 #include <sstream>
 #include <string_view>
+#include <vector>
 
 #include <yaml-cpp/yaml.h>
 
@@ -22,6 +24,13 @@ int line_of(const YAML::Node& n) noexcept {
   return m.line >= 0 ? m.line + 1 : 0;
 }
 
+/// What child() gives for an absent key. Made once: each YAML::Node(Undefined) allocates a
+/// memory holder and a node. Only ever copied (copies share it; nothing assigns through them).
+const YAML::Node& undefined_node() {
+  static const YAML::Node undefined(YAML::NodeType::Undefined);
+  return undefined;
+}
+
 /// One mapping being read: remembers the keys it consumed so that finish() rejects the rest.
 class MapReader {
  public:
@@ -30,20 +39,24 @@ class MapReader {
     if (node_ && !node_.IsNull() && !node_.IsMap())
       throw ConfigError(file_, line_of(node_), path_, "expected a mapping of keys");
     line_ = node_ && !node_.IsNull() ? line_of(node_) : parent_line;
+    // The mapping's scalar keys, read once: yaml-cpp's lookup by key converts every key of the
+    // mapping to a string on each call, and most lookups are of absent keys (defaults).
+    if (node_ && node_.IsMap()) {
+      entries_.reserve(node_.size());
+      for (const auto& kv : node_)
+        if (kv.first.IsScalar()) entries_.push_back({kv.first.Scalar(), kv.second});
+    }
   }
 
   [[nodiscard]] std::string key_path(std::string_view key) const {
     return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
   }
-  [[nodiscard]] bool has(std::string_view key) const {
-    const YAML::Node& n = node_;  // const access never inserts
-    return n && n.IsMap() && n[std::string(key)];
-  }
+  [[nodiscard]] bool has(std::string_view key) const { return find(key) != nullptr; }
+  /// `key` must outlive the reader (every caller passes a string literal): seen_ keeps the view.
   [[nodiscard]] YAML::Node child(std::string_view key) {
-    seen_.insert(std::string(key));
-    const YAML::Node& n = node_;  // const access never inserts
-    if (!n || !n.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
-    return n[std::string(key)];
+    if (std::find(seen_.begin(), seen_.end(), key) == seen_.end()) seen_.push_back(key);
+    const YAML::Node* n = find(key);
+    return n != nullptr ? *n : undefined_node();
   }
   [[nodiscard]] int line() const noexcept { return line_; }
   [[nodiscard]] const std::string& file() const noexcept { return file_; }
@@ -55,7 +68,11 @@ class MapReader {
 
   template <typename T>
   T scalar(std::string_view key, T fallback) {
-    const YAML::Node n = child(key);
+    return scalar_of<T>(child(key), key, std::move(fallback));
+  }
+  /// The value of `n`, the child at `key` (looked up once by the caller).
+  template <typename T>
+  T scalar_of(const YAML::Node& n, std::string_view key, T fallback) const {
     if (!n) return fallback;
     if (!n.IsScalar()) fail(key, n, "expected a single value");
     try {
@@ -67,7 +84,7 @@ class MapReader {
 
   double number(std::string_view key, double fallback, double lo, double hi) {
     const YAML::Node n = child(key);
-    const double v = scalar<double>(key, fallback);
+    const double v = scalar_of<double>(n, key, fallback);
     if (!std::isfinite(v) || v < lo || v > hi) {
       std::ostringstream os;
       os << "value " << v << " is out of range [" << lo << ", " << hi << "]";
@@ -78,7 +95,7 @@ class MapReader {
 
   long long integer(std::string_view key, long long fallback, long long lo, long long hi) {
     const YAML::Node n = child(key);
-    const long long v = scalar<long long>(key, fallback);
+    const long long v = scalar_of<long long>(n, key, fallback);
     if (v < lo || v > hi) {
       std::ostringstream os;
       os << "value " << v << " is out of range [" << lo << ", " << hi << "]";
@@ -94,7 +111,7 @@ class MapReader {
   /// One of `choices` (the first is the default).
   std::string choice(std::string_view key, std::initializer_list<std::string_view> choices) {
     const YAML::Node n = child(key);
-    const std::string v = scalar<std::string>(key, std::string(*choices.begin()));
+    const std::string v = scalar_of<std::string>(n, key, std::string(*choices.begin()));
     for (std::string_view c : choices)
       if (v == c) return v;
     std::string list;
@@ -111,11 +128,22 @@ class MapReader {
     if (!node_ || !node_.IsMap()) return;
     for (const auto& kv : node_) {
       const std::string k = kv.first.as<std::string>();
-      if (seen_.count(k) == 0) throw ConfigError(file_, line_of(kv.first), key_path(k), "unknown key");
+      if (std::find(seen_.begin(), seen_.end(), k) == seen_.end()) throw ConfigError(file_, line_of(kv.first), key_path(k), "unknown key");
     }
   }
 
  private:
+  struct Entry {
+    std::string key;
+    YAML::Node value;
+  };
+  /// The value of the first entry with this key (as yaml-cpp's lookup), nullptr when absent.
+  [[nodiscard]] const YAML::Node* find(std::string_view key) const noexcept {
+    for (const Entry& e : entries_)
+      if (e.key == key) return &e.value;
+    return nullptr;
+  }
+
   template <typename T>
   static const char* type_word() {
     if constexpr (std::is_same_v<T, bool>) return "true or false";
@@ -128,7 +156,8 @@ class MapReader {
   const std::string& file_;
   std::string path_;
   int line_ = 0;
-  std::set<std::string> seen_;
+  std::vector<Entry> entries_;           ///< the mapping's scalar keys and their values
+  std::vector<std::string_view> seen_;  ///< keys consumed (a few dozen: a linear search)
 };
 
 std::string resolve(const std::string& base_dir, const std::string& p) {
