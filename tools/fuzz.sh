@@ -25,7 +25,7 @@ declare -A max_len_bytes=([kmall]=2048 [all]=4096 [s7k]=2048 [s7k_frames]=2048 [
 # The project's build dependencies, then clang and its libFuzzer runtime (only for fuzzing).
 tools/setup.sh --deps-only
 missing=()
-for p in clang libclang-rt-14-dev python3; do
+for p in clang libclang-rt-14-dev python3 time; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
 if [[ ${#missing[@]} -gt 0 ]]; then
@@ -42,7 +42,11 @@ cmake -S . -B "$build" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=
 cmake --build "$build" -j 2 --target "${targets[@]/#/fuzz_}"
 
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-export ASAN_OPTIONS=alloc_dealloc_mismatch=0
+# While fuzzing, ASan records no allocation stacks and keeps a 16 MiB quarantine: the stack
+# depot and fresh quarantine pages cost config_yaml (yaml-cpp allocates per node) a third of its
+# CPU. A finding is re-run below with the full reports (allocation and free stacks).
+full_asan=alloc_dealloc_mismatch=0
+export ASAN_OPTIONS=$full_asan:malloc_context_size=0:quarantine_size_mb=16
 summary=()
 for t in "${targets[@]}"; do
   corpus=fuzz/corpus/$t
@@ -57,11 +61,15 @@ for t in "${targets[@]}"; do
   max_len=${max_len_bytes[$t]:-16384}
   echo "fuzz: $t for ${seconds}s, inputs up to $max_len bytes"
   rc=0
-  nice -n 19 "$build/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  # CPU seconds too: on a shared machine at nice 19 exec/s measures the load as much as the target.
+  nice -n 19 /usr/bin/time -o "$build/logs/$t.cpu" -f "%U %S" \
+    "$build/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
     -max_len="$max_len" -print_final_stats=1 -artifact_prefix="$crashes/" "$new" "$corpus" \
     >"$log" 2>&1 || rc=$?
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
+  cpu_s=$(awk '/^[0-9.]+ [0-9.]+$/ {print $1 + $2}' "$build/logs/$t.cpu" | tail -1)
+  cpu_rate=$(awk -v n="${execs:-0}" -v s="${cpu_s:-0}" 'BEGIN { if (s > 0) printf "%.0f", n / s; else print 0 }')
   cov=$(grep -o 'cov: [0-9]* ft: [0-9]*' "$log" | tail -1 || true)
   # Minimise: keep the smallest set of inputs that covers the edges corpus and new inputs cover
   # (-use_counters=0: hit counts are left for the next run to find again; this keeps the
@@ -76,10 +84,16 @@ for t in "${targets[@]}"; do
   else
     echo "fuzz: $t: merge failed (see $build/logs/$t.merge.log); corpus left as it was"
   fi
-  line="$t: ${execs:-0} executions in ${seconds}s (${rate:-0}/s), ${cov:-no coverage}, corpus $(ls "$corpus" | wc -l) inputs"
+  line="$t: ${execs:-0} executions in ${seconds}s (${rate:-0}/s; ${cpu_s:-?} CPU s, ${cpu_rate}/CPU s), ${cov:-no coverage}, corpus $(ls "$corpus" | wc -l) inputs"
   line+=" ($(du -sk --apparent-size "$corpus" | cut -f1) KiB)"
   if [[ $rc -ne 0 ]]; then
     line+=", FOUND a problem (exit $rc): $(ls "$crashes" | tr '\n' ' ')see $log"
+    # The newest finding again, with ASan's allocation and free stacks.
+    finding=$(ls -t "$crashes"/* 2>/dev/null | head -n 1 || true)
+    if [[ -n $finding ]]; then
+      ASAN_OPTIONS=$full_asan "$build/fuzz/fuzz_$t" "$finding" >"$log.full" 2>&1 || true
+      line+=" (full report: $log.full)"
+    fi
   fi
   echo "fuzz: $line"
   summary+=("$line")
