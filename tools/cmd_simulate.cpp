@@ -33,6 +33,7 @@
 #include "src/sim/sonar.hpp"
 #include "src/sim/soundings_csv.hpp"
 #include "tools/cli.hpp"
+#include "tools/water_column_dump.hpp"
 
 namespace mbemu::tools {
 namespace {
@@ -344,6 +345,18 @@ int run(const Args& args) {
     datagrams.push_back(std::move(d));
   }
 
+  // Water column (--water-column, or water_column.enabled in the config): every fan to
+  // DIR/water_column.mbwc (tools/water_column_dump.hpp).
+  const bool with_wc = args.flag("water-column") || cfg.sonar.water_column.enabled;
+  std::unique_ptr<FileOut> wc_file;
+  std::vector<std::uint8_t> wc_bytes;
+  model::WaterColumn wc;
+  std::size_t wc_samples = 0;
+  if (with_wc) {
+    wc_file = std::make_unique<FileOut>(out_dir / "water_column.mbwc");
+    wc_file->write(water_column_dump_header());
+  }
+
   sim::NavBuffer nav(8192, 1.0);
   // The first ping once navigation is flowing; the last before it ends.
   model::UtcNs t = nav_source->start_utc_ns() + 200'000'000;
@@ -365,7 +378,13 @@ int run(const Args& args) {
   while (t <= t_end && (max_pings == 0 || n_pings < static_cast<std::size_t>(max_pings))) {
     // Navigation up to beyond the longest receive time.
     nav_source->feed_until(t + 2 * model::kNsPerSecond + model::seconds_to_ns(2.0 * sonar.next_ping_interval_s()), nav);
-    sonar.ping(t, nav, ping);
+    sonar.ping(t, nav, ping, with_wc ? &wc : nullptr);
+    if (with_wc && !wc.beams.empty()) {
+      wc_bytes.clear();
+      append_water_column_dump(wc, wc_bytes);
+      wc_file->write(wc_bytes);
+      wc_samples += wc.total_samples();
+    }
     rows.clear();
     sim::append_soundings_csv(ping, sonar.last_truth(), rows);
     csv.write(rows);
@@ -396,6 +415,7 @@ int run(const Args& args) {
       throw std::runtime_error("completing " + d.path.string() + " failed");
   }
   csv.close();
+  if (wc_file) wc_file->close();
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   const double sim_s = model::seconds_between(t_first, t);
   if (tty) std::fputc('\n', stderr);
@@ -408,6 +428,9 @@ int run(const Args& args) {
               cfg.preset_file.c_str(), cfg.sonar.preset.beams_per_swath,
               cfg.sonar.preset.rays_per_beam, static_cast<unsigned long long>(cfg.sonar.seed),
               out_dir.string().c_str());
+  if (with_wc)
+    std::printf("water column: %zu samples (%zu per ping) in %s\n", wc_samples,
+                n_pings ? wc_samples / n_pings : 0, (out_dir / "water_column.mbwc").string().c_str());
   return 0;
 }
 
@@ -425,6 +448,8 @@ const Registrar registrar{Command{
         {"pings", "N", "stop after N pings (default: the whole line)", false},
         {"formats", "LIST", "datagram files: kmall,all,s7k (default all three; none)", false},
         {"tracer", "METHOD", "ray-seabed intersection: hasrm (default), dasrm or bvh", false},
+        {"water-column", "", "also simulate every ping's water column (the config's water_column "
+                             "section) into DIR/water_column.mbwc", false},
     },
     run}};
 

@@ -11,6 +11,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "src/model/config_error.hpp"
+#include "src/sim/water_column_yaml.hpp"
 
 namespace mbemu::daemon {
 namespace {
@@ -404,6 +405,7 @@ DaemonConfig read_root(const YAML::Node& root, const std::string& name, const st
       m.fail("sounder_name", m.child("sounder_name"), "no ',', '*', '$' or line breaks");
     m.finish();
   }
+  c.water_column = sim::read_water_column(top.child("water_column"), name);
   {
     MapReader m = top.map("faults");
     auto& f = c.faults;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "protocols/kmall/format.hpp"
+#include "src/sim/water_column.hpp"
 
 namespace mbemu::daemon {
 
@@ -248,6 +249,10 @@ struct DaemonConfig {
   FaultConfig faults;
   StatusConfig status;
   ClockConfig clock;
+  /// `water_column:` (sim/water_column.hpp, config/schema.md). In mbemud this section is the
+  /// sonar's (a simulation_file's own water_column is not used); `enabled` is the start value of
+  /// the run-time switch ControlState::water_column.
+  sim::WaterColumnConfig water_column;
   bool operator==(const DaemonConfig&) const = default;
 };
 

@@ -173,6 +173,7 @@ void encode_controls(const ControlState& s, std::span<std::uint8_t> coils,
   coils[reg::kCoilNavDropout] = s.faults.nav_dropout ? 1 : 0;
   coils[reg::kCoilResetCounters] = 0;
   coils[reg::kCoilRecording] = s.recording ? 1 : 0;
+  coils[reg::kCoilWaterColumn] = s.water_column ? 1 : 0;
   holding[reg::kHoldMaxRateCentiHz] = scaled_u16(s.max_rate_hz, 100.0);
   holding[reg::kHoldFixedIntervalMs] = scaled_u16(s.fixed_interval_s, 1000.0);
   holding[reg::kHoldMaxAnglePortDeciDeg] = scaled_u16(s.max_angle_port_deg, 10.0);
@@ -188,6 +189,7 @@ void decode_controls(std::span<const std::uint8_t> coils, std::span<const std::u
   s.pinging = coils[reg::kCoilPinging] != 0;
   s.faults.nav_dropout = coils[reg::kCoilNavDropout] != 0;
   s.recording = coils[reg::kCoilRecording] != 0;
+  s.water_column = coils[reg::kCoilWaterColumn] != 0;
   s.max_rate_hz = holding[reg::kHoldMaxRateCentiHz] / 100.0;
   s.fixed_interval_s = holding[reg::kHoldFixedIntervalMs] / 1000.0;
   s.max_angle_port_deg = holding[reg::kHoldMaxAnglePortDeciDeg] / 10.0;

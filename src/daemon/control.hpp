@@ -21,6 +21,7 @@ struct ControlState {
   double max_angle_stbd_deg = 0.0;
   FaultConfig faults;
   bool recording = true;  ///< the recording outputs write (off: each file closed complete)
+  bool water_column = false;  ///< pings compute and send their water column (from the next ping)
 };
 
 /// What the daemon reports (input registers, the status line).
@@ -48,7 +49,8 @@ constexpr int kCoilPinging = 0;
 constexpr int kCoilNavDropout = 1;
 constexpr int kCoilResetCounters = 2;  ///< write 1: clear the error counters; reads 0
 constexpr int kCoilRecording = 3;      ///< 1: the recording outputs write; 0: paused
-constexpr int kCoilCount = 4;
+constexpr int kCoilWaterColumn = 4;    ///< 1: pings carry water column (from the next ping)
+constexpr int kCoilCount = 5;
 // Holding registers (3, 6, 16, 23). Scaled integers; ranges are checked, a value outside is
 // refused with exception 3 (illegal data value) and counted.
 constexpr int kHoldMaxRateCentiHz = 0;     ///< 0..10000: 0.01 Hz; 0 = no limit

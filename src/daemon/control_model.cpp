@@ -33,7 +33,7 @@ const char* control_source_name(ControlSource s) noexcept {
 bool ControlChange::empty() const noexcept {
   return !pinging && !max_rate_hz && !fixed_interval_s && !max_angle_port_deg &&
          !max_angle_stbd_deg && !nav_dropout && !svp_bias_m_s && !roll_bias_deg &&
-         !pitch_bias_deg && !datagram_loss_percent && !recording;
+         !pitch_bias_deg && !datagram_loss_percent && !recording && !water_column;
 }
 
 ControlChange control_diff(const ControlState& from, const ControlState& to) noexcept {
@@ -54,6 +54,7 @@ ControlChange control_diff(const ControlState& from, const ControlState& to) noe
   if (differs(f.datagram_loss_percent, t.datagram_loss_percent))
     c.datagram_loss_percent = t.datagram_loss_percent;
   if (from.recording != to.recording) c.recording = to.recording;
+  if (from.water_column != to.water_column) c.water_column = to.water_column;
   return c;
 }
 
@@ -65,6 +66,7 @@ ControlState controls_from_config(const DaemonConfig& c) noexcept {
   s.max_angle_port_deg = c.sonar.max_angle_port_deg;
   s.max_angle_stbd_deg = c.sonar.max_angle_stbd_deg;
   s.faults = c.faults;
+  s.water_column = c.water_column.enabled;
   return s;
 }
 
@@ -91,6 +93,7 @@ bool ControlModel::apply(const ControlChange& change, ControlSource source) {
   take(change.pitch_bias_deg, next.faults.pitch_bias_deg);
   take(change.datagram_loss_percent, next.faults.datagram_loss_percent);
   take(change.recording, next.recording);
+  take(change.water_column, next.water_column);
   if (control_diff(state_, next).empty()) return false;
   const ControlState before = state_;
   state_ = next;
@@ -98,7 +101,8 @@ bool ControlModel::apply(const ControlChange& change, ControlSource source) {
   MBEMU_LOG(LogLevel::info,
             "controls (" << control_source_name(source) << "): pinging "
                          << (c.pinging ? "on" : "off") << ", recording "
-                         << (c.recording ? "on" : "off") << ", max rate " << c.max_rate_hz
+                         << (c.recording ? "on" : "off") << ", water column "
+                         << (c.water_column ? "on" : "off") << ", max rate " << c.max_rate_hz
                          << " Hz, interval " << c.fixed_interval_s << " s, swath "
                          << c.max_angle_port_deg << "/" << c.max_angle_stbd_deg
                          << " deg, faults: nav dropout " << c.faults.nav_dropout << ", svp bias "

@@ -43,6 +43,7 @@ struct ControlChange {
   std::optional<double> pitch_bias_deg;
   std::optional<double> datagram_loss_percent;
   std::optional<bool> recording;
+  std::optional<bool> water_column;
   [[nodiscard]] bool empty() const noexcept;
 };
 

@@ -153,6 +153,17 @@ void Daemon::on_done(PingJob& job) {
     }
   }
   ++counters_.pings_out;
+  if (job.has_water_column) {
+    // Late (computed after the next ping was due): its water column is dropped and counted; the
+    // bathymetry above went out.
+    const model::UtcNs late_ns = model::seconds_to_ns(std::max(job.next_interval_s, 1e-3));
+    if (job.computed_utc_ns - job.request.deadline_utc_ns > late_ns) {
+      ++counters_.water_column_late;
+    } else {
+      for (auto& o : outputs_) o->water_column(job.water_column);
+      ++counters_.water_column_out;
+    }
+  }
   const model::UtcNs sent = clock_.now_utc_ns();
   timing_.send_after_compute.add(sent - job.computed_utc_ns);
   timing_.send_after_deadline.add(sent - job.request.deadline_utc_ns);
@@ -310,6 +321,7 @@ void Daemon::reset_error_counters() noexcept {
   counters_.nav_invalid = 0;
   counters_.nav_out_of_order = 0;
   counters_.svp_rejected = 0;
+  counters_.water_column_late = 0;
   MBEMU_LOG(LogLevel::info, "controls: daemon error counters reset");
 }
 

@@ -64,6 +64,8 @@ Environment load_environment(const DaemonConfig& c) {
     env.sonar_source = preset_path;
   }
   env.sonar.installation.ship_name = c.sonar.ship_name;
+  env.sonar.water_column = c.water_column;
+  sim::validate_water_column(env.sonar.water_column, env.sonar.preset, c.file);
   check_vendor_formats(c, env.sonar.preset, env.sonar_source);
 
   // Water.
@@ -101,7 +103,11 @@ std::unique_ptr<KongsbergCommands> make_kongsberg_commands(const DaemonConfig& c
     change.recording = on;
     d.control().apply(change, ControlSource::kcontroller);
   };
-  // The water column cannot be switched at run time yet: 460/461 not_emulated.
+  h.set_water_column = [&d](bool on) {
+    ControlChange change;
+    change.water_column = on;
+    d.control().apply(change, ControlSource::kcontroller);
+  };
   h.data_destination = cfg.outputs.kmall_udp.destination;
   SounderIdentity who;
   who.type = "EM" + std::to_string(inst.model_number);

@@ -23,6 +23,7 @@
 #include "src/daemon/control.hpp"
 #include "src/model/ping.hpp"
 #include "src/model/svp.hpp"
+#include "src/model/water_column.hpp"
 
 namespace mbemu::daemon {
 
@@ -43,6 +44,10 @@ struct PingRequest {
 struct PingJob {
   PingRequest request;
   model::Ping ping;
+  /// The ping's water column (one receive fan), when request.controls.water_column asked for it
+  /// and the engine computed it (has_water_column).
+  model::WaterColumn water_column;
+  bool has_water_column = false;
   bool nav_valid = false;           ///< the engine had usable navigation at transmit
   double next_interval_s = 0.0;     ///< the engine's physical interval after this ping
   model::UtcNs computed_utc_ns = 0; ///< when the computation finished (daemon clock)

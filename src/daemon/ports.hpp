@@ -16,6 +16,7 @@
 #include "src/model/nav.hpp"
 #include "src/model/ping.hpp"
 #include "src/model/svp.hpp"
+#include "src/model/water_column.hpp"
 
 namespace mbemu::daemon {
 
@@ -81,6 +82,11 @@ class Output {
   virtual void position(const model::PositionSample& fix) = 0;
   virtual void attitude(std::span<const model::AttitudeSample> samples) = 0;
   virtual void svp(const model::SoundVelocityProfile& profile) = 0;
+  /// One receive fan's water column of the ping just handed to ping() (one call per fan, only
+  /// while ControlState::water_column is on and the ping was not late). Outputs that carry no
+  /// water column ignore it (the default); the daemon counts every fan it hands over
+  /// (DaemonCounters::water_column_out).
+  virtual void water_column(const model::WaterColumn& /*fan*/) {}
   /// A clock message the sonar clock used (KMALL #SCL, .all 'C'; 7k has none: ignored).
   virtual void clock(const model::ClockSample& /*clock*/) {}
   /// The recording control (ControlState::recording): a recording closes its file complete when

@@ -50,8 +50,11 @@ void SimEngine::compute(PingJob& job) noexcept {
     svp_version_ = r.svp_version;
     svp_bias_m_s_ = f.svp_bias_m_s;
   }
-  const sim::PingStatus st = sonar_->ping(r.t_utc_ns, *nav_, job.ping);
+  const bool want_wc = r.controls.water_column;
+  const sim::PingStatus st =
+      sonar_->ping(r.t_utc_ns, *nav_, job.ping, want_wc ? &job.water_column : nullptr);
   job.nav_valid = st == sim::PingStatus::ok;
+  job.has_water_column = want_wc && job.nav_valid && !job.water_column.beams.empty();
   apply_swath_limit(job.ping, r.controls.max_angle_port_deg, r.controls.max_angle_stbd_deg);
   job.next_interval_s = sonar_->next_ping_interval_s();
 }

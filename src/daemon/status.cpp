@@ -129,6 +129,9 @@ std::string format_status_log(const StatusView& v) {
     }
   }
   if (c.svp_rejected) os << " | profiles rejected " << c.svp_rejected;
+  if (c.water_column_out != 0 || c.water_column_late != 0)
+    os << " | water column " << c.water_column_out << " fans, " << c.water_column_late
+       << " late (dropped)";
   return os.str();
 }
 

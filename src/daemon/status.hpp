@@ -43,6 +43,9 @@ struct DaemonCounters {
   std::uint64_t injected_losses = 0;
   std::uint64_t reloads = 0;
   std::uint64_t zda_ignored = 0;     ///< clock messages not used (source system, other input)
+  std::uint64_t water_column_out = 0;   ///< water-column fans handed to the outputs
+  std::uint64_t water_column_late = 0;  ///< fans dropped: their ping was computed late (its
+                                        ///< bathymetry still went out)
 };
 
 /// Pings per second between two status ticks.

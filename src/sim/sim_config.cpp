@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "src/sim/water_column_yaml.hpp"
 #include "src/sim/yaml_reader.hpp"
 
 namespace mbemu::sim {
@@ -162,8 +163,10 @@ SimulationConfig parse_simulation_config(const std::string& text, const std::str
   if (c.sonar.water.ph < 7.0 || c.sonar.water.ph > 9.0) w.fail("ph", "must be in 7 .. 9");
   w.only({"temperature_c", "salinity_psu", "ph"});
   c.sonar.errors = read_errors(m.map("errors"));
+  c.sonar.water_column = read_water_column(doc["water_column"], name);
+  validate_water_column(c.sonar.water_column, c.sonar.preset, name);
   m.only({"sonar", "rays_per_beam", "beams_per_swath", "frequency_hz", "detection", "seed",
-          "trace_threads", "installation", "water", "errors", "description"});
+          "trace_threads", "installation", "water", "errors", "description", "water_column"});
   return c;
 }
 

@@ -133,7 +133,9 @@ void Sonar::rebuild_sonar_svp() {
                                  : core::SvpLayers::constant(speed.front());
 }
 
-PingStatus Sonar::ping(model::UtcNs t_tx, const NavBuffer& nav, model::Ping& out) noexcept {
+PingStatus Sonar::ping(model::UtcNs t_tx, const NavBuffer& nav, model::Ping& out,
+                       model::WaterColumn* water_column) noexcept {
+  if (water_column != nullptr) water_column->clear();
   Impl& m = *impl_;
   const SonarPreset& p = config_.preset;
   const model::Installation& inst = config_.installation;

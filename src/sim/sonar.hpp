@@ -56,6 +56,7 @@
 #include "src/sim/error_model.hpp"
 #include "src/sim/nav_buffer.hpp"
 #include "src/sim/preset.hpp"
+#include "src/sim/water_column.hpp"
 
 namespace mbemu::sim {
 
@@ -79,6 +80,9 @@ struct SonarConfig {
   /// the attitude (true attitude for the truth, measured for the sonar). False: they are the
   /// reference point's.
   bool positions_at_antenna = false;
+  /// The water column (sim/water_column.hpp): its targets and how its samples are made. Whether
+  /// a ping computes it is the caller's choice per ping (ping()'s water_column argument).
+  WaterColumnConfig water_column;
 };
 
 /// The truth behind one beam of the last ping: where the detection really was.
@@ -109,7 +113,10 @@ class Sonar {
 
   /// Simulates the ping whose first transmit pulse is at t_utc_ns into `out` (cleared first,
   /// capacity kept). Never throws.
-  PingStatus ping(model::UtcNs t_utc_ns, const NavBuffer& nav, model::Ping& out) noexcept;
+  /// With `water_column` not null, also computes the ping's water column (one receive fan) into
+  /// it (sim/water_column.hpp; cleared first, capacity kept); it stays empty for nav_invalid.
+  PingStatus ping(model::UtcNs t_utc_ns, const NavBuffer& nav, model::Ping& out,
+                  model::WaterColumn* water_column = nullptr) noexcept;
 
   /// Seconds from the last ping to the next: the longest two-way travel time of the last ping
   /// plus the preset's overhead, at least 1 / max_ping_rate_hz; divided by the swath count for

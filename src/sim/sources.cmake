@@ -9,6 +9,7 @@ list(APPEND MBEMU_SIM_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/acoustics.cpp
   ${CMAKE_CURRENT_LIST_DIR}/sonar.cpp
   ${CMAKE_CURRENT_LIST_DIR}/water_column.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/water_column_yaml.cpp
   ${CMAKE_CURRENT_LIST_DIR}/sim_config.cpp
   ${CMAKE_CURRENT_LIST_DIR}/soundings_csv.cpp)
 set_source_files_properties(${CMAKE_CURRENT_LIST_DIR}/preset.cpp PROPERTIES

@@ -246,7 +246,7 @@ void WaterColumnSim::add_seabed(const WaterColumnInput& in, const WaterColumnBea
   const double sl_lin = db_to_lin(preset_.source_level_db);
   const double alpha_np_per_m = 2.0 * in.absorption_db_per_km * 2.302585092994046 * 1e-4;
   for (std::uint32_t k = 0; k < b.num_echoes; ++k) {
-    const RayEcho& e = in.echoes[b.first_echo + k];
+    const SeabedArrival& e = in.echoes[b.first_echo + k];
     if (!(e.twtt_s > 0.0) || !std::isfinite(e.twtt_s)) continue;
     const double r = std::max(e.path_m, 1.0);
     const double c_mean = 2.0 * r / e.twtt_s;

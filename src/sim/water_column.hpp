@@ -53,6 +53,7 @@ namespace mbemu::sim {
 struct SvPoint {
   double depth_m = 0.0;
   double sv_db = -90.0;
+  bool operator==(const SvPoint&) const = default;
 };
 
 /// A point scatterer (a wreck's mast, a mooring float, an ROV), geo-referenced.
@@ -61,6 +62,7 @@ struct PointTarget {
   double lon_deg = 0.0;
   double depth_m = 0.0;  ///< below the water surface
   double ts_db = -20.0;  ///< target strength (dB re 1 m^2)
+  bool operator==(const PointTarget&) const = default;
 };
 
 /// A fish school: an ellipsoid of scatterers (fish) at a density, placed once from the seed.
@@ -74,6 +76,7 @@ struct FishSchool {
   double heading_deg = 0.0;       ///< of the long axis, grid north = 0, clockwise
   double density_per_m3 = 0.5;    ///< fish per cubic metre (at most 20 000 fish per school)
   double ts_db = -45.0;           ///< one fish
+  bool operator==(const FishSchool&) const = default;
 };
 
 /// A gas seep: bubbles leave the source at a steady rate, rise at rise_speed_m_s and drift with
@@ -89,6 +92,7 @@ struct GasPlume {
   double bubbles_per_m = 4.0;     ///< along the column (release rate = this x rise speed)
   double radius_m = 0.5;          ///< horizontal spread of the bubbles about the column
   double ts_db = -50.0;           ///< one bubble
+  bool operator==(const GasPlume&) const = default;
 };
 
 /// The `water_column:` section (daemon and simulate configuration; config/schema.md).
@@ -122,7 +126,7 @@ void validate_water_column(const WaterColumnConfig& config, const SonarPreset& p
                            const std::string& file);
 
 /// One ray's seabed arrival, as the sonar's trace and echo stage found it.
-struct RayEcho {
+struct SeabedArrival {
   double twtt_s = 0.0;          ///< two-way travel time (s)
   double path_m = 0.0;          ///< one-way arc length (m)
   double incidence_rad = 0.0;   ///< from the seabed normal
@@ -147,7 +151,7 @@ struct WaterColumnInput {
   Eigen::Vector3d along_axis_ned = Eigen::Vector3d::UnitX();  ///< transmit array's along axis
   double absorption_db_per_km = 60.0;
   std::span<const WaterColumnBeamInput> beams;
-  std::span<const RayEcho> echoes;
+  std::span<const SeabedArrival> echoes;
 };
 
 /// A scatterer in the grid frame at the time of a ping.

@@ -20,6 +20,7 @@ mbemu_add_test(test_daemon
     test_nav_inputs.cpp
     test_kcontroller.cpp
     test_control_plane.cpp
+    test_water_column_switch.cpp
   LIBS mbemu::daemon mbemu_modbus)
 add_dependencies(test_daemon mbemud)  # the SIGTERM test runs the executable
 add_dependencies(test_daemon mbemu)   # test_control_plane runs `mbemu decode`

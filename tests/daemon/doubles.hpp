@@ -41,6 +41,20 @@ class FlatEngine final : public daemon::PingEngine {
     s.invalid_reason = job.nav_valid ? model::InvalidReason::none : model::InvalidReason::nav_invalid;
     p.soundings.push_back(s);
     job.next_interval_s = interval_s_;
+    // Water column when the controls ask for it: one beam, its bottom at 50 m.
+    job.water_column.clear();
+    job.has_water_column = job.request.controls.water_column;
+    if (job.has_water_column) {
+      model::WaterColumn& wc = job.water_column;
+      wc.ping_counter = p.ping_counter;
+      wc.t_utc_ns = p.t_utc_ns;
+      wc.sample_rate_hz = 10'000.0F;
+      model::WaterColumnBeam b;
+      b.num_samples = 700;
+      b.detected_range_samples = 667;
+      wc.beams.push_back(b);
+      wc.amplitude_cdb.assign(b.num_samples, -3000);
+    }
   }
   [[nodiscard]] double initial_interval_s() const noexcept override { return interval_s_; }
 
@@ -58,6 +72,7 @@ struct Captured {
   int installations = 0;
   bool closed = false;
   std::uint64_t losses = 0;
+  std::vector<model::WaterColumn> water_columns;
 };
 
 class CaptureOutput final : public daemon::Output {
@@ -69,6 +84,7 @@ class CaptureOutput final : public daemon::Output {
   void position(const model::PositionSample& f) override { c_->positions.push_back(f); }
   void attitude(std::span<const model::AttitudeSample> s) override { c_->attitudes += s.size(); }
   void svp(const model::SoundVelocityProfile& s) override { c_->svps.push_back(s); }
+  void water_column(const model::WaterColumn& w) override { c_->water_columns.push_back(w); }
   void count_injected_loss() noexcept override { ++c_->losses; }
   [[nodiscard]] daemon::OutputCounters counters() const override {
     daemon::OutputCounters oc;

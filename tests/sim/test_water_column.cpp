@@ -38,7 +38,7 @@ struct FlatFan {
   model::Ping ping;
   core::SvpLayers svp = core::SvpLayers::constant(kC);
   std::vector<sim::WaterColumnBeamInput> beams;
-  std::vector<sim::RayEcho> echoes;
+  std::vector<sim::SeabedArrival> echoes;
   std::vector<double> beam_angle_rad;
 
   FlatFan(const sim::SonarPreset& p, double depth_m, int rays = 25) {
@@ -62,7 +62,7 @@ struct FlatFan {
                 .normalized();
         const double r = depth_m / u.z();
         const double inc = std::acos(u.z());
-        sim::RayEcho e;
+        sim::SeabedArrival e;
         e.twtt_s = 2.0 * r / kC;
         e.path_m = r;
         e.incidence_rad = inc;
