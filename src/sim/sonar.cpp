@@ -24,6 +24,10 @@ struct Sonar::Impl {
   std::unique_ptr<core::TraceScratch> scratch;
   core::Ray sonar_ray;  // the sonar's own ray tracing (reused: no allocation)
   PingWork work;        // per-ray and per-beam arrays of the ping
+  std::unique_ptr<WaterColumnSim> water_column;  // its targets also meet the detection
+  bool has_targets = false;
+  std::vector<WaterColumnBeamInput> wc_beams;    // the water column's inputs (reused)
+  std::vector<SeabedArrival> wc_arrivals;
 };
 
 Sonar::Sonar(SonarConfig config, std::shared_ptr<const core::Tracer> tracer,
@@ -46,6 +50,11 @@ Sonar::Sonar(SonarConfig config, std::shared_ptr<const core::Tracer> tracer,
   m.speckle_engine.seed(derive_seed(config_.seed, kSpeckleStream));
   m.scratch = tracer_->make_scratch();
   m.work.resize(beams, rays);
+  const WaterColumnConfig& wcc = config_.water_column;
+  m.water_column = std::make_unique<WaterColumnSim>(wcc, p, *terrain_, config_.seed, p.source);
+  m.has_targets = !wcc.points.empty() || !wcc.schools.empty() || !wcc.plumes.empty();
+  m.wc_beams.reserve(beams);
+  m.wc_arrivals.reserve(beams * rays);
   // Absorption at mid-water of the depth gate, for the echo levels and the datagrams.
   absorption_db_per_km_ =
       francois_garrison_db_per_km(p.frequency_hz, config_.water.temperature_c,
@@ -154,7 +163,10 @@ PingStatus Sonar::ping(model::UtcNs t_tx, const NavBuffer& nav, model::Ping& out
   launch_in.depth_below_m = depth_below;
   launch_beams(launch_in, beam_angles_, rays_, w.prev_twtt_s, w.steering, w.launches);
   trace_rays(*tracer_, true_svp_, w.launches, w.hits, config_.trace_threads, *m.scratch);
-  seabed_echoes(field, echo_model(p, absorption_db_per_km_), rays_, w.launches, w.hits, w.echoes);
+  const EchoModel echoes = echo_model(p, absorption_db_per_km_);
+  seabed_echoes(field, echoes, rays_, w.launches, w.hits, w.echoes);
+  // Targets in the water where this ping sees them (a strong one can win a beam's detection).
+  if (m.has_targets) (void)m.water_column->scatterers_at(t_tx);
 
   // Per beam: detection, gates, sonar equation, the sonar's measurement, seabed image.
   // Mean angle between adjacent beams: each beam's share of the seabed image.
@@ -178,12 +190,13 @@ PingStatus Sonar::ping(model::UtcNs t_tx, const NavBuffer& nav, model::Ping& out
       out.soundings.push_back(s);
       w.prev_twtt_s[b] = kNaN;
     };
-    const BeamDetection& d = w.detections[b] = detect_beam(
+    BeamDetection& d = w.detections[b] = detect_beam(
         detection_mode(p, beam_angles_[b]), steer.launched, w.beam_hits(b), w.beam_echoes(b));
     if (d.status != DetectionStatus::detected) {
       reject(d.status == DetectionStatus::no_launch ? model::InvalidReason::no_bottom : d.miss_reason);
       continue;
     }
+    if (m.has_targets) detect_target(d, b, arrays);
     s.detection_method = d.method;
     const double twtt_true = d.twtt_s();
     w.prev_twtt_s[b] = twtt_true;
@@ -222,11 +235,77 @@ PingStatus Sonar::ping(model::UtcNs t_tx, const NavBuffer& nav, model::Ping& out
     longest_twtt_s = std::max(longest_twtt_s, twtt_meas);
   }
 
+  if (water_column != nullptr) fill_water_column(out, arrays, echoes, *water_column);
+
   // Ping timing from the physics: the longest beam's travel time plus overhead.
   const double cycle_s = ping_cycle_s(p, longest_twtt_s, arrays.c_surface_true_m_s);
   next_interval_s_ = cycle_s / static_cast<double>(p.swaths_per_ping);
   out.ping_rate_hz = static_cast<float>(1.0 / cycle_s);
   return PingStatus::ok;
+}
+
+void Sonar::detect_target(BeamDetection& d, std::size_t b, const ArrayGeometry& arrays) noexcept {
+  // A target in front of the seabed and louder than its echo takes the beam's (amplitude)
+  // detection, at its straight range on the beam's mean sound speed.
+  const SonarPreset& p = config_.preset;
+  const EchoLevel seabed = echo_level(p, absorption_db_per_km_, d);
+  const Eigen::Vector3d& axis = impl_->work.launches[b * rays_.size()].dir_ned;
+  const double twtt_s = impl_->water_column->strongest_target_twtt_s(
+      arrays.origin_true_ned, axis, arrays.along_axis_true_ned, d.twtt_s(),
+      seabed.snr_db + p.noise_level_db, seabed.c_mean_m_s, absorption_db_per_km_);
+  if (!std::isfinite(twtt_s)) return;
+  d.t_oneway_s = 0.5 * twtt_s;
+  d.path_m = seabed.c_mean_m_s * d.t_oneway_s;
+  d.p_hit_ned = arrays.origin_true_ned + axis.normalized() * d.path_m;
+  d.incidence_rad = 0.0;  // a target echoes back along the beam
+  d.method = model::DetectionMethod::amplitude;
+}
+
+void Sonar::fill_water_column(const model::Ping& ping, const ArrayGeometry& arrays,
+                              const EchoModel& echoes, model::WaterColumn& out) noexcept {
+  // The water column's inputs from this ping's work: each ray's arrival and backscatter (the
+  // seabed_echoes law), each beam's axis and the sounding's two-way time.
+  Impl& m = *impl_;
+  const PingWork& w = m.work;
+  const std::size_t rays = rays_.size();
+  m.wc_beams.clear();
+  m.wc_arrivals.clear();
+  for (std::size_t b = 0; b < ping.soundings.size(); ++b) {
+    const model::Sounding& s = ping.soundings[b];
+    WaterColumnBeamInput in;
+    in.beam_angle_re_vertical_deg = s.beam_angle_re_vertical_deg;
+    in.axis_dir_ned = w.launches[b * rays].dir_ned;
+    in.detected_twtt_s = s.valid() ? static_cast<double>(s.twtt_s) : kNaN;
+    in.first_echo = static_cast<std::uint32_t>(m.wc_arrivals.size());
+    if (w.steering[b].launched) {
+      const auto hits = w.beam_hits(b);
+      const auto ray_echoes = w.beam_echoes(b);
+      for (std::size_t k = 0; k < rays; ++k) {
+        if (!hits[k].ok()) continue;
+        const double inc = ray_echoes[k].incidence_rad;
+        const double ci = ray_echoes[k].cos_incidence;
+        SeabedArrival a;
+        a.twtt_s = 2.0 * hits[k].t_oneway_s;
+        a.path_m = hits[k].path_m;
+        a.incidence_rad = inc;
+        a.backscatter_lin = echoes.bs_normal_lin * std::exp(-inc * inc * echoes.inv_two_w2_per_rad2) +
+                            echoes.bs_oblique_lin * ci * ci;
+        a.weight = rays_[k].weight;
+        m.wc_arrivals.push_back(a);
+      }
+    }
+    in.num_echoes = static_cast<std::uint32_t>(m.wc_arrivals.size()) - in.first_echo;
+    m.wc_beams.push_back(in);
+  }
+  WaterColumnInput in;
+  in.ping = &ping;
+  in.svp = &true_svp_;
+  in.origin_ned = arrays.origin_true_ned;
+  in.along_axis_ned = arrays.along_axis_true_ned;
+  in.absorption_db_per_km = absorption_db_per_km_;
+  in.beams = m.wc_beams;
+  in.echoes = m.wc_arrivals;
+  m.water_column->compute(in, out);
 }
 
 }  // namespace mbemu::sim

@@ -17,7 +17,11 @@
 //      for the detected travel time (core::point_at_time), from its believed transducer
 //      position, reported re the reference point in the surface frame (x forward, y starboard,
 //      z down, of its measured heading);
-//   7. backscatter per sounding and seabed-image samples.
+//   7. backscatter per sounding and seabed-image samples;
+//   8. on request (ping()'s water_column), the water column of the fan from the same rays and
+//      the soundings' travel times (water_column.hpp); the configured water-column targets take
+//      part in step 5 always: one louder than a beam's seabed echo, in front of it, wins the
+//      beam's detection.
 // Each step is a stage of ping_stages.hpp (one free function each; docs/sim.md lists them);
 // ping() runs them in order and keeps their per-ray and per-beam results in a PingWork.
 // Beams with no seabed (holes, turning rays, out of grid, out of range, low SNR, no navigation)
@@ -61,6 +65,10 @@
 #include "src/sim/water_column.hpp"
 
 namespace mbemu::sim {
+
+struct ArrayGeometry;  // ping_stages.hpp
+struct BeamDetection;
+struct EchoModel;
 
 /// Sea water properties for absorption (Francois-Garrison).
 struct WaterProperties {
@@ -145,6 +153,11 @@ class Sonar {
  private:
   struct Impl;
   void rebuild_sonar_svp();
+  /// A strong target in front of beam b's seabed takes its detection (water_column targets).
+  void detect_target(BeamDetection& d, std::size_t b, const ArrayGeometry& arrays) noexcept;
+  /// The ping's water column from this ping's rays and soundings.
+  void fill_water_column(const model::Ping& ping, const ArrayGeometry& arrays,
+                         const EchoModel& echoes, model::WaterColumn& out) noexcept;
 
   SonarConfig config_;
   std::shared_ptr<const core::Tracer> tracer_;

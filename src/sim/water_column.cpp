@@ -255,13 +255,14 @@ void WaterColumnSim::add_seabed(const WaterColumnInput& in, const WaterColumnBea
     const double area_m2 = r * r * w_al * w_ac / (rays * cos_i);
     // Energy of the patch's echo (intensity x time), spread over pulse + the patch's range
     // extent in time.
-    const double level = sl_lin * e.weight * db_to_lin(e.backscatter_db) * area_m2 *
+    const double level = sl_lin * e.weight * e.backscatter_lin * area_m2 *
                          std::exp(-alpha_np_per_m * r) / (r * r * r * r);
     const double spread_s = tau + 2.0 * r * patch_rad * tan_i / c_mean;
     const double energy = level * tau;
-    auto n0 = static_cast<std::int64_t>(std::lround((e.twtt_s - 0.5 * spread_s) * fs));
-    auto n1 = static_cast<std::int64_t>(std::lround((e.twtt_s + 0.5 * spread_s) * fs));
-    if (n1 <= n0) n1 = n0 + 1;
+    // Sample i is the instant i / fs: the box is centred on the arrival, at least one sample.
+    const double width = std::max(1.0, spread_s * fs);
+    auto n0 = static_cast<std::int64_t>(std::lround(e.twtt_s * fs - 0.5 * (width - 1.0)));
+    auto n1 = n0 + std::max<std::int64_t>(1, std::lround(width));
     if (n0 >= static_cast<std::int64_t>(n) || n1 <= 0) continue;
     const double per_sample = energy * fs / static_cast<double>(n1 - n0);
     n0 = std::max<std::int64_t>(n0, 0);
@@ -423,8 +424,8 @@ void WaterColumnSim::compute(const WaterColumnInput& in, model::WaterColumn& out
         const double g_db = pattern_db(d / dist, q.normalized(), in.along_axis_ned);
         const double level = sl_lin * db_to_lin(s.ts_db + g_db) *
                              std::exp(-alpha_np_per_m * dist) / (dist * dist * dist * dist);
-        const auto n0 = static_cast<std::size_t>(
-            std::max(0L, std::lround((2.0 * t1 - 0.5 * tau) * fs)));
+        const auto n0 = static_cast<std::size_t>(std::max(
+            0L, std::lround(2.0 * t1 * fs - 0.5 * static_cast<double>(pulse_samples - 1))));
         for (std::size_t i = n0; i < std::min(n, n0 + pulse_samples); ++i)
           intensity_[i] += static_cast<float>(level);
       }
@@ -488,8 +489,12 @@ double WaterColumnSim::strongest_target_twtt_s(const Eigen::Vector3d& origin_ned
     if (!(dist > 1.0)) continue;
     const double twtt = 2.0 * dist / c_mean_m_s;
     if (!(twtt < seabed_twtt_s)) continue;
+    // Only inside the beam's main lobe (two-way pattern above -6 dB): a detector gates out
+    // side-lobe echoes.
+    const double g_db = pattern_db(d / dist, u_axis, along_axis_ned);
+    if (g_db < -6.0) continue;
     const double level_db = preset_.source_level_db - 2.0 * transmission_loss_db(dist, absorption_db_per_km) +
-                            s.ts_db + pattern_db(d / dist, u_axis, along_axis_ned);
+                            s.ts_db + g_db;
     if (level_db > best_db) {
       best_db = level_db;
       best_twtt = twtt;

@@ -125,12 +125,12 @@ struct WaterColumnConfig {
 void validate_water_column(const WaterColumnConfig& config, const SonarPreset& preset,
                            const std::string& file);
 
-/// One ray's seabed arrival, as the sonar's trace and echo stage found it.
+/// One ray's seabed arrival, as the sonar's trace and echo stages found it.
 struct SeabedArrival {
   double twtt_s = 0.0;          ///< two-way travel time (s)
   double path_m = 0.0;          ///< one-way arc length (m)
   double incidence_rad = 0.0;   ///< from the seabed normal
-  double backscatter_db = -30.0;
+  double backscatter_lin = 1e-3; ///< seabed backscatter strength, linear (10^(BS/10))
   double weight = 1.0;          ///< two-way beam-pattern power weight (1 on the axis)
 };
 
@@ -179,7 +179,8 @@ class WaterColumnSim {
   /// strong target may win a beam's detection (strongest_target_twtt_s).
   [[nodiscard]] std::span<const Scatterer> scatterers_at(model::UtcNs t_utc_ns) noexcept;
 
-  /// The two-way time of the strongest target echo of a beam that is louder than
+  /// The two-way time of the strongest target echo inside a beam's main lobe (two-way pattern
+  /// above -6 dB) that is louder than
   /// `seabed_level_db` (received level, dB re 1 uPa, of the beam's seabed echo) and arrives before
   /// `seabed_twtt_s`; NaN when none. Uses the scatterers of the last scatterers_at() call and the
   /// straight slant range at the mean sound speed c_mean_m_s (a detector's view).

@@ -66,8 +66,8 @@ struct FlatFan {
         e.twtt_s = 2.0 * r / kC;
         e.path_m = r;
         e.incidence_rad = inc;
-        e.backscatter_db = sim::backscatter_db(inc, p.bs_normal_db, p.bs_oblique_db,
-                                               sim::deg2rad(p.specular_width_deg));
+        e.backscatter_lin = std::pow(10.0, 0.1 * sim::backscatter_db(inc, p.bs_normal_db, p.bs_oblique_db,
+                                                                     sim::deg2rad(p.specular_width_deg)));
         e.weight = o.weight;
         echoes.push_back(e);
       }
@@ -313,4 +313,105 @@ TEST_CASE("A strong target above the seabed wins the beam's detection, a weak on
                                                      Eigen::Vector3d::UnitX(), seabed_twtt_s,
                                                      seabed_db, kC, 60.0);
   CHECK(std::isnan(t_weak));
+}
+
+// ---------------------------------------------------------------- through sim::Sonar
+
+#include "tests/sim/sim_fixtures.hpp"
+
+namespace {
+
+constexpr model::UtcNs kT0 = 1'700'000'000LL * model::kNsPerSecond;
+
+struct SonarScene {
+  std::shared_ptr<const core::HeightField> field;
+  std::shared_ptr<const geo::Terrain> terrain;
+  std::shared_ptr<const core::Tracer> tracer;
+  sim::NavBuffer nav;
+  explicit SonarScene(double depth_m)
+      : field(test::flat_field(depth_m)), terrain(test::place(field)),
+        tracer(std::make_shared<test::FlatTracer>(depth_m, field)) {
+    test::fill_track(nav, *terrain, kT0, 10.0, 0.0, [](double) { return 0.0; });
+  }
+};
+
+sim::SonarConfig sonar_config(sim::DetectionMode mode, int rays) {
+  sim::SonarConfig c;
+  c.preset = test::test_preset(101, 60.0, rays, mode);
+  c.preset.sample_rate_hz = 40'000.0;
+  c.installation = test::plain_installation();
+  c.errors.twtt_noise_scale = 1.0;  // the sounding's time is noisy: the water column follows it
+  c.seed = 5;
+  c.water_column.enabled = true;
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("Through the sonar, every beam's bottom sample is its sounding's two-way time",
+          "[sim][water_column]") {
+  const sim::DetectionMode mode =
+      GENERATE(sim::DetectionMode::centre_ray, sim::DetectionMode::energy_weighted);
+  const double depth_m = GENERATE(20.0, 52.0, 300.0);
+  SonarScene scene(depth_m);
+  const sim::SonarConfig cfg = sonar_config(mode, 9);
+  sim::Sonar sonar(cfg, scene.tracer, scene.terrain, core::SvpLayers::constant(1500.0));
+  model::Ping ping;
+  model::WaterColumn wc;
+  REQUIRE(sonar.ping(kT0 + model::kNsPerSecond, scene.nav, ping, &wc) == sim::PingStatus::ok);
+  REQUIRE(wc.beams.size() == ping.soundings.size());
+  CHECK(wc.ping_counter == ping.ping_counter);
+  CHECK(wc.t_utc_ns == ping.t_utc_ns);
+  const double fs = static_cast<double>(wc.sample_rate_hz);
+  std::size_t checked = 0;
+  for (std::size_t b = 0; b < ping.soundings.size(); ++b) {
+    const model::Sounding& s = ping.soundings[b];
+    INFO("beam " << b);
+    CHECK(wc.beams[b].beam_angle_re_vertical_deg == s.beam_angle_re_vertical_deg);
+    if (!s.valid()) {
+      CHECK(wc.beams[b].detected_range_samples == 0);
+      continue;
+    }
+    CHECK(std::fabs(static_cast<double>(wc.beams[b].detected_range_samples) -
+                    static_cast<double>(s.twtt_s) * fs) <= 0.5);
+    CHECK(wc.beams[b].num_samples > wc.beams[b].detected_range_samples);
+    ++checked;
+  }
+  CHECK(checked == ping.soundings.size());
+  // Without a request, no water column and the same bathymetry.
+  sim::Sonar plain(cfg, scene.tracer, scene.terrain, core::SvpLayers::constant(1500.0));
+  model::Ping ping0;
+  REQUIRE(plain.ping(kT0 + model::kNsPerSecond, scene.nav, ping0) == sim::PingStatus::ok);
+  for (std::size_t b = 0; b < ping.soundings.size(); ++b)
+    CHECK(ping0.soundings[b].twtt_s == ping.soundings[b].twtt_s);
+}
+
+TEST_CASE("Through the sonar, a loud target above the seabed wins its beam's detection and shows in "
+          "the water column", "[sim][water_column]") {
+  SonarScene scene(60.0);
+  sim::SonarConfig cfg = sonar_config(sim::DetectionMode::energy_weighted, 9);
+  cfg.errors.twtt_noise_scale = 0.0;
+  // 20 m below the transducer, under the vessel's position at the ping (the track starts at the
+  // terrain origin and stands still): geo-referenced through the terrain.
+  const Eigen::Vector2d geo = scene.terrain->to_geo(0.0, 0.0);
+  cfg.water_column.points.push_back(sim::PointTarget{geo.x(), geo.y(), 20.0, 10.0});
+  cfg.water_column.speckle = false;
+  sim::Sonar sonar(cfg, scene.tracer, scene.terrain, core::SvpLayers::constant(1500.0));
+  model::Ping ping;
+  model::WaterColumn wc;
+  REQUIRE(sonar.ping(kT0 + model::kNsPerSecond, scene.nav, ping, &wc) == sim::PingStatus::ok);
+  const std::size_t nadir = 50;
+  REQUIRE(ping.soundings[nadir].valid());
+  CHECK(static_cast<double>(ping.soundings[nadir].twtt_s) == Approx(2.0 * 20.0 / 1500.0).margin(1e-6));
+  CHECK(ping.soundings[nadir].z_m == Approx(20.0).margin(0.01));
+  // A beam far from it keeps the seabed.
+  CHECK(ping.soundings[5].z_m == Approx(60.0).margin(0.05));
+  // In the water column: the target's sample, which is the beam's bottom detection.
+  const auto s = samples_of(wc, nadir);
+  const double fs = static_cast<double>(wc.sample_rate_hz);
+  const auto target = static_cast<std::size_t>(std::lround(2.0 * 20.0 / 1500.0 * fs));
+  CHECK(wc.beams[nadir].detected_range_samples == target);
+  const std::size_t lp = loudest(s, 2, s.size());
+  INFO("loudest " << lp << " = " << s[lp] << ", target sample " << s[target] << ", n " << s.size());
+  CHECK(std::abs(static_cast<long>(lp) - static_cast<long>(target)) <= 1);
 }
