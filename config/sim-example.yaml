@@ -48,3 +48,19 @@ errors:
   surface_sound_speed_m_s: {white_sigma: 0.1}   # probe at the transducer (beam steering)
   twtt_noise_scale: 1.0          # travel-time noise from SNR and echo spread (0 = off)
   speckle: true                  # Rayleigh speckle on backscatter and seabed image
+
+# Water column (docs/water-column.md; every key: config/schema.md, `water_column`). Off unless
+# enabled here or `mbemu simulate --water-column`. Targets are geo-referenced; a loud one in front
+# of the seabed also wins its beams' bottom detection.
+water_column:
+  enabled: false
+  phase: "off"                   # off | 8bit | 16bit
+  decimation: 4                  # 40 kHz / 4 = 10 kHz
+  range_after_bottom_percent: 10
+  side_lobe_db: -30              # the side-lobe arc's level
+  # sv_profile: [{depth_m: 0, sv_db: -95}, {depth_m: 300, sv_db: -72}, {depth_m: 400, sv_db: -72}]
+  # points: [{lat_deg: 45.001, lon_deg: -60.0, depth_m: 25, ts_db: -10}]
+  # schools: [{lat_deg: 45.0012, lon_deg: -60.0001, depth_m: 20, length_m: 20, width_m: 10,
+  #            height_m: 6, heading_deg: 0, density_per_m3: 0.5, ts_db: -40}]
+  # plumes: [{lat_deg: 45.0008, lon_deg: -59.9998, source_depth_m: 50, top_depth_m: 5,
+  #           rise_speed_m_s: 0.25, drift_north_m_s: 0.05, bubbles_per_m: 4, ts_db: -45}]

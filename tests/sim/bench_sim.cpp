@@ -2,9 +2,12 @@
 // Measures thread CPU time (robust against other processes on the machine) of pings of a
 // preset over rough synthetic terrain with HASRM, and reports the share of one core the ping
 // rate needs. Usage: bench_sim [PRESET.yaml] [RAYS] [DEPTH_M] [PINGS] [RATE_HZ] [SVP: const|thermo]
+// [wc]: also the water column (default water_column section), timed apart: min of 5 rounds each
+// of pings without and with it, interleaved, and the water column's samples and bytes per ping.
 
 #include <time.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -37,6 +40,7 @@ int main(int argc, char** argv) {
   const int pings = argc > 4 ? std::atoi(argv[4]) : 200;
   const double rate_hz = argc > 5 ? std::atof(argv[5]) : 50.0;
   const std::string svp_kind = argc > 6 ? argv[6] : "thermo";
+  const bool with_wc = argc > 7 && std::string(argv[7]) == "wc";
 
   sim::SonarConfig cfg;
   cfg.preset = sim::load_preset(preset_path);
@@ -87,6 +91,35 @@ int main(int argc, char** argv) {
   }
   const double cpu_s = thread_cpu_s() - c0;
   const double ms = 1e3 * cpu_s / pings;
+  if (with_wc) {
+    // Rounds of `pings` without and with the water column, interleaved; the minimum of each
+    // (the machine is shared: the least disturbed round is the cost).
+    model::WaterColumn wc;
+    double best_off = 1e30, best_on = 1e30;
+    std::size_t samples = 0;
+    for (int round = 0; round < 5; ++round) {
+      for (const bool on : {false, true}) {
+        const double r0 = thread_cpu_s();
+        for (int k = 0; k < pings; ++k)
+          sonar.ping(t0 + model::kNsPerSecond + k * 20'000'000LL, nav, ping, on ? &wc : nullptr);
+        const double per_ping = (thread_cpu_s() - r0) / pings;
+        (on ? best_on : best_off) = std::min(on ? best_on : best_off, per_ping);
+        if (on) samples = wc.total_samples();
+      }
+    }
+    const double interval_s = sonar.next_ping_interval_s();
+    std::printf("water column: %zu beams x %zu samples (%.0f Hz), %.2f MB/ping as int16 (%.2f MB as "
+                "#MWC 8-bit amplitude)\n",
+                wc.beams.size(), wc.beams.empty() ? 0U : static_cast<std::size_t>(wc.beams.front().num_samples),
+                static_cast<double>(wc.sample_rate_hz), 2e-6 * static_cast<double>(samples),
+                1e-6 * static_cast<double>(samples));
+    std::printf("min of 5: %.3f ms CPU per ping without, %.3f ms with (water column %.3f ms); at the "
+                "physics-limited interval %.4f s (%.1f Hz): %.1f %% of one core with, %.1f %% without; "
+                "%.1f MB/s of 8-bit samples\n",
+                1e3 * best_off, 1e3 * best_on, 1e3 * (best_on - best_off), interval_s,
+                1.0 / interval_s, 100.0 * best_on / interval_s, 100.0 * best_off / interval_s,
+                1e-6 * static_cast<double>(samples) / interval_s);
+  }
   std::printf("preset %s: %d beams x %d rays, depth %.0f m, svp %s (%zu points)\n",
               cfg.preset.model_name.c_str(), cfg.preset.beams_per_swath, rays, depth_m,
               svp_kind.c_str(), svp.depth_m().size());

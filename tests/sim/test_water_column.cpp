@@ -415,3 +415,57 @@ TEST_CASE("Through the sonar, a loud target above the seabed wins its beam's det
   INFO("loudest " << lp << " = " << s[lp] << ", target sample " << s[target] << ", n " << s.size());
   CHECK(std::abs(static_cast<long>(lp) - static_cast<long>(target)) <= 1);
 }
+
+// ---------------------------------------------------------------- configuration
+
+#include "src/model/config_error.hpp"
+#include "src/sim/sim_config.hpp"
+
+TEST_CASE("The water_column section is read with its targets and checked with file, line and key",
+          "[sim][water_column]") {
+  const std::string dir = sim::source_config_dir();
+  const sim::SimulationConfig ok = sim::parse_simulation_config(
+      "sonar: em2040\n"
+      "water_column:\n"
+      "  enabled: true\n"
+      "  phase: 16bit\n"
+      "  decimation: 8\n"
+      "  points: [{lat_deg: 45.0, lon_deg: -60.0, depth_m: 20, ts_db: -5}]\n"
+      "  schools: [{lat_deg: 45.0, lon_deg: -60.0, depth_m: 10, length_m: 8, width_m: 4, "
+      "height_m: 2, density_per_m3: 2, ts_db: -40}]\n"
+      "  plumes: [{lat_deg: 45.0, lon_deg: -60.0, source_depth_m: 40, top_depth_m: 2}]\n"
+      "  sv_profile: [{depth_m: 0, sv_db: -90}, {depth_m: 100, sv_db: -70}]\n",
+      "wc.yaml", dir);
+  const sim::WaterColumnConfig& w = ok.sonar.water_column;
+  CHECK(w.enabled);
+  CHECK(w.phase == model::WaterColumnPhase::bits16);
+  CHECK(sim::water_column_sample_rate_hz(ok.sonar.preset, w) == Approx(5'000.0));
+  REQUIRE(w.points.size() == 1);
+  CHECK(w.points[0].ts_db == -5.0);
+  REQUIRE(w.schools.size() == 1);
+  CHECK(w.schools[0].density_per_m3 == 2.0);
+  REQUIRE(w.plumes.size() == 1);
+  CHECK(w.plumes[0].rise_speed_m_s == 0.25);  // the default
+  REQUIRE(w.sv_profile.size() == 2);
+  // Off by default.
+  CHECK_FALSE(sim::parse_simulation_config("sonar: em2040\n", "a.yaml", dir).sonar.water_column.enabled);
+
+  const auto error_of = [&](const std::string& text) {
+    try {
+      (void)sim::parse_simulation_config(text, "bad.yaml", dir);
+    } catch (const model::ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  CHECK(error_of("sonar: em2040\nwater_column:\n  decimation: 0\n") ==
+        "bad.yaml:3: water_column.decimation: must be in 1 .. 64");
+  CHECK(error_of("sonar: em2040\nwater_column:\n  enabled: true\n  colour: red\n") ==
+        "bad.yaml:4: water_column.colour: unknown key");
+  CHECK(error_of("sonar: em2040\nwater_column:\n  phase: 12bit\n") ==
+        "bad.yaml:3: water_column.phase: expected off, 8bit or 16bit");
+  CHECK(error_of("sonar: em2040\nwater_column:\n  max_range_m: 5000\n").find(
+            "water_column.max_range_m: must be in 0 .. the preset's max_range_m") != std::string::npos);
+  CHECK(error_of("sonar: em2040\nwater_column:\n  points: [{lat_deg: 1, depth: 3}]\n") ==
+        "bad.yaml:3: water_column.points[0].depth: unknown key");
+}
