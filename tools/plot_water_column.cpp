@@ -113,7 +113,8 @@ struct DbScale {
   [[nodiscard]] Rgb colour(double db) const { return svg::sequential((db - lo_db) / (hi_db - lo_db)); }
 };
 
-/// 2nd to 99.8th percentile of the amplitudes (dB) of the fans, from at most 200 000 samples.
+/// 2nd to 99.8th percentile of the amplitudes (dB) of the fans, from at most 200 000 samples,
+/// at most 70 dB deep (the noise floor past the seabed would take the whole scale).
 DbScale auto_scale(const std::vector<const model::WaterColumn*>& fans) {
   std::vector<std::int16_t> v;
   std::size_t total = 0;
@@ -132,6 +133,7 @@ DbScale auto_scale(const std::vector<const model::WaterColumn*>& fans) {
   };
   s.lo_db = std::floor(at(0.02));
   s.hi_db = std::ceil(at(0.998));
+  s.lo_db = std::max(s.lo_db, s.hi_db - 70.0);
   if (s.hi_db <= s.lo_db) s.hi_db = s.lo_db + 1.0;
   return s;
 }

@@ -14,7 +14,7 @@ template <typename T>
 void put(std::vector<std::uint8_t>& out, T v) {
   std::uint8_t b[sizeof(T)];
   std::memcpy(b, &v, sizeof(T));  // the host is little-endian (x86-64, aarch64)
-  out.insert(out.end(), b, b + sizeof(T));
+  for (const std::uint8_t byte : b) out.push_back(byte);
 }
 
 /// A bounds-checked cursor over the file's bytes.
@@ -38,7 +38,9 @@ struct Cursor {
 }  // namespace
 
 std::vector<std::uint8_t> water_column_dump_header() {
-  std::vector<std::uint8_t> out(kMagic, kMagic + sizeof kMagic);
+  std::vector<std::uint8_t> out;
+  out.reserve(sizeof kMagic + 4);
+  for (const char c : kMagic) out.push_back(static_cast<std::uint8_t>(c));
   put(out, kVersion);
   return out;
 }
@@ -63,9 +65,13 @@ void append_water_column_dump(const model::WaterColumn& w, std::vector<std::uint
     put(out, b.detected_range_samples);
     put(out, b.num_samples);
   }
-  for (const std::int16_t v : w.amplitude_cdb) put(out, v);
-  if (w.phase != model::WaterColumnPhase::off)
-    for (const std::int16_t v : w.phase_cdeg) put(out, v);
+  const auto put_samples = [&out](const std::vector<std::int16_t>& v) {
+    const std::size_t at = out.size();
+    out.resize(at + 2 * v.size());
+    if (!v.empty()) std::memcpy(out.data() + at, v.data(), 2 * v.size());
+  };
+  put_samples(w.amplitude_cdb);
+  if (w.phase != model::WaterColumnPhase::off) put_samples(w.phase_cdeg);
   const auto length = static_cast<std::uint32_t>(out.size() - length_at - 4);
   std::memcpy(out.data() + length_at, &length, 4);
 }

@@ -210,6 +210,14 @@ std::span<const Scatterer> WaterColumnSim::scatterers_at(model::UtcNs t_utc_ns) 
   return scatterers_;
 }
 
+double WaterColumnSim::one_way_db(double x, double side_lobe_db) noexcept {
+  // Main lobe: a Gaussian, -3 dB at x = 1 (x in half widths). Side lobes: side_lobe_db from
+  // their start (x = 3) falling as 1 / x^2 (an aperture's side-lobe envelope).
+  const double ax = std::fabs(x);
+  const double side = side_lobe_db - 20.0 * std::log10(std::max(ax / 3.0, 1.0));
+  return std::max(-3.0103 * ax * ax, side);
+}
+
 double WaterColumnSim::pattern_db(const Eigen::Vector3d& u_target, const Eigen::Vector3d& u_axis,
                                   const Eigen::Vector3d& along_axis) const noexcept {
   // Along: transmit pattern on the angle re the transmit plane; across: receive pattern on the
@@ -229,8 +237,7 @@ double WaterColumnSim::pattern_db(const Eigen::Vector3d& u_target, const Eigen::
   const double half_along = 0.5 * deg2rad(preset_.beam_width_along_deg);
   const double half_across = 0.5 * deg2rad(preset_.beam_width_across_deg) * widen;
   const double xa = g_along / half_along, xc = g_across / half_across;
-  return std::max(-3.0103 * xa * xa, config_.tx_side_lobe_db) +
-         std::max(-3.0103 * xc * xc, config_.side_lobe_db);
+  return one_way_db(xa, config_.tx_side_lobe_db) + one_way_db(xc, config_.side_lobe_db);
 }
 
 void WaterColumnSim::add_seabed(const WaterColumnInput& in, const WaterColumnBeamInput& b,
@@ -330,11 +337,20 @@ void WaterColumnSim::compute(const WaterColumnInput& in, model::WaterColumn& out
       tvg_db_[i] = static_cast<float>(static_cast<double>(config_.tvg_function_x) * std::log10(r) +
                                       2.0 * alpha * r * 1e-3 + tvg_offset_db);
     }
+    // The volume term without Sv, at the straight range of the sample (the curved ray's
+    // distance differs by parts per thousand; the depth, which sets Sv, follows the ray).
+    volume_lin_.resize(n);
+    const double sl = db_to_lin(preset_.source_level_db);
+    const double psi = deg2rad(preset_.beam_width_along_deg) * deg2rad(preset_.beam_width_across_deg);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double r = std::max(0.5 * c_tx * static_cast<double>(i) / fs, 1.0);
+      volume_lin_[i] = static_cast<float>(sl * 0.5 * c_tx * preset_.pulse_length_s * psi *
+                                          std::exp(-alpha_np_per_m * r) / (r * r));
+    }
     tvg_for_alpha_ = alpha;
     tvg_for_c_ = c_tx;
   }
   const double sl_lin = db_to_lin(preset_.source_level_db);
-  const double psi_sr = deg2rad(preset_.beam_width_along_deg) * deg2rad(preset_.beam_width_across_deg);
   const auto noise_lin = static_cast<float>(db_to_lin(preset_.noise_level_db));
 
   // The side-lobe leak: the seabed echo of the beam that meets the seabed first.
@@ -357,7 +373,28 @@ void WaterColumnSim::compute(const WaterColumnInput& in, model::WaterColumn& out
     for (float& v : leak_) v *= leak_gain;
   }
 
-  const std::span<const Scatterer> targets = scatterers_at(p.t_utc_ns);
+  // Scatterers that can show: a best case (receive main lobe, transmit pattern on their angle to
+  // the fan's plane) at least as loud as the weakest volume echo at their range less 30 dB.
+  const std::span<const Scatterer> all_targets = scatterers_at(p.t_utc_ns);
+  active_.clear();
+  double min_sv_db = 0.0;
+  for (const SvPoint& sp : config_.sv_profile) min_sv_db = std::min(min_sv_db, sp.sv_db);
+  const double vol_db = 10.0 * std::log10(0.5 * c_tx * tau * deg2rad(preset_.beam_width_along_deg) *
+                                          deg2rad(preset_.beam_width_across_deg));
+  const double half_along = 0.5 * deg2rad(preset_.beam_width_along_deg);
+  for (const Scatterer& sc : all_targets) {
+    const Eigen::Vector3d d = sc.p_ned - in.origin_ned;
+    const double dist = d.norm();
+    if (!(dist > 1.0)) continue;
+    const double along_rad = std::asin(std::clamp(d.dot(in.along_axis_ned) / dist, -1.0, 1.0));
+    const double tl2_db = 40.0 * std::log10(dist) + 2.0 * alpha * dist * 1e-3;
+    const double best_db = preset_.source_level_db - tl2_db + sc.ts_db +
+                           one_way_db(along_rad / half_along, config_.tx_side_lobe_db);
+    const double floor_db = preset_.source_level_db + min_sv_db + vol_db - 20.0 * std::log10(dist) -
+                            2.0 * alpha * dist * 1e-3 - 30.0;
+    if (best_db >= floor_db) active_.push_back(sc);
+  }
+  const std::span<const Scatterer> targets = active_;
   const double t_end_oneway_s = 0.5 * static_cast<double>(n) / fs;
   const auto pulse_samples = static_cast<std::size_t>(std::max(1L, std::lround(tau * fs)));
   out.beams.reserve(in.beams.size());
@@ -399,11 +436,8 @@ void WaterColumnSim::compute(const WaterColumnInput& in, model::WaterColumn& out
         const auto k = std::min(static_cast<std::size_t>(u), table_.size() - 2);
         const double f = std::min(u - static_cast<double>(k), 1.0);
         const double z = table_[k].p_ned.z() + f * (table_[k + 1].p_ned.z() - table_[k].p_ned.z());
-        const double r = std::max(table_[k].dist_m + f * (table_[k + 1].dist_m - table_[k].dist_m), 1.0);
         const auto zi = static_cast<std::size_t>(std::max(z, 0.0));
-        const double sv = static_cast<double>(sv_lin_per_m_[std::min(zi, sv_lin_per_m_.size() - 1)]);
-        intensity_[i] += static_cast<float>(sl_lin * sv * 0.5 * c_tx * tau * psi_sr *
-                                            std::exp(-alpha_np_per_m * r) / (r * r));
+        intensity_[i] += sv_lin_per_m_[std::min(zi, sv_lin_per_m_.size() - 1)] * volume_lin_[i];
       }
     }
 

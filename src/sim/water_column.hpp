@@ -16,7 +16,7 @@
 //   - targets (point scatterers, fish-school scatterers, plume bubbles): each adds the pulse at
 //     the time where the beam's centre ray is as far from the transducer as the target,
 //     weighted by the transmit (along) and receive (across) one-way Gaussian patterns, floored at
-//     the side-lobe levels;
+//     the side-lobe levels (falling as 1 / x^2 beyond three half widths);
 //   - noise: the preset's effective in-beam noise level.
 // Then speckle (sim::speckle_db, one draw per sample, in order) and the TVG the datagram states:
 // amplitude_cdb = 100 (10 log10 I + speckle + X log10 r + 2 alpha r / 1000 + tvg_offset_db),
@@ -103,9 +103,10 @@ struct WaterColumnConfig {
   double max_range_m = 0.0;            ///< receive window limit, 0 = the preset's max_range_m
   double range_after_bottom_percent = 10.0;  ///< window = longest bottom range x (1 + this/100)
   std::uint8_t tvg_function_x = 30;    ///< X of X log R, 10..40
-  double tvg_offset_db = 40.0;         ///< added to the TVG, less the preset's source level
-  double side_lobe_db = -30.0;         ///< receive side-lobe level (one-way, dB re the main lobe)
-  double tx_side_lobe_db = -25.0;      ///< transmit side-lobe level (one-way, along track)
+  double tvg_offset_db = 60.0;         ///< added to the TVG, less the preset's source level
+  double side_lobe_db = -30.0;         ///< receive side-lobe level (one-way, dB re the main lobe,
+                                       ///< from 3 half widths out, falling as 1 / x^2 beyond)
+  double tx_side_lobe_db = -25.0;      ///< transmit side-lobe level (one-way, along track, likewise)
   bool speckle = true;
   /// Default: a weak deep scattering layer, -72 dB at 300..400 m over a -95 dB background.
   std::vector<SvPoint> sv_profile{{0.0, -95.0}, {250.0, -95.0}, {300.0, -72.0}, {400.0, -72.0},
@@ -202,6 +203,8 @@ class WaterColumnSim {
   };
   void build_sv_table();
   void place_schools(std::uint64_t seed);
+  /// One-way pattern (dB) at x half widths off the axis, floored by the side lobes.
+  [[nodiscard]] static double one_way_db(double x, double side_lobe_db) noexcept;
   [[nodiscard]] double pattern_db(const Eigen::Vector3d& u_target, const Eigen::Vector3d& u_axis,
                                   const Eigen::Vector3d& along_axis) const noexcept;
   void add_seabed(const WaterColumnInput& in, const WaterColumnBeamInput& b,
@@ -227,6 +230,8 @@ class WaterColumnSim {
   std::vector<float> intensity_, leak_, speckle_;
   std::vector<double> diff_;  ///< seabed boxes as differences (double: levels 1e12 apart cancel)
   std::vector<float> tvg_db_;
+  std::vector<float> volume_lin_;     ///< per sample: SL (c tau / 2) psi e^(-2 alpha r) / r^2
+  std::vector<Scatterer> active_;     ///< the scatterers of this ping that can show
   double tvg_for_alpha_ = -1.0;
   double tvg_for_c_ = -1.0;
 };

@@ -97,8 +97,7 @@ TEST_CASE("K-Controller 461 turns the water column on from the next ping, 460 of
   std::string reply;
   REQUIRE(commands->handle("$KSSIS,461,EM2040_1", "test", reply));
   CHECK(rig.daemon->controls().water_column);
-  rig.run_to(kT0 + 310 * kMs);
-  const std::size_t on_at = rig.out->pings.size();
+  const std::size_t on_at = rig.out->pings.size();  // the next ping is the first with it
   rig.run_to(kT0 + 600 * kMs);
   REQUIRE(rig.out->pings.size() > on_at);
   // Every ping after the switch carries its water column, paired by its counter.
