@@ -241,14 +241,14 @@ double WaterColumnSim::pattern_db(const Eigen::Vector3d& u_target, const Eigen::
 }
 
 void WaterColumnSim::add_seabed(const WaterColumnInput& in, const WaterColumnBeamInput& b,
-                                std::span<float> intensity) noexcept {
+                                double rays_per_beam, std::span<float> intensity) noexcept {
   const std::size_t n = intensity.size();
   diff_.assign(n + 1, 0.0);
   const double fs = sample_rate_hz_;
   const double tau = preset_.pulse_length_s;
   const double w_al = deg2rad(preset_.beam_width_along_deg);
   const double w_ac = deg2rad(preset_.beam_width_across_deg);
-  const double rays = static_cast<double>(std::max<std::uint32_t>(b.num_echoes, 1));
+  const double rays = std::max(rays_per_beam, 1.0);
   const double patch_rad = std::sqrt(w_al * w_ac / rays);  // angular size of one ray's patch
   const double sl_lin = db_to_lin(preset_.source_level_db);
   const double alpha_np_per_m = 2.0 * in.absorption_db_per_km * 2.302585092994046 * 1e-4;
@@ -353,22 +353,16 @@ void WaterColumnSim::compute(const WaterColumnInput& in, model::WaterColumn& out
   const double sl_lin = db_to_lin(preset_.source_level_db);
   const auto noise_lin = static_cast<float>(db_to_lin(preset_.noise_level_db));
 
-  // The side-lobe leak: the seabed echo of the beam that meets the seabed first.
-  std::size_t nearest = in.beams.size();
-  double nearest_s = std::numeric_limits<double>::infinity();
-  for (std::size_t bi = 0; bi < in.beams.size(); ++bi) {
-    const WaterColumnBeamInput& b = in.beams[bi];
-    for (std::uint32_t k = 0; k < b.num_echoes; ++k) {
-      const double t = in.echoes[b.first_echo + k].twtt_s;
-      if (t > 0.0 && t < nearest_s) {
-        nearest_s = t;
-        nearest = bi;
-      }
-    }
-  }
+  // The side-lobe leak: the seabed echo of the whole fan (every beam's rays), received through
+  // the side lobes of each beam: the arc at the minimum slant range, its tail behind it.
+  std::size_t beams_with_echoes = 0;
+  for (const WaterColumnBeamInput& b : in.beams) beams_with_echoes += b.num_echoes > 0 ? 1 : 0;
   leak_.assign(n, 0.0F);
-  if (nearest < in.beams.size()) {
-    add_seabed(in, in.beams[nearest], leak_);
+  if (beams_with_echoes > 0) {
+    WaterColumnBeamInput all;
+    all.num_echoes = static_cast<std::uint32_t>(in.echoes.size());
+    add_seabed(in, all,
+               static_cast<double>(in.echoes.size()) / static_cast<double>(beams_with_echoes), leak_);
     const auto leak_gain = static_cast<float>(db_to_lin(config_.side_lobe_db));
     for (float& v : leak_) v *= leak_gain;
   }
@@ -405,7 +399,7 @@ void WaterColumnSim::compute(const WaterColumnInput& in, model::WaterColumn& out
 
   for (const WaterColumnBeamInput& b : in.beams) {
     std::copy(leak_.begin(), leak_.end(), intensity_.begin());
-    add_seabed(in, b, intensity_);
+    add_seabed(in, b, static_cast<double>(b.num_echoes), intensity_);
 
     // Centre-ray table: positions at even one-way times over the window (curved through the SVP).
     table_.clear();

@@ -8,8 +8,8 @@
 //     two-way beam-pattern weight) adds a box of the sonar equation's level, as long as the
 //     transmit pulse plus the range extent of the patch of seabed the ray stands for (its energy
 //     is kept: level x duration = that of the pulse on the patch);
-//   - side-lobe return: the seabed echo of the beam that meets the seabed first (minimum slant
-//     range) leaks into every beam through the receive side lobes (side_lobe_db): the arc;
+//   - side-lobe return: the seabed echo of the whole fan leaks into every beam through the
+//     receive side lobes (side_lobe_db): the arc at the minimum slant range and its tail;
 //   - volume reverberation below the transducer and above the beam's seabed, Sv from the depth of
 //     each sample on the beam's curved centre ray (a table of positions by time, traced once per
 //     beam through the SVP with core::Ray::at_time and interpolated linearly);
@@ -207,7 +207,9 @@ class WaterColumnSim {
   [[nodiscard]] static double one_way_db(double x, double side_lobe_db) noexcept;
   [[nodiscard]] double pattern_db(const Eigen::Vector3d& u_target, const Eigen::Vector3d& u_axis,
                                   const Eigen::Vector3d& along_axis) const noexcept;
-  void add_seabed(const WaterColumnInput& in, const WaterColumnBeamInput& b,
+  /// Adds the seabed echo of b's rays (each standing for 1 / rays_per_beam of a beam's
+  /// footprint) to intensity.
+  void add_seabed(const WaterColumnInput& in, const WaterColumnBeamInput& b, double rays_per_beam,
                   std::span<float> intensity) noexcept;
 
   WaterColumnConfig config_;

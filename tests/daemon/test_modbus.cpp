@@ -122,12 +122,14 @@ TEST_CASE("Write requests are checked against every register's range", "[daemon]
   CHECK(check_request(V{0x06, 0, 4, 0xFC, 0x17}) == RequestCheck::bad_value);    // -1001
   CHECK(check_request(V{0x05, 0, 0, 0xFF, 0x00}) == RequestCheck::write);
   CHECK(check_request(V{0x05, 0, 0, 0x12, 0x34}) == RequestCheck::bad_value);
-  CHECK(check_request(V{0x05, 0, 4, 0xFF, 0x00}) == RequestCheck::bad_address);
+  CHECK(check_request(V{0x05, 0, 4, 0xFF, 0x00}) == RequestCheck::write);  // coil 4: water column
+  CHECK(check_request(V{0x05, 0, 5, 0xFF, 0x00}) == RequestCheck::bad_address);
   CHECK(check_request(V{0x10, 0, 0, 0, 2, 4, 0x13, 0x88, 0, 100}) == RequestCheck::write);
   CHECK(check_request(V{0x10, 0, 0, 0, 2, 4, 0x27, 0x11, 0, 100}) == RequestCheck::bad_value);
   CHECK(check_request(V{0x10, 0, 0, 0, 2, 3, 0x13, 0x88, 0}) == RequestCheck::malformed);
   CHECK(check_request(V{0x0F, 0, 0, 0, 3, 1, 0x05}) == RequestCheck::write);
-  CHECK(check_request(V{0x0F, 0, 2, 0, 3, 1, 0x05}) == RequestCheck::bad_address);
+  CHECK(check_request(V{0x0F, 0, 2, 0, 3, 1, 0x05}) == RequestCheck::write);
+  CHECK(check_request(V{0x0F, 0, 3, 0, 3, 1, 0x05}) == RequestCheck::bad_address);
   CHECK(check_request(V{}) == RequestCheck::malformed);
 }
 
