@@ -36,13 +36,15 @@ mbemu_fuzz_target(nav_lexer LIBS mbemu::drivers)
 mbemu_fuzz_target(nmea_sentence LIBS mbemu::drivers)
 mbemu_fuzz_target(attitude_binary LIBS mbemu::drivers)
 mbemu_fuzz_target(nav_decoder LIBS mbemu::drivers)
-# config.cpp needs only yaml-cpp and the model; control.cpp, svp_file.cpp, svp_layers.cpp the model.
+# config.cpp needs yaml-cpp, the model and the sim's section readers (water_column:);
+# control.cpp, svp_file.cpp, svp_layers.cpp the model.
 mbemu_fuzz_target(config_yaml SOURCES ${PROJECT_SOURCE_DIR}/src/daemon/config.cpp
-  LIBS mbemu::model yaml-cpp)
+  LIBS mbemu::sim mbemu::model yaml-cpp)
 mbemu_fuzz_target(svp_file
   SOURCES ${PROJECT_SOURCE_DIR}/src/geo/svp_file.cpp ${PROJECT_SOURCE_DIR}/src/core/svp_layers.cpp
   LIBS mbemu::model)
-mbemu_fuzz_target(modbus_pdu SOURCES ${PROJECT_SOURCE_DIR}/src/daemon/control.cpp LIBS mbemu::model)
+mbemu_fuzz_target(modbus_pdu SOURCES ${PROJECT_SOURCE_DIR}/src/daemon/control.cpp
+  LIBS mbemu::sim mbemu::model)  # its headers reach the sim's water-column types
 
 # A replay with nothing to replay fails (it would check nothing): a missing corpus folder.
 if(NOT MBEMU_FUZZ)

@@ -159,6 +159,16 @@ void Daemon::on_done(PingJob& job) {
   }
   if (ping_observer_) ping_observer_(ping);
   ++counters_.pings_out;
+  if (job.has_water_column) {
+    // Late (computed after the next ping was due): its water column is dropped and counted; the
+    // bathymetry above went out.
+    const model::UtcNs late_ns = model::seconds_to_ns(std::max(job.next_interval_s, 1e-3));
+    if (job.computed_utc_ns - job.request.deadline_utc_ns > late_ns) {
+      ++counters_.water_column_late;
+    } else {
+      send_water_column(job.water_column);
+    }
+  }
   const model::UtcNs sent = clock_.now_utc_ns();
   timing_.send_after_compute.add(sent - job.computed_utc_ns);
   timing_.send_after_deadline.add(sent - job.request.deadline_utc_ns);
@@ -175,7 +185,7 @@ void Daemon::send_water_column(const model::WaterColumn& wc) {
       o->water_column(wc);
     }
   }
-  ++counters_.water_columns_out;
+  ++counters_.water_column_out;
 }
 
 bool Daemon::nav_refused() noexcept {
@@ -336,6 +346,7 @@ void Daemon::reset_error_counters() noexcept {
   counters_.nav_invalid = 0;
   counters_.nav_out_of_order = 0;
   counters_.svp_rejected = 0;
+  counters_.water_column_late = 0;
   MBEMU_LOG(LogLevel::info, "controls: daemon error counters reset");
 }
 

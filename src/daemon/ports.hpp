@@ -84,8 +84,10 @@ class Output {
   virtual void svp(const model::SoundVelocityProfile& profile) = 0;
   /// A clock message the sonar clock used (KMALL #SCL, .all 'C'; 7k has none: ignored).
   virtual void clock(const model::ClockSample& /*clock*/) {}
-  /// One receive fan's water column (after its ping): KMALL #MWC, .all 'k', 7k 7018 / 7042, and
-  /// the recordings' water-column files. Outputs without water column ignore it.
+  /// One receive fan's water column of the ping just handed to ping() (one call per fan, only
+  /// while ControlState::water_column is on and the ping was not late): KMALL #MWC, .all 'k',
+  /// 7k 7018 / 7042, and the recordings' water-column files. Outputs without water column ignore
+  /// it (the default); the daemon counts every fan it hands over (DaemonCounters::water_column_out).
   virtual void water_column(const model::WaterColumn& /*wc*/) {}
   /// The recording control (ControlState::recording): a recording closes its file complete when
   /// switched off and records nothing until switched on, then starts a new file. Others ignore it.

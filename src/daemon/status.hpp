@@ -25,7 +25,6 @@ struct DaemonCounters {
   std::uint64_t deadlines = 0;       ///< scheduler firings while pinging
   std::uint64_t pings_submitted = 0;
   std::uint64_t pings_out = 0;       ///< pings handed to the outputs
-  std::uint64_t water_columns_out = 0;  ///< receive fans of water column handed to the outputs
   std::uint64_t missed = 0;          ///< deadlines skipped because the loop woke too late
   std::uint64_t overruns = 0;        ///< deadlines with every job still in flight
   std::uint64_t skipped_stale = 0;   ///< deadlines not pinged: navigation stale (on_stale stop)
@@ -44,6 +43,9 @@ struct DaemonCounters {
   std::uint64_t injected_losses = 0;
   std::uint64_t reloads = 0;
   std::uint64_t zda_ignored = 0;     ///< clock messages not used (source system, other input)
+  std::uint64_t water_column_out = 0;   ///< water-column fans handed to the outputs
+  std::uint64_t water_column_late = 0;  ///< fans dropped: their ping was computed late (its
+                                        ///< bathymetry still went out)
 };
 
 /// Pings per second between two status ticks.

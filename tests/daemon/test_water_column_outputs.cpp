@@ -162,7 +162,7 @@ TEST_CASE("send_water_column reaches the KMALL UDP output, partitioned above 640
   shape.phase = model::WaterColumnPhase::bits16;
   const model::WaterColumn wc = test::synthetic_water_column(shape);
   d.send_water_column(wc);
-  CHECK(d.counters().water_columns_out == 1);
+  CHECK(d.counters().water_column_out == 1);
 
   std::vector<std::uint8_t> capture;
   std::size_t packets = 0;
