@@ -23,11 +23,13 @@ struct ControlField {
 
 // The table (ranges as the Modbus holding registers, docs/modbus.md). New ControlState fields
 // (water column, objects) are one row here.
-const std::array<ControlField, 11> kFields{{
+const std::array<ControlField, 12> kFields{{
     {"pinging", true, 0, 1, &ControlChange::pinging, nullptr,
      [](const ControlState& s) { return s.pinging ? 1.0 : 0.0; }},
     {"recording", true, 0, 1, &ControlChange::recording, nullptr,
      [](const ControlState& s) { return s.recording ? 1.0 : 0.0; }},
+    {"water_column", true, 0, 1, &ControlChange::water_column, nullptr,
+     [](const ControlState& s) { return s.water_column ? 1.0 : 0.0; }},
     {"max_rate_hz", false, 0, 100, nullptr, &ControlChange::max_rate_hz,
      [](const ControlState& s) { return s.max_rate_hz; }},
     {"fixed_interval_s", false, 0, 60, nullptr, &ControlChange::fixed_interval_s,

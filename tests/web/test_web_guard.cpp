@@ -83,8 +83,10 @@ TEST_CASE("A control body becomes the change it asks for; bad bodies say why", "
   mbemu::daemon::ControlChange c;
   std::string why;
   REQUIRE(parse_control(R"({"pinging": false, "max_rate_hz": 5, "nav_dropout": true,
-                            "datagram_loss_percent": 12.5})", c, why) == ControlParse::ok);
+                            "datagram_loss_percent": 12.5, "water_column": true})", c, why) ==
+          ControlParse::ok);
   CHECK(c.pinging == false);
+  CHECK(c.water_column == true);
   CHECK(c.max_rate_hz == Approx(5.0));
   CHECK(c.nav_dropout == true);
   CHECK(c.datagram_loss_percent == Approx(12.5));

@@ -213,10 +213,10 @@ function showStatus(s) {
 }
 
 // Controls
-const PING_KEYS = ['max_rate_hz', 'fixed_interval_s', 'max_angle_port_deg', 'max_angle_stbd_deg', 'recording'];
+const PING_KEYS = ['max_rate_hz', 'fixed_interval_s', 'max_angle_port_deg', 'max_angle_stbd_deg', 'recording', 'water_column'];
 const LABELS = { max_rate_hz: 'maximum ping rate (Hz, 0 = model)', fixed_interval_s: 'fixed interval (s, 0 = physics)',
   max_angle_port_deg: 'port swath limit (°, 0 = preset)', max_angle_stbd_deg: 'starboard swath limit (°, 0 = preset)',
-  recording: 'recording', nav_dropout: 'navigation dropout', svp_bias_m_s: 'wrong SVP: bias (m/s)',
+  recording: 'recording', water_column: 'water column', nav_dropout: 'navigation dropout', svp_bias_m_s: 'wrong SVP: bias (m/s)',
   roll_bias_deg: 'attitude bias: roll (°)', pitch_bias_deg: 'attitude bias: pitch (°)', datagram_loss_percent: 'datagram loss (%)' };
 function buildForms() {
   for (const [id, pick] of [['form-ping', (k) => PING_KEYS.includes(k)], ['form-faults', (k) => !PING_KEYS.includes(k) && k !== 'pinging']]) {
