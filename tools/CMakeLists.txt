@@ -1,5 +1,5 @@
 # The mbemu command-line tool: one file per subcommand (cmd_<name>.cpp registers itself).
-set(MBEMU_TOOL_SOURCES mbemu.cpp cli.cpp water_column_dump.cpp plot_water_column.cpp)
+set(MBEMU_TOOL_SOURCES mbemu.cpp cli.cpp recording_file.cpp plot_water_column.cpp)
 foreach(cmd trace bench decode convert simulate plot navgen replay s7k_client)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_${cmd}.cpp)
     list(APPEND MBEMU_TOOL_SOURCES cmd_${cmd}.cpp)

@@ -8,9 +8,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
-#include <iterator>
 #include <map>
 #include <sstream>
 #include <string>
@@ -19,6 +17,7 @@
 #include "protocols/codec.hpp"
 #include "src/model/time.hpp"
 #include "tools/cli.hpp"
+#include "tools/recording_file.hpp"
 
 namespace mbemu::tools {
 
@@ -165,17 +164,14 @@ std::string text_fields(const protocols::Record& r) {
 int run_decode(const Args& args) {
   if (args.positional().size() != 1) throw UsageError("expected one FILE");
   const std::string& path = args.positional()[0];
-  std::ifstream f(path, std::ios::binary);
-  if (!f) {
-    std::cerr << "mbemu decode: cannot read " << path << '\n';
+  RecordingFile file;
+  std::string error;
+  if (!read_recording_file(path, file, error)) {
+    std::cerr << "mbemu decode: " << error << '\n';
     return 1;
   }
-  const std::vector<std::uint8_t> bytes{std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
-  const protocols::Codec* codec = protocols::detect_codec(bytes);
-  if (codec == nullptr) {
-    std::cerr << "mbemu decode: " << path << " is not a KMALL, .all or s7k recording\n";
-    return 1;
-  }
+  const std::vector<std::uint8_t>& bytes = file.bytes;
+  const protocols::Codec* codec = file.codec;
   const bool json = args.flag("json");
   const bool all = args.flag("all");
   struct TypeCount {

@@ -333,8 +333,8 @@ const Registrar registrar{Command{
     {
         {"out", "DIR", "output directory (created)", true},
         {"figure", "N", "only figure 9, 10 or 11 (default all)", false},
-        {"water-column", "FILE", "instead: one fan and the echogram of a water-column file "
-                                 "(mbemu simulate --water-column's water_column.mbwc)", false},
+        {"water-column", "FILE", "instead: one fan and the echogram of a recording's water "
+                                 "column (.kmwcd/.kmall, .wcd/.all, .s7k)", false},
         {"ping", "N", "with --water-column: the fan to draw (file order, from 0; default 0)", false},
         {"format", "svg|png", "with --water-column: svg (default, with axes) or png", false},
         {"db-range", "LO:HI", "with --water-column: the colour scale (default: from the fan)", false},

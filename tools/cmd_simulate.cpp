@@ -33,7 +33,6 @@
 #include "src/sim/sonar.hpp"
 #include "src/sim/soundings_csv.hpp"
 #include "tools/cli.hpp"
-#include "tools/water_column_dump.hpp"
 
 namespace mbemu::tools {
 namespace {
@@ -282,6 +281,13 @@ struct DatagramOut {
   std::filesystem::path path;
   std::unique_ptr<FileOut> file;
   std::unique_ptr<protocols::RecordSink> sink;
+  // The water-column companion (Codec::water_column_extension, as a recorder routes it):
+  // line.kmwcd, line.wcd through the same codec's writer; none for .s7k (7018 in the file).
+  std::filesystem::path wc_path;
+  std::unique_ptr<FileOut> wc_file;
+  std::unique_ptr<protocols::RecordSink> wc_sink;
+  /// Where a WaterColumn record goes.
+  [[nodiscard]] protocols::RecordSink& water_column_sink() const { return wc_sink ? *wc_sink : *sink; }
 };
 
 void progress(std::size_t done, std::size_t total, double elapsed_s) {
@@ -345,16 +351,22 @@ int run(const Args& args) {
     datagrams.push_back(std::move(d));
   }
 
-  // Water column (--water-column, or water_column.enabled in the config): every fan to
-  // DIR/water_column.mbwc (tools/water_column_dump.hpp).
+  // Water column (--water-column, or water_column.enabled in the config): every fan through
+  // the codecs, beside each recording or inside it (DatagramOut::water_column_sink).
   const bool with_wc = args.flag("water-column") || cfg.sonar.water_column.enabled;
-  std::unique_ptr<FileOut> wc_file;
-  std::vector<std::uint8_t> wc_bytes;
-  model::WaterColumn wc;
-  std::size_t wc_samples = 0;
+  // The fan lives in its record, so a ping reuses its buffers and nothing is copied to write it.
+  protocols::Record wc_rec{model::WaterColumn{}};
+  model::WaterColumn& wc = std::get<model::WaterColumn>(wc_rec);
+  std::size_t wc_samples = 0, wc_fans = 0;
   if (with_wc) {
-    wc_file = std::make_unique<FileOut>(out_dir / "water_column.mbwc");
-    wc_file->write(water_column_dump_header());
+    for (DatagramOut& d : datagrams) {
+      if (d.codec->water_column_extension.empty()) continue;
+      d.wc_path = fs::path(d.path).replace_extension(d.codec->water_column_extension);
+      d.wc_file = std::make_unique<FileOut>(d.wc_path);
+      FileOut* f = d.wc_file.get();
+      d.wc_sink = d.codec->make_writer([f](std::span<const std::uint8_t> b) { f->write(b); },
+                                       cfg.sonar.installation);
+    }
   }
 
   sim::NavBuffer nav(8192, 1.0);
@@ -379,12 +391,6 @@ int run(const Args& args) {
     // Navigation up to beyond the longest receive time.
     nav_source->feed_until(t + 2 * model::kNsPerSecond + model::seconds_to_ns(2.0 * sonar.next_ping_interval_s()), nav);
     sonar.ping(t, nav, ping, with_wc ? &wc : nullptr);
-    if (with_wc && !wc.beams.empty()) {
-      wc_bytes.clear();
-      append_water_column_dump(wc, wc_bytes);
-      wc_file->write(wc_bytes);
-      wc_samples += wc.total_samples();
-    }
     rows.clear();
     sim::append_soundings_csv(ping, sonar.last_truth(), rows);
     csv.write(rows);
@@ -398,6 +404,12 @@ int run(const Args& args) {
         d.sink->write(ping_rec);
       }
     }
+    if (with_wc && !wc.beams.empty()) {
+      // After its ping, as a sonar sends them.
+      for (DatagramOut& d : datagrams) d.water_column_sink().write(wc_rec);
+      wc_samples += wc.total_samples();
+      ++wc_fans;
+    }
     ++n_pings;
     n_beams += ping.soundings.size();
     n_valid += ping.valid_soundings();
@@ -409,13 +421,16 @@ int run(const Args& args) {
     }
   }
   for (DatagramOut& d : datagrams) {
+    if (d.wc_sink) {
+      d.wc_sink->finish();
+      d.wc_file->close();
+    }
     d.sink->finish();
     d.file->close();
     if (d.codec->finalize_file != nullptr && !d.codec->finalize_file(d.path))
       throw std::runtime_error("completing " + d.path.string() + " failed");
   }
   csv.close();
-  if (wc_file) wc_file->close();
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   const double sim_s = model::seconds_between(t_first, t);
   if (tty) std::fputc('\n', stderr);
@@ -428,9 +443,13 @@ int run(const Args& args) {
               cfg.preset_file.c_str(), cfg.sonar.preset.beams_per_swath,
               cfg.sonar.preset.rays_per_beam, static_cast<unsigned long long>(cfg.sonar.seed),
               out_dir.string().c_str());
-  if (with_wc)
-    std::printf("water column: %zu samples (%zu per ping) in %s\n", wc_samples,
-                n_pings ? wc_samples / n_pings : 0, (out_dir / "water_column.mbwc").string().c_str());
+  if (with_wc) {
+    std::printf("water column: %zu fans, %zu samples (%zu per ping)", wc_fans, wc_samples,
+                n_pings ? wc_samples / n_pings : 0);
+    for (const DatagramOut& d : datagrams)
+      std::printf(", %s", (d.wc_sink ? d.wc_path : d.path).filename().string().c_str());
+    std::printf("\n");
+  }
   return 0;
 }
 
@@ -449,7 +468,7 @@ const Registrar registrar{Command{
         {"formats", "LIST", "datagram files: kmall,all,s7k (default all three; none)", false},
         {"tracer", "METHOD", "ray-seabed intersection: hasrm (default), dasrm or bvh", false},
         {"water-column", "", "also simulate every ping's water column (the config's water_column "
-                             "section) into DIR/water_column.mbwc", false},
+                             "section): line.kmwcd, line.wcd, 7018 in line.s7k", false},
     },
     run}};
 

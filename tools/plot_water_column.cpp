@@ -14,9 +14,10 @@
 #include <string>
 #include <vector>
 
+#include "protocols/codec.hpp"
 #include "src/model/water_column.hpp"
 #include "tools/svg_plot.hpp"
-#include "tools/water_column_dump.hpp"
+#include "tools/recording_file.hpp"
 
 namespace mbemu::tools {
 namespace {
@@ -226,6 +227,31 @@ std::string fan_title(const model::WaterColumn& w, std::size_t index) {
   return t.str();
 }
 
+/// Every water-column fan of a recording, in file order, through its codec's decoder (bad
+/// datagrams are skipped; decode reports them). A .kmall or .all without water column is read
+/// through its companion (Codec::water_column_extension: .kmwcd, .wcd) when that exists.
+bool read_water_column_fans(const fs::path& path, std::vector<model::WaterColumn>& fans,
+                            std::string& error) {
+  RecordingFile file;
+  if (!read_recording_file(path, file, error)) return false;
+  const auto collect = [&fans](const RecordingFile& f) {
+    f.codec->decode(f.bytes, [&fans](const protocols::Decoded& d) {
+      if (d.info.status != protocols::DecodeStatus::ok) return;
+      if (const auto* wc = std::get_if<model::WaterColumn>(&d.record)) fans.push_back(*wc);
+    });
+  };
+  collect(file);
+  const std::string_view companion_ext = file.codec->water_column_extension;
+  if (fans.empty() && !companion_ext.empty() && path.extension() != companion_ext) {
+    const fs::path companion = fs::path(path).replace_extension(companion_ext);
+    if (fs::exists(companion)) {
+      if (!read_recording_file(companion, file, error)) return false;
+      collect(file);
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 int plot_water_column(const Args& args) {
@@ -236,9 +262,9 @@ int plot_water_column(const Args& args) {
   if (format != "svg" && format != "png") throw UsageError("--format must be svg or png");
   std::vector<model::WaterColumn> fans;
   std::string error;
-  if (!read_water_column_dump(file, fans, error)) {
+  if (!read_water_column_fans(file, fans, error)) {
     std::cerr << "mbemu plot: " << error << '\n';
-    if (fans.empty()) return 1;
+    return 1;
   }
   if (fans.empty()) {
     std::cerr << "mbemu plot: " << file.string() << " holds no water column\n";

@@ -2,8 +2,9 @@
 // mbemu plot --water-column FILE --ping N --out DIR: one fan of a water-column file drawn as a
 // fan (across-track x depth, each beam's samples along its angle, dB colour scale, the bottom
 // detections marked) and the stacked along-track echogram of the beam nearest the vertical of
-// every fan in the file (ping x range). FILE: the water-column dump of `mbemu simulate
-// --water-column` (tools/water_column_dump.hpp). --format svg (default: axes, labels and a colour
+// every fan in the file (ping x range). FILE: a recording read through its codec's decoder
+// (tools/recording_file.hpp): .kmwcd or .kmall (#MWC), .wcd or .all ('k'), .s7k (7018/7042); a
+// .kmall/.all without water column is read through its .kmwcd/.wcd companion. --format svg (default: axes, labels and a colour
 // bar over the raster) or png (the raster and a colour bar only).
 
 #include "tools/cli.hpp"
