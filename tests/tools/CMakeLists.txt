@@ -1,7 +1,9 @@
 # End-to-end tests of the mbemu command-line tool (they run the built binary).
-mbemu_add_test(test_tools SOURCES test_trace_cli.cpp test_plot_cli.cpp LIBS mbemu::model)
+mbemu_add_test(test_tools SOURCES test_trace_cli.cpp test_plot_cli.cpp test_water_column_cli.cpp
+  LIBS mbemu::model mbemu::protocols)
 add_dependencies(test_tools mbemu)
-target_compile_definitions(test_tools PRIVATE MBEMU_TOOL="$<TARGET_FILE:mbemu>")
+target_compile_definitions(test_tools PRIVATE MBEMU_TOOL="$<TARGET_FILE:mbemu>"
+  MBEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Sound Speed Manager (its own library, ../shared/tools/ssm) against the mbemud executable.
 foreach(mode sis5 sis4)
