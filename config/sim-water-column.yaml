@@ -3,8 +3,8 @@
 # plan:45.0,-60.0;45.002,-60.0 (north at 4 m/s), water column on.
 #   mbemu simulate --config config/sim-water-column.yaml \
 #     --nav "plan:45.0,-60.0;45.002,-60.0;speed_m_s=4" --terrain synthetic:rough:50:5 \
-#     --out /tmp/wc --formats none
-#   mbemu plot --water-column /tmp/wc/water_column.mbwc --ping 40 --out /tmp/wc/plots
+#     --out /tmp/wc --formats kmall
+#   mbemu plot --water-column /tmp/wc/line.kmwcd --ping 40 --out /tmp/wc/plots
 description: EM 2040 water column with a float, a fish school and a gas seep
 sonar: em2040
 rays_per_beam: 9

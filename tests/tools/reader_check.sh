@@ -3,9 +3,10 @@
 # interop_mbsystem_live; label interop):
 #   reader_check.sh kmall|s7k|three MBEMUD MBEMU SHARED_DIR
 # kmall: a live mbemud recording (demo-like: EM 2040 dual swath, built-in navigation over the JD211
-#   survey, a few seconds of real time), `mbemu simulate`'s .kmall and `mbemu convert` of the real
-#   vendor samples to .kmall are read with SHARED_DIR/tools/kmall/run.sh (kmall.py): no error, and
-#   as many #MRZ as `mbemu decode --json` counts.
+#   survey, a few seconds of real time), `mbemu simulate --water-column`'s .kmall and .kmwcd and
+#   `mbemu convert` of the real vendor samples to .kmall are read with
+#   SHARED_DIR/tools/kmall/run.sh (kmall.py): no error, and as many #MRZ (.kmwcd: #MWC) as
+#   `mbemu decode --json` counts.
 # s7k: a live SeaBat T50 recording and `mbemu simulate`'s .s7k are read with
 #   SHARED_DIR/tools/pyread7k/run.sh (Teledyne's pyread7k): no error, every 7000 and 7004 read, as
 #   many of each as mbemu decode counts, and its PingDataset as many complete pings as 7027s.
@@ -84,14 +85,14 @@ kmall)
   live em2040 kmall 4
   timeout 120 "$mbemu" simulate --config "$here/../../config/sim-example.yaml" \
     --nav "plan:59.45,10.48;59.452,10.48" --terrain synthetic:rough:50:2 --out "$dir/sim" \
-    --pings 5 > "$dir/sim.log" 2>&1 || { cat "$dir/sim.log"; exit 1; }
+    --pings 5 --water-column > "$dir/sim.log" 2>&1 || { cat "$dir/sim.log"; exit 1; }
   mkdir -p "$dir/conv"
   for k in "$shared"/data/vendor/*.kmall "$shared"/data/vendor/*.all "$shared"/data/vendor/*.s7k; do
     [[ -f $k ]] || continue
     timeout 60 "$mbemu" convert "$k" "$dir/conv/$(basename "$k").kmall" > /dev/null 2>&1 ||
       echo "note: mbemu convert did not convert $(basename "$k") (not a reader check)"
   done
-  files=("$dir"/live/*.kmall "$dir"/sim/*.kmall "$dir"/conv/*.kmall)
+  files=("$dir"/live/*.kmall "$dir"/sim/*.kmall "$dir"/sim/*.kmwcd "$dir"/conv/*.kmall)
   ;;
 s7k)
   live seabat_t50 s7k 4
@@ -128,10 +129,11 @@ mode, name, ours, theirs = sys.argv[1], sys.argv[2], json.loads(sys.argv[3]), js
 bad = []
 if mode == "kmall":
     if theirs["errors"]: bad.append("kmall.py errors: %s" % theirs["errors"])
-    # kmall.py names a datagram without its '#'.
-    n = theirs["counts"].get("MRZ", 0) + theirs["counts"].get("#MRZ", 0)
-    if n == 0 or n != ours.get("#MRZ", 0): bad.append("#MRZ: kmall.py %d, mbemu %d" % (n, ours.get("#MRZ", 0)))
-    summary = "%d #MRZ; kmall.py counts %s" % (n, theirs["counts"])
+    # kmall.py names a datagram without its '#'; a .kmwcd holds the water column (#MWC).
+    key = "MWC" if name.endswith(".kmwcd") else "MRZ"
+    n = theirs["counts"].get(key, 0) + theirs["counts"].get("#" + key, 0)
+    if n == 0 or n != ours.get("#" + key, 0): bad.append("#%s: kmall.py %d, mbemu %d" % (key, n, ours.get("#" + key, 0)))
+    summary = "%d #%s; kmall.py counts %s" % (n, key, theirs["counts"])
 else:
     if theirs["errors"]: bad.append("pyread7k errors: %s" % theirs["errors"])
     types, read = theirs["types"], theirs["read"]
