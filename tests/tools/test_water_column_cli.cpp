@@ -40,19 +40,29 @@ std::vector<T> decoded(const fs::path& p) {
   return out;
 }
 
-/// A simulated line with water column, once per test run (a directory per process).
-const fs::path& simulated_line() {
-  static const fs::path dir = [] {
-    const fs::path d = fs::temp_directory_path() / ("mbemu_test_wc-" + std::to_string(::getpid()));
-    fs::remove_all(d);
+/// A simulated line with water column, made once per test process in a directory of its own and
+/// removed when the process ends. Empty (no files) when simulate failed.
+struct SimulatedLine {
+  fs::path dir = fs::temp_directory_path() / ("mbemu_test_wc-" + std::to_string(::getpid()));
+  SimulatedLine() {
+    fs::remove_all(dir);
     const std::string cmd = std::string(MBEMU_TOOL) + " simulate --config " + MBEMU_SOURCE_DIR +
                             "/config/sim-example.yaml --nav 'plan:45.0,-60.0;45.002,-60.0;speed_m_s=4'"
                             " --terrain synthetic:flat:50 --pings " + std::to_string(kPings) +
-                            " --water-column --out " + d.string() + " > /dev/null 2>&1";
-    if (std::system(cmd.c_str()) != 0) fs::remove_all(d);
-    return d;
-  }();
-  return dir;
+                            " --water-column --out " + dir.string() + " > /dev/null 2>&1";
+    if (std::system(cmd.c_str()) != 0) fs::remove_all(dir);
+  }
+  ~SimulatedLine() {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+  SimulatedLine(const SimulatedLine&) = delete;
+  SimulatedLine& operator=(const SimulatedLine&) = delete;
+};
+
+const fs::path& simulated_line() {
+  static const SimulatedLine line;
+  return line.dir;
 }
 
 }  // namespace
