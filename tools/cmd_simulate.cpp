@@ -2,7 +2,8 @@
 // simulation config flies a navigation source (an NMEA/attitude log, or a survey-line plan run
 // by drivers::NavGenerator) over a terrain; every ping goes to DIR/soundings.csv (see
 // src/sim/soundings_csv.hpp) and to the datagram files of the codecs (DIR/line.kmall, .all,
-// .s7k). Deterministic for a seed.
+// .s7k); with --water-column each ping's fan too, where a recording puts it (line.kmwcd,
+// line.wcd, 7018 in line.s7k). Deterministic for a seed.
 
 #include <unistd.h>
 
