@@ -67,7 +67,13 @@ void encode_beamformed(std::vector<std::uint8_t>& out, const model::WaterColumn&
   rb.begin(frame_for(kBeamformed, wc.t_utc_ns, src));
   ByteWriter w(out);
   const std::uint16_t n_beams = beams_of(wc);
-  const std::size_t n_samples = grid_samples(wc);
+  // On the ping's (the 7000's) sample grid: a water column sampled slower repeats each sample.
+  const double ratio = wc.range_sample_rate_hz > 0.0F && wc.sample_rate_hz > 0.0F
+                           ? std::max(1.0, static_cast<double>(wc.range_sample_rate_hz) /
+                                               static_cast<double>(wc.sample_rate_hz))
+                           : 1.0;
+  const auto n_samples =
+      static_cast<std::size_t>(std::ceil(static_cast<double>(grid_samples(wc)) * ratio - 1e-9));
   w.put<std::uint64_t>(wc.serial_number);
   w.put<std::uint32_t>(wc.ping_counter);
   w.put<std::uint16_t>(0);  // multi-ping sequence: not multi-ping
@@ -76,8 +82,9 @@ void encode_beamformed(std::vector<std::uint8_t>& out, const model::WaterColumn&
   w.zeros(8 * sizeof(std::uint32_t));
   // Sample-major: all beams of sample 0, then of sample 1, ...
   for (std::size_t s = 0; s < n_samples; ++s) {
+    const auto source = static_cast<std::size_t>(static_cast<double>(s) / ratio + 1e-9);
     for (std::size_t i = 0; i < n_beams; ++i) {
-      const Sample7k v = sample_at(wc, wc.beams[i], s);
+      const Sample7k v = sample_at(wc, wc.beams[i], source);
       w.put<std::uint16_t>(v.magnitude);
       w.put<std::int16_t>(v.phase);
     }

@@ -8,8 +8,9 @@
 //    CompressedWaterColumnOptions (bit 0 truncation after the bottom detection + 10 %, bit 1
 //    magnitude only, bit 2 8-bit dB magnitude and 8-bit phase, bits 4-7 / 8-11 down-sampling).
 // Levels: protocols/water_column_levels.hpp. The samples are at the 7000's sample rate (7018
-// carries none; the recording decoder takes it from the 7000 of the same ping); 7042 states its
-// effective rate. Decoders never throw on wire bytes; thread safe.
+// carries none; the recording decoder takes it from the 7000 of the same ping): a water column
+// sampled slower than its ping (WaterColumn::range_sample_rate_hz) is written onto the ping's
+// grid, each sample repeated. 7042 states its effective rate. Decoders never throw on wire bytes; thread safe.
 
 #include <cstdint>
 #include <vector>

@@ -42,6 +42,10 @@ struct WaterColumn {
   std::uint8_t rx_fan_index = 0;
   // Receiver state.
   float sample_rate_hz = 0.0F;           ///< water-column sampling rate (may differ from the range rate)
+  /// The ping's range sampling rate (model::Ping::sample_rate_hz) when the simulation knows it,
+  /// 0 = unknown or equal. 7018 has no rate of its own (readers take the 7000's, the ping's), so
+  /// its encoder puts a water column sampled slower onto the ping's sample grid.
+  float range_sample_rate_hz = 0.0F;
   float sound_speed_at_tx_m_s = 1500.0F;
   float heave_up_m = 0.0F;               ///< heave at transmit (up +)
   float tx_transducer_depth_m = 0.0F;

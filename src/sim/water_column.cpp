@@ -298,6 +298,7 @@ void WaterColumnSim::compute(const WaterColumnInput& in, model::WaterColumn& out
   out.rx_fans_per_ping = p.rx_fans_per_ping;
   out.rx_fan_index = p.rx_fan_index;
   out.sample_rate_hz = static_cast<float>(sample_rate_hz_);
+  out.range_sample_rate_hz = p.sample_rate_hz;
   out.sound_speed_at_tx_m_s = p.sound_speed_at_tx_m_s;
   out.heave_up_m = p.heave_up_m;
   out.tx_transducer_depth_m = p.tx_transducer_depth_m;

@@ -350,3 +350,36 @@ TEST_CASE("#MWC counts that exceed the datagram are bad_field, not a read past t
   CHECK(d.info.status == protocols::DecodeStatus::bad_field);
   CHECK(std::holds_alternative<std::monostate>(d.record));
 }
+
+TEST_CASE("A 7018 of a water column sampled slower than its ping is on the ping's sample grid",
+          "[protocol]") {
+  // 7018 has no rate of its own: readers take the 7000's (the ping's range rate). A fan at a
+  // quarter of that rate must come back with every sample at its own time on the ping's grid.
+  namespace s7 = protocols::s7k;
+  test::WaterColumnShape shape;
+  shape.beams = 8;
+  WaterColumn wc = test::synthetic_water_column(shape);
+  wc.sample_rate_hz = 10'000.0F;
+  wc.range_sample_rate_hz = 40'000.0F;
+  std::vector<std::uint8_t> rec;
+  s7::encode_beamformed(rec, wc, s7::Source{});
+  s7::RecordView v;
+  REQUIRE(s7::parse_record(rec, 0, v) == protocols::DecodeStatus::ok);
+  WaterColumn got;
+  got.sample_rate_hz = 40'000.0F;  // as the recording decoder sets it from the ping's 7000
+  REQUIRE(s7::decode_beamformed(v, got) == protocols::DecodeStatus::ok);
+  REQUIRE(got.beams.size() == wc.beams.size());
+  for (std::size_t i = 0; i < wc.beams.size(); ++i) {
+    const auto& b = wc.beams[i];
+    REQUIRE(b.num_samples > 0);
+    REQUIRE(got.beams[i].num_samples >= 4 * (b.start_range_samples + b.num_samples));
+    for (std::uint32_t k = 0; k < b.num_samples; k += 7) {
+      // Sample k of the fan is at (start + k) / 10 kHz: samples 4 (start + k) .. + 3 at 40 kHz.
+      const std::int16_t want = wc.amplitude_cdb[b.first_sample + k];
+      for (std::uint32_t j = 0; j < 4; ++j) {
+        const std::size_t at = got.beams[i].first_sample + 4 * (b.start_range_samples + k) + j;
+        CHECK(std::abs(got.amplitude_cdb[at] - want) <= 13);
+      }
+    }
+  }
+}
