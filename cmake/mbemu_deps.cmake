@@ -6,6 +6,7 @@ find_package(nanoflann REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(assimp REQUIRED)  # object meshes (src/geo/mesh_file.cpp)
 
 # GeographicLib ships a find module outside CMake's default module path on Debian.
 find_path(GEOGRAPHICLIB_INCLUDE_DIR GeographicLib/Geodesic.hpp REQUIRED)

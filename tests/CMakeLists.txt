@@ -31,7 +31,7 @@ function(mbemu_add_test name)
 endfunction()
 
 # Each area's tests live in a folder mirroring the source tree.
-foreach(dir model core geo sim protocols drivers daemon tools)
+foreach(dir model core geo sim objects protocols drivers daemon tools)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

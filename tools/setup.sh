@@ -25,6 +25,7 @@ packages=(
   libeigen3-dev libgdal-dev libgeographiclib-dev libnanoflann-dev
   libyaml-cpp-dev libboost-dev libmodbus-dev catch2
   socat iproute2 zlib1g-dev
+  libassimp-dev  # object meshes on the seabed (OBJ, STL, PLY, glTF)
   python3-bs4  # Sound Speed Manager's library imports it (tests ssm_*; its other packages: run.sh)
   # kmall.py and pyread7k (../shared/tools/{kmall,pyread7k}/deps.txt; tests interop_kmall_py,
   # interop_pyread7k): installed here so that no test spends its timeout in apt-get.

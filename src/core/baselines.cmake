@@ -2,6 +2,7 @@
 # the tracer factory and the scene tracer (terrain + objects).
 list(APPEND MBEMU_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/triangle_mesh.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/mesh_shapes.cpp
   ${CMAKE_CURRENT_LIST_DIR}/kd_tree.cpp
   ${CMAKE_CURRENT_LIST_DIR}/bvh.cpp
   ${CMAKE_CURRENT_LIST_DIR}/hole_map.cpp)

@@ -24,6 +24,16 @@ struct Hit {
   double t_oneway_s = std::numeric_limits<double>::quiet_NaN();  ///< one-way travel time (s)
   double path_m = std::numeric_limits<double>::quiet_NaN();      ///< arc length along the ray (m)
   VerticalAngle theta;  ///< ray angle from the vertical at arrival
+  /// Which scene object the ray struck (SceneObject::id, scene_tracer.hpp); kTerrain for the
+  /// seabed (and for every tracer that knows no objects).
+  std::uint32_t object = kTerrain;
+  /// The struck object's surface class (SceneObject::surface_class: opaque to the engine, the
+  /// sonar's backscatter class); 0 for the seabed.
+  std::uint16_t surface_class = 0;
+  /// Unit normal (NED) of the triangle struck, either orientation; set by DASRM (meshes),
+  /// NaN from the height-field tracers.
+  Eigen::Vector3d normal_ned = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  static constexpr std::uint32_t kTerrain = 0xffff'ffffU;
   [[nodiscard]] bool ok() const noexcept { return status == HitStatus::hit; }
 };
 

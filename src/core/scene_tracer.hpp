@@ -1,14 +1,24 @@
 #pragma once
 // A seabed scene: the terrain traced by a height-field method (HASRM by default) and objects
-// lying on it (wrecks, pipelines: any closed triangle meshes) traced by DASRM, which handles
-// arbitrary geometry (paper section 4). For each ray both are traced and the nearer hit along
-// the ray (smaller path length) wins; an object hit also stands when the terrain tracer reports
-// no hit (turned, out_of_grid, hole): the object tracer applies the turning and extent rules on
-// its own. Objects are expected to sit on or above the terrain (make_box_wreck, make_pipeline).
+// lying on it (wrecks, pipelines, contacts: closed triangle meshes) traced by DASRM, which
+// handles arbitrary geometry (paper section 4). For each ray the terrain is traced first; each
+// object is then traced only if the ray could reach it before that hit (the cull below), and
+// the nearest hit along the ray (smallest path length) wins. An object hit also stands when the
+// terrain tracer reports no hit (turned, out_of_grid, hole): the object tracer applies the
+// turning and extent rules on its own. The winning hit names its object (Hit::object,
+// Hit::surface_class, Hit::normal_ned); a terrain hit keeps Hit::kTerrain.
+//
+// Cull (exact, no ray work): in a horizontally stratified ocean a ray stays in one vertical
+// plane and its horizontal distance grows with its path length, so an object whose north-east
+// bounds the ray's horizontal projection does not enter before the current best hit, or whose
+// shallowest vertex is deeper than that hit, cannot be nearer. Far-away objects cost one
+// bounds test per ray.
 // Frame: north-east-down metres, the height field's grid frame.
 // Thread safety: immutable after construction; trace() is const and thread safe with one
-// scratch per thread.
+// scratch per thread. Scenes share object tracers (shared_ptr), so a new scene with an object
+// hidden or moved is cheap to build: only a moved object's tracer is rebuilt.
 
+#include <cstdint>
 #include <memory>
 #include <span>
 #include <vector>
@@ -20,40 +30,58 @@
 
 namespace mbemu::core {
 
+/// One object of a scene.
+struct SceneObject {
+  std::shared_ptr<const DasrmTracer> tracer;  ///< its mesh in the grid frame (make_object_tracer)
+  std::uint32_t id = 0;                       ///< reported in Hit::object (not Hit::kTerrain)
+  std::uint16_t surface_class = 0;            ///< reported in Hit::surface_class
+};
+
+/// DASRM over an object's mesh with the options for objects (marching starts just above the
+/// mesh's shallowest vertex). Throws std::invalid_argument for an empty mesh.
+[[nodiscard]] std::shared_ptr<const DasrmTracer> make_object_tracer(TriangleMesh mesh);
+
 class SceneScratch final : public TraceScratch {
  public:
   std::unique_ptr<TraceScratch> terrain;
-  std::unique_ptr<TraceScratch> objects;
-  bool last_hit_object = false;  ///< whether the last trace's hit came from an object
-  std::vector<Hit> object_hits;  ///< trace_many's object hits (capacity reused)
+  std::vector<std::unique_ptr<TraceScratch>> objects;  ///< one per scene object
+  bool last_hit_object = false;      ///< whether the last trace's (trace_many: any) hit was an object
+  std::size_t object_rays = 0;       ///< object traces of the last call (rays x objects not culled)
+  std::vector<RayLaunch> rays;       ///< trace_many's rays not culled for one object (reused)
+  std::vector<std::uint32_t> index;  ///< their indices
+  std::vector<Hit> object_hits;      ///< and their hits
 };
 
 class SceneTracer final : public Tracer {
  public:
-  /// Any terrain tracer plus the objects (may be empty). Throws std::invalid_argument for a null
-  /// terrain tracer.
+  /// Any terrain tracer plus the objects (any number; each must have a tracer). Throws
+  /// std::invalid_argument for a null terrain or object tracer.
+  SceneTracer(std::shared_ptr<const Tracer> terrain, std::vector<SceneObject> objects);
+  /// Any terrain tracer plus one object (id 0, class 0) made of all the triangles (may be empty).
   SceneTracer(std::shared_ptr<const Tracer> terrain, TriangleMesh objects);
-  /// HASRM over the field plus the objects.
+  /// HASRM over the field plus one object as above.
   SceneTracer(std::shared_ptr<const HeightField> field, TriangleMesh objects);
 
   [[nodiscard]] std::unique_ptr<TraceScratch> make_scratch() const override;
   /// scratch must come from this tracer's make_scratch().
   Hit trace(const RayLaunch& ray, const SvpLayers& svp, TraceScratch& scratch) const noexcept override;
-  /// The same hits as trace(), each tracer given the whole span (so HASRM's bundles work).
-  /// Allocates only while the scratch's object-hit buffer grows.
+  /// The same hits as trace(), each tracer given the whole span of its rays (so HASRM's bundles
+  /// work). Allocates only while the scratch's buffers grow.
   void trace_many(std::span<const RayLaunch> rays, const SvpLayers& svp, std::span<Hit> hits,
                   TraceScratch& scratch) const noexcept override;
   [[nodiscard]] const char* name() const noexcept override { return "scene"; }
 
   [[nodiscard]] const Tracer& terrain() const noexcept { return *terrain_; }
-  [[nodiscard]] const DasrmTracer& objects() const noexcept { return objects_; }
+  [[nodiscard]] std::shared_ptr<const Tracer> shared_terrain() const noexcept { return terrain_; }
+  [[nodiscard]] std::span<const SceneObject> objects() const noexcept { return objects_; }
+
+  /// Whether a ray whose best hit so far is `best` could meet the mesh before it (the cull).
+  [[nodiscard]] static bool may_hit(const RayLaunch& ray, const Hit& best,
+                                    const TriangleMesh& mesh) noexcept;
 
  private:
-  /// The nearer of a terrain and an object hit along the ray.
-  static Hit nearer(const Hit& ground, const Hit& object, bool& from_object) noexcept;
-
   std::shared_ptr<const Tracer> terrain_;
-  DasrmTracer objects_;
+  std::vector<SceneObject> objects_;
 };
 
 }  // namespace mbemu::core

@@ -1,5 +1,7 @@
 #include "src/core/triangle_mesh.hpp"
 
+#include "src/core/mesh_shapes.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -150,10 +152,11 @@ double triangulated_depth_m(const HeightField& field, double x_m, double y_m) no
   return a >= b ? z00 + a * (z10 - z00) + b * (z11 - z10) : z00 + b * (z01 - z00) + a * (z11 - z01);
 }
 
-double horizontal_exit_m(const TriangleMesh& mesh, double x_m, double y_m, double cos_az,
-                         double sin_az) noexcept {
+HorizontalSpan horizontal_span_m(const TriangleMesh& mesh, double x_m, double y_m, double cos_az,
+                                 double sin_az) noexcept {
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  if (mesh.empty()) return -kInf;
+  constexpr HorizontalSpan kMiss{kInf, -kInf};
+  if (mesh.empty()) return kMiss;
   constexpr double kMargin_m = 1e-3;
   const double o[2] = {x_m, y_m};
   const double d[2] = {cos_az, sin_az};
@@ -163,7 +166,7 @@ double horizontal_exit_m(const TriangleMesh& mesh, double x_m, double y_m, doubl
     const double lo = mesh.bounds_lo()[a] - kMargin_m;
     const double hi = mesh.bounds_hi()[a] + kMargin_m;
     if (std::abs(d[a]) < 1e-15) {
-      if (o[a] < lo || o[a] > hi) return -kInf;  // parallel to this slab and outside it
+      if (o[a] < lo || o[a] > hi) return kMiss;  // parallel to this slab and outside it
       continue;
     }
     double t0 = (lo - o[a]) / d[a];
@@ -172,7 +175,12 @@ double horizontal_exit_m(const TriangleMesh& mesh, double x_m, double y_m, doubl
     t_enter = std::max(t_enter, t0);
     t_exit = std::min(t_exit, t1);
   }
-  return t_enter <= t_exit ? t_exit : -kInf;
+  return t_enter <= t_exit ? HorizontalSpan{t_enter, t_exit} : kMiss;
+}
+
+double horizontal_exit_m(const TriangleMesh& mesh, double x_m, double y_m, double cos_az,
+                         double sin_az) noexcept {
+  return horizontal_span_m(mesh, x_m, y_m, cos_az, sin_az).exit_m;
 }
 
 TriangleMesh make_box_wreck(const HeightField& seabed, const BoxWreckSpec& spec) {
@@ -200,21 +208,10 @@ TriangleMesh make_box_wreck(const HeightField& seabed, const BoxWreckSpec& spec)
     }
   }
   const double bottom_z_m = deepest_m + 0.5;
-
-  std::vector<Eigen::Vector3d> v;
-  for (double z : {top_z_m, bottom_z_m}) {
-    for (const auto& [sa, sb] : {std::pair{-0.5, -0.5}, {0.5, -0.5}, {0.5, 0.5}, {-0.5, 0.5}}) {
-      const Eigen::Vector2d p = centre + (sa * spec.length_m) * along + (sb * spec.width_m) * across;
-      v.emplace_back(p.x(), p.y(), z);
-    }
-  }
-  // 0..3 top ring, 4..7 bottom ring (same order).
-  std::vector<TriangleIndices> t = {
-      {0, 1, 2}, {0, 2, 3},                                            // top
-      {4, 6, 5}, {4, 7, 6},                                            // bottom
-      {0, 4, 5}, {0, 5, 1}, {1, 5, 6}, {1, 6, 2},                      // sides
-      {2, 6, 7}, {2, 7, 3}, {3, 7, 4}, {3, 4, 0}};
-  return TriangleMesh(std::move(v), std::move(t));
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  R.topLeftCorner<2, 2>() << along.x(), across.x(), along.y(), across.y();
+  return transformed(box_mesh(spec.length_m, spec.width_m, bottom_z_m - top_z_m), R,
+                     Eigen::Vector3d(spec.x_m, spec.y_m, bottom_z_m));
 }
 
 TriangleMesh make_pipeline(const HeightField& seabed, const PipelineSpec& spec) {
@@ -225,43 +222,14 @@ TriangleMesh make_pipeline(const HeightField& seabed, const PipelineSpec& spec) 
   const double length_m = (p1 - p0).norm();
   if (!(length_m > 0.0)) throw std::invalid_argument("make_pipeline: start and end coincide");
   const Eigen::Vector2d along = (p1 - p0) / length_m;
-  const Eigen::Vector3d across(-along.y(), along.x(), 0.0);  // horizontal, perpendicular
-  const Eigen::Vector3d up(0.0, 0.0, -1.0);                  // NED: up is -z
   const int stations = static_cast<int>(std::ceil(length_m / spec.station_m)) + 1;
-  const auto sides = static_cast<std::uint32_t>(spec.sides);
-
-  std::vector<Eigen::Vector3d> v;
   std::vector<Eigen::Vector3d> axis;
   for (int s = 0; s < stations; ++s) {
     const Eigen::Vector2d p = p0 + (length_m * s / (stations - 1)) * along;
     const double z = seabed_depth_or_throw(seabed, p.x(), p.y(), "make_pipeline: station");
     axis.emplace_back(p.x(), p.y(), z - spec.radius_m);
-    for (std::uint32_t k = 0; k < sides; ++k) {
-      const double phi = 2.0 * std::numbers::pi * k / sides;
-      v.push_back(axis.back() + spec.radius_m * (std::cos(phi) * up + std::sin(phi) * across));
-    }
   }
-  std::vector<TriangleIndices> t;
-  const auto n_stations = static_cast<std::uint32_t>(stations);
-  for (std::uint32_t s = 0; s + 1 < n_stations; ++s) {
-    for (std::uint32_t k = 0; k < sides; ++k) {
-      const std::uint32_t a = s * sides + k;
-      const std::uint32_t b = s * sides + (k + 1) % sides;
-      const std::uint32_t c = a + sides;
-      const std::uint32_t d = b + sides;
-      t.push_back({a, b, d});
-      t.push_back({a, d, c});
-    }
-  }
-  // End caps: a fan around each end's axis point.
-  for (std::uint32_t end = 0; end < 2; ++end) {
-    const std::uint32_t ring = end == 0 ? 0 : (n_stations - 1) * sides;
-    const auto centre = static_cast<std::uint32_t>(v.size());
-    v.push_back(end == 0 ? axis.front() : axis.back());
-    for (std::uint32_t k = 0; k < sides; ++k)
-      t.push_back({centre, ring + (k + 1) % sides, ring + k});
-  }
-  return TriangleMesh(std::move(v), std::move(t));
+  return tube_mesh(axis, spec.radius_m, spec.sides);
 }
 
 }  // namespace mbemu::core

@@ -78,6 +78,17 @@ class TriangleMesh {
 /// NaN outside the grid or in a hole cell.
 [[nodiscard]] double triangulated_depth_m(const HeightField& field, double x_m, double y_m) noexcept;
 
+/// Where a ray's horizontal projection from (x_m, y_m) along the azimuth (cos_az, sin_az) is
+/// inside the mesh's north-east bounds (widened by 1 mm): horizontal distances (m) from
+/// enter_m (>= 0) to exit_m; exit_m < enter_m when it never is (exit_m = -infinity);
+/// exit_m = +infinity for a vertical ray above the bounds.
+struct HorizontalSpan {
+  double enter_m;
+  double exit_m;
+};
+[[nodiscard]] HorizontalSpan horizontal_span_m(const TriangleMesh& mesh, double x_m, double y_m,
+                                               double cos_az, double sin_az) noexcept;
+
 /// Horizontal distance (m) along the azimuth (cos_az, sin_az) from (x_m, y_m) at which a ray's
 /// horizontal projection leaves the mesh's north-east bounds (widened by 1 mm); -infinity when
 /// the projection never meets them ahead; +infinity for a vertical ray above the bounds.

@@ -3,4 +3,4 @@
 set(MBEMU_GEO_SOURCES)
 include(sources.cmake OPTIONAL)
 mbemu_library(geo SOURCES ${MBEMU_GEO_SOURCES}
-  PUBLIC_DEPS mbemu::core mbemu::model PRIVATE_DEPS GDAL::GDAL mbemu_geographiclib)
+  PUBLIC_DEPS mbemu::core mbemu::model PRIVATE_DEPS GDAL::GDAL mbemu_geographiclib assimp::assimp)

@@ -1,3 +1,4 @@
 list(APPEND MBEMU_GEO_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/terrain.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/svp_file.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/svp_file.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/mesh_file.cpp)

@@ -163,7 +163,8 @@ SimulationConfig parse_simulation_config(const std::string& text, const std::str
   w.only({"temperature_c", "salinity_psu", "ph"});
   c.sonar.errors = read_errors(m.map("errors"));
   m.only({"sonar", "rays_per_beam", "beams_per_swath", "frequency_hz", "detection", "seed",
-          "trace_threads", "installation", "water", "errors", "description"});
+          "trace_threads", "installation", "water", "errors", "description", "scene"});
+  c.scene = parse_scene_config(text, name, base_dir);
   return c;
 }
 

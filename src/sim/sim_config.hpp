@@ -6,6 +6,7 @@
 
 #include <string>
 
+#include "src/sim/scene_objects.hpp"
 #include "src/sim/sonar.hpp"
 
 namespace mbemu::sim {
@@ -14,6 +15,7 @@ struct SimulationConfig {
   std::string file;         ///< where it was read from
   std::string preset_file;  ///< the preset file used
   SonarConfig sonar;
+  SceneConfig scene;        ///< objects on the seabed (`scene.objects`, scene_objects.hpp)
 };
 
 /// Reads a simulation config; the preset named by `sonar:` is looked up next to the file

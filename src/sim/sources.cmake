@@ -8,6 +8,7 @@ list(APPEND MBEMU_SIM_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/beam_fan.cpp
   ${CMAKE_CURRENT_LIST_DIR}/acoustics.cpp
   ${CMAKE_CURRENT_LIST_DIR}/sonar.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/scene_objects.cpp
   ${CMAKE_CURRENT_LIST_DIR}/sim_config.cpp
   ${CMAKE_CURRENT_LIST_DIR}/soundings_csv.cpp)
 set_source_files_properties(${CMAKE_CURRENT_LIST_DIR}/preset.cpp PROPERTIES
