@@ -11,6 +11,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "src/model/config_error.hpp"
+#include "src/sim/scene_objects.hpp"
 
 namespace mbemu::daemon {
 namespace {
@@ -456,6 +457,7 @@ DaemonConfig read_root(const YAML::Node& root, const std::string& name, const st
     k.slew_rate_ppm = m.number("slew_rate_ppm", k.slew_rate_ppm, 1.0, 100'000.0);
     m.finish();
   }
+  (void)top.child("scene");  // objects on the seabed: read by sim::parse_scene_config
   top.finish();
   return c;
 }
@@ -484,7 +486,9 @@ DaemonConfig parse_config(const std::string& text, const std::string& name,
   if (!root || root.IsNull()) throw ConfigError(name, 0, "", "the configuration is empty");
   if (!root.IsMap()) throw ConfigError(name, line_of(root), "", "expected a mapping of sections");
   try {
-    return read_root(root, name, base_dir);
+    DaemonConfig c = read_root(root, name, base_dir);
+    c.scene = sim::parse_scene_config(text, name, base_dir);
+    return c;
   } catch (const ConfigError&) {
     throw;
   } catch (const YAML::Exception& e) {

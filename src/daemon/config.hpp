@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "protocols/kmall/format.hpp"
+#include "src/sim/scene_objects.hpp"
 
 namespace mbemu::daemon {
 
@@ -248,6 +249,7 @@ struct DaemonConfig {
   FaultConfig faults;
   StatusConfig status;
   ClockConfig clock;
+  sim::SceneConfig scene;        ///< objects on the seabed (scene.objects; docs/objects.md)
   bool operator==(const DaemonConfig&) const = default;
 };
 

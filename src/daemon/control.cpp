@@ -53,6 +53,16 @@ bool counts_fit(std::span<const std::uint8_t> pdu, std::size_t count_at, std::si
   return pdu[count_at] == nbytes && pdu.size() == count_at + 1 + nbytes;
 }
 
+/// The selected object's registers (all zero past the configured objects).
+void encode_object(const ControlState& s, std::span<std::uint16_t> holding) noexcept {
+  holding[reg::kHoldObjectSelect] = s.object_select;
+  const bool known = s.object_select < s.object_count;
+  const ObjectControl o = known ? s.objects[s.object_select] : ObjectControl{false, 0.0, 0.0};
+  holding[reg::kHoldObjectVisible] = o.visible ? 1 : 0;
+  holding[reg::kHoldObjectNorthOffsetM] = scaled_i16(o.north_offset_m, 1.0);
+  holding[reg::kHoldObjectEastOffsetM] = scaled_i16(o.east_offset_m, 1.0);
+}
+
 }  // namespace
 
 bool holding_in_range(int address, std::uint16_t value) noexcept {
@@ -66,6 +76,10 @@ bool holding_in_range(int address, std::uint16_t value) noexcept {
     case reg::kHoldRollBiasCentiDeg:
     case reg::kHoldPitchBiasCentiDeg: return s >= -1000 && s <= 1000;
     case reg::kHoldDatagramLossDeciPct: return value <= 1000;
+    case reg::kHoldObjectSelect: return value < kMaxObjects;
+    case reg::kHoldObjectVisible: return value <= 1;
+    case reg::kHoldObjectNorthOffsetM:
+    case reg::kHoldObjectEastOffsetM: return s >= -10000 && s <= 10000;
     default: return false;
   }
 }
@@ -181,6 +195,7 @@ void encode_controls(const ControlState& s, std::span<std::uint8_t> coils,
   holding[reg::kHoldRollBiasCentiDeg] = scaled_i16(s.faults.roll_bias_deg, 100.0);
   holding[reg::kHoldPitchBiasCentiDeg] = scaled_i16(s.faults.pitch_bias_deg, 100.0);
   holding[reg::kHoldDatagramLossDeciPct] = scaled_u16(s.faults.datagram_loss_percent, 10.0);
+  encode_object(s, holding);
 }
 
 void decode_controls(std::span<const std::uint8_t> coils, std::span<const std::uint16_t> holding,
@@ -196,6 +211,21 @@ void decode_controls(std::span<const std::uint8_t> coils, std::span<const std::u
   s.faults.roll_bias_deg = as_i16(holding[reg::kHoldRollBiasCentiDeg]) / 100.0;
   s.faults.pitch_bias_deg = as_i16(holding[reg::kHoldPitchBiasCentiDeg]) / 100.0;
   s.faults.datagram_loss_percent = holding[reg::kHoldDatagramLossDeciPct] / 10.0;
+  // Objects: a new selection whose object registers still read as the old object's is only a
+  // selection; otherwise the registers set the selected object.
+  std::array<std::uint16_t, reg::kHoldCount> old{};
+  encode_object(s, old);
+  const std::uint16_t select = holding[reg::kHoldObjectSelect];
+  const bool values_written = !std::equal(holding.begin() + reg::kHoldObjectVisible,
+                                          holding.begin() + reg::kHoldObjectEastOffsetM + 1,
+                                          old.begin() + reg::kHoldObjectVisible);
+  s.object_select = select;
+  if ((select == old[reg::kHoldObjectSelect] || values_written) && select < s.object_count) {
+    ObjectControl& o = s.objects[select];
+    o.visible = holding[reg::kHoldObjectVisible] != 0;
+    o.north_offset_m = as_i16(holding[reg::kHoldObjectNorthOffsetM]);
+    o.east_offset_m = as_i16(holding[reg::kHoldObjectEastOffsetM]);
+  }
 }
 
 void encode_status(const StatusSnapshot& s, std::span<std::uint16_t> in) noexcept {

@@ -4,6 +4,7 @@
 // translation over register arrays, separate from the TCP transport (modbus_server.hpp), so it
 // is tested without sockets. Not thread safe: the io thread owns the state.
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -11,6 +12,15 @@
 #include "src/daemon/config.hpp"
 
 namespace mbemu::daemon {
+
+/// One scene object's run-time state (scene.objects, in configuration order).
+struct ObjectControl {
+  bool visible = true;
+  double north_offset_m = 0.0;  ///< moved this far from its configured position (grid north, m)
+  double east_offset_m = 0.0;   ///< and east (m)
+  bool operator==(const ObjectControl&) const = default;
+};
+inline constexpr std::size_t kMaxObjects = sim::kMaxSceneObjects;
 
 /// Settings that change while running (Modbus writes, SIGHUP).
 struct ControlState {
@@ -21,6 +31,11 @@ struct ControlState {
   double max_angle_stbd_deg = 0.0;
   FaultConfig faults;
   bool recording = true;  ///< the recording outputs write (off: each file closed complete)
+  /// Objects on the seabed: the first object_count entries are the configured objects (fixed
+  /// size: a ping's copy of the controls allocates nothing).
+  std::uint16_t object_count = 0;
+  std::array<ObjectControl, kMaxObjects> objects{};
+  std::uint16_t object_select = 0;  ///< Modbus: the object the object registers address
 };
 
 /// What the daemon reports (input registers, the status line).
@@ -59,7 +74,14 @@ constexpr int kHoldSvpBiasDeciMs = 4;      ///< int16 -1000..1000: 0.1 m/s
 constexpr int kHoldRollBiasCentiDeg = 5;   ///< int16 -1000..1000: 0.01 deg
 constexpr int kHoldPitchBiasCentiDeg = 6;  ///< int16 -1000..1000: 0.01 deg
 constexpr int kHoldDatagramLossDeciPct = 7;  ///< 0..1000: 0.1 %
-constexpr int kHoldCount = 8;
+// Objects on the seabed (docs/objects.md): 8 selects an object (its index in scene.objects);
+// 9..11 read back and set that object. A write that changes the selection and leaves 9..11 as
+// they read applies only the selection.
+constexpr int kHoldObjectSelect = 8;         ///< 0..63: object index
+constexpr int kHoldObjectVisible = 9;        ///< 0 hidden, 1 shown
+constexpr int kHoldObjectNorthOffsetM = 10;  ///< int16 -10000..10000 m from its configured place
+constexpr int kHoldObjectEastOffsetM = 11;   ///< int16 -10000..10000 m
+constexpr int kHoldCount = 12;
 // Input registers (4). 32-bit values: high word at the lower address.
 constexpr int kInPingCount = 0;        ///< u32
 constexpr int kInPingRateCentiHz = 2;  ///< u16, 0.01 Hz

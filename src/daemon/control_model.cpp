@@ -1,5 +1,6 @@
 #include "src/daemon/control_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "src/daemon/log.hpp"
@@ -33,7 +34,8 @@ const char* control_source_name(ControlSource s) noexcept {
 bool ControlChange::empty() const noexcept {
   return !pinging && !max_rate_hz && !fixed_interval_s && !max_angle_port_deg &&
          !max_angle_stbd_deg && !nav_dropout && !svp_bias_m_s && !roll_bias_deg &&
-         !pitch_bias_deg && !datagram_loss_percent && !recording;
+         !pitch_bias_deg && !datagram_loss_percent && !recording && !object_select &&
+         objects.empty();
 }
 
 ControlChange control_diff(const ControlState& from, const ControlState& to) noexcept {
@@ -54,6 +56,22 @@ ControlChange control_diff(const ControlState& from, const ControlState& to) noe
   if (differs(f.datagram_loss_percent, t.datagram_loss_percent))
     c.datagram_loss_percent = t.datagram_loss_percent;
   if (from.recording != to.recording) c.recording = to.recording;
+  if (from.object_select != to.object_select) c.object_select = to.object_select;
+  for (std::uint16_t i = 0; i < to.object_count && i < kMaxObjects; ++i) {
+    const ObjectControl& a = from.objects[i];
+    const ObjectControl& b = to.objects[i];
+    ObjectChange o;
+    o.index = i;
+    if (a.visible != b.visible) o.visible = b.visible;
+    if (differs(a.north_offset_m, b.north_offset_m)) o.north_offset_m = b.north_offset_m;
+    if (differs(a.east_offset_m, b.east_offset_m)) o.east_offset_m = b.east_offset_m;
+    if (o.visible || o.north_offset_m || o.east_offset_m) {
+      try {
+        c.objects.push_back(o);
+      } catch (...) {  // out of memory: this object's change is lost, not the others'
+      }
+    }
+  }
   return c;
 }
 
@@ -65,6 +83,8 @@ ControlState controls_from_config(const DaemonConfig& c) noexcept {
   s.max_angle_port_deg = c.sonar.max_angle_port_deg;
   s.max_angle_stbd_deg = c.sonar.max_angle_stbd_deg;
   s.faults = c.faults;
+  s.object_count = static_cast<std::uint16_t>(std::min(c.scene.objects.size(), kMaxObjects));
+  for (std::size_t i = 0; i < s.object_count; ++i) s.objects[i].visible = c.scene.objects[i].visible;
   return s;
 }
 
@@ -91,6 +111,14 @@ bool ControlModel::apply(const ControlChange& change, ControlSource source) {
   take(change.pitch_bias_deg, next.faults.pitch_bias_deg);
   take(change.datagram_loss_percent, next.faults.datagram_loss_percent);
   take(change.recording, next.recording);
+  take(change.object_select, next.object_select);
+  for (const ObjectChange& o : change.objects) {
+    if (o.index >= next.object_count) continue;
+    ObjectControl& into = next.objects[o.index];
+    take(o.visible, into.visible);
+    take(o.north_offset_m, into.north_offset_m);
+    take(o.east_offset_m, into.east_offset_m);
+  }
   if (control_diff(state_, next).empty()) return false;
   const ControlState before = state_;
   state_ = next;
@@ -105,6 +133,15 @@ bool ControlModel::apply(const ControlChange& change, ControlSource source) {
                          << c.faults.svp_bias_m_s << " m/s, roll bias " << c.faults.roll_bias_deg
                          << " deg, pitch bias " << c.faults.pitch_bias_deg << " deg, loss "
                          << c.faults.datagram_loss_percent << " %");
+  for (std::size_t i = 0; i < c.object_count; ++i) {
+    const ObjectControl& a = before.objects[i];
+    const ObjectControl& b = c.objects[i];
+    if (a == b) continue;
+    MBEMU_LOG(LogLevel::info, "object " << i << " (" << control_source_name(source) << "): "
+                                        << (b.visible ? "shown" : "hidden") << ", moved "
+                                        << b.north_offset_m << " m north, " << b.east_offset_m
+                                        << " m east of its configured place");
+  }
   if (notify_) notify_(before, state_);
   return true;
 }

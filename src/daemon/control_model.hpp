@@ -15,6 +15,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "src/daemon/config.hpp"
 #include "src/daemon/control.hpp"
@@ -30,6 +31,14 @@ enum class ControlSource : std::uint8_t { modbus, sighup, kcontroller, web, api,
 inline constexpr std::size_t kControlSources = static_cast<std::size_t>(ControlSource::count_);
 [[nodiscard]] const char* control_source_name(ControlSource s) noexcept;
 
+/// A change of one scene object (ControlState::objects[index]).
+struct ObjectChange {
+  std::uint16_t index = 0;
+  std::optional<bool> visible;
+  std::optional<double> north_offset_m;  ///< from its configured position (grid north, m)
+  std::optional<double> east_offset_m;
+};
+
 /// A change: the fields set are applied, the others stay as they are.
 struct ControlChange {
   std::optional<bool> pinging;
@@ -43,6 +52,8 @@ struct ControlChange {
   std::optional<double> pitch_bias_deg;
   std::optional<double> datagram_loss_percent;
   std::optional<bool> recording;
+  std::optional<std::uint16_t> object_select;
+  std::vector<ObjectChange> objects;  ///< changes of objects past object_count are ignored
   [[nodiscard]] bool empty() const noexcept;
 };
 

@@ -359,6 +359,7 @@ void Daemon::reload(const DaemonConfig& fresh) {
     }
   }
   if (!(fresh.terrain == config_.terrain)) restart += " terrain";
+  if (!(fresh.scene == config_.scene)) restart += " scene";
   SonarConfig a = fresh.sonar;
   SonarConfig b = config_.sonar;
   a.max_angle_port_deg = b.max_angle_port_deg = 0.0;

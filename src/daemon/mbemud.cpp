@@ -5,6 +5,7 @@
 #include "protocols/codec.hpp"
 #include "src/core/tracer_factory.hpp"
 #include "src/daemon/inputs.hpp"
+#include "src/daemon/log.hpp"
 #include "src/daemon/outputs.hpp"
 #include "src/daemon/sim_engine.hpp"
 #include "src/geo/svp_file.hpp"
@@ -122,9 +123,20 @@ Mbemud::Mbemud(boost::asio::io_context& io, Clock& clock, DaemonConfig config) {
   } catch (const std::exception& e) {
     throw ConfigError(config.file, 0, "terrain.file", e.what());
   }
+  // Objects on the seabed: placed once (ConfigError on a bad one), switched at run time.
+  std::shared_ptr<SceneControl> scene;
+  if (!config.scene.objects.empty()) {
+    std::vector<sim::PlacedObject> placed = sim::place_all(config.scene, *env_.terrain);
+    std::size_t triangles = 0;
+    for (const sim::PlacedObject& o : placed) triangles += o.tracer->mesh().triangle_count();
+    MBEMU_LOG(LogLevel::info, "scene: " << placed.size() << " objects, " << triangles
+                                        << " triangles");
+    scene = std::make_shared<SceneControl>(env_.terrain, tracer, std::move(placed));
+    tracer = scene->initial();
+  }
   auto nav = std::make_shared<sim::NavBuffer>(8192, sim::NavLimits{config.navigation.stale_after_s});
   auto engine = std::make_unique<SimEngine>(env_.sonar, tracer, env_.terrain,
-                                            geo::to_layers(env_.svp), nav);
+                                            geo::to_layers(env_.svp), nav, std::move(scene));
   const std::string file = config.file;
   const DaemonConfig cfg = config;
   daemon_ = std::make_unique<Daemon>(io, clock, std::move(config), std::move(engine), nav,

@@ -7,9 +7,10 @@ namespace mbemu::daemon {
 
 SimEngine::SimEngine(sim::SonarConfig config, std::shared_ptr<const core::Tracer> tracer,
                      std::shared_ptr<const geo::Terrain> terrain, core::SvpLayers true_svp,
-                     std::shared_ptr<const sim::NavBuffer> nav)
+                     std::shared_ptr<const sim::NavBuffer> nav,
+                     std::shared_ptr<SceneControl> scene)
     : base_(std::move(config)), tracer_(std::move(tracer)), terrain_(std::move(terrain)),
-      true_svp_(std::move(true_svp)), nav_(std::move(nav)) {
+      true_svp_(std::move(true_svp)), nav_(std::move(nav)), scene_(std::move(scene)) {
   sonar_ = std::make_unique<sim::Sonar>(base_, tracer_, terrain_, true_svp_);
 }
 
@@ -35,6 +36,13 @@ void SimEngine::rebuild(double roll_bias_deg, double pitch_bias_deg) noexcept {
 void SimEngine::compute(PingJob& job) noexcept {
   const PingRequest& r = job.request;
   const FaultConfig& f = r.controls.faults;
+  if (scene_) {
+    scene_->request(r.controls.objects);
+    if (auto t = scene_->take_ready()) {  // objects shown, hidden or moved: swap the scene in
+      tracer_ = std::move(t);
+      rebuild(roll_bias_deg_, pitch_bias_deg_);
+    }
+  }
   if (f.roll_bias_deg != roll_bias_deg_ || f.pitch_bias_deg != pitch_bias_deg_)
     rebuild(f.roll_bias_deg, f.pitch_bias_deg);
   if (r.svp && (r.svp_version != svp_version_ || f.svp_bias_m_s != svp_bias_m_s_)) {

@@ -6,11 +6,15 @@
 // configured profile), an attitude bias (the sonar is rebuilt with the bias added to its
 // attitude error model: allocation only when the bias changes), and the swath limits (beams
 // pointing beyond max_angle_port/stbd_deg are reported invalid, out_of_range).
+// Objects on the seabed (with a SceneControl): each job's ControlState::objects is handed to the
+// scene control, which builds a new scene off the ping path; a scene it has ready is swapped in
+// before the ping (the sonar is rebuilt with it: allocation only when the objects change).
 // Thread safety: compute() on one thread (the worker); construction on any.
 
 #include <memory>
 
 #include "src/daemon/ping_worker.hpp"
+#include "src/daemon/scene_control.hpp"
 #include "src/geo/terrain.hpp"
 #include "src/sim/sonar.hpp"
 
@@ -21,7 +25,8 @@ class SimEngine final : public PingEngine {
   /// Throws what sim::Sonar's constructor throws (model::ConfigError for a bad preset).
   SimEngine(sim::SonarConfig config, std::shared_ptr<const core::Tracer> tracer,
             std::shared_ptr<const geo::Terrain> terrain, core::SvpLayers true_svp,
-            std::shared_ptr<const sim::NavBuffer> nav);
+            std::shared_ptr<const sim::NavBuffer> nav,
+            std::shared_ptr<SceneControl> scene = nullptr);
   void compute(PingJob& job) noexcept override;
   [[nodiscard]] double initial_interval_s() const noexcept override;
   [[nodiscard]] const sim::Sonar& sonar() const noexcept { return *sonar_; }
@@ -34,6 +39,7 @@ class SimEngine final : public PingEngine {
   std::shared_ptr<const geo::Terrain> terrain_;
   core::SvpLayers true_svp_;
   std::shared_ptr<const sim::NavBuffer> nav_;
+  std::shared_ptr<SceneControl> scene_;  // null: no objects
   std::unique_ptr<sim::Sonar> sonar_;
   std::uint64_t svp_version_ = 0;
   double svp_bias_m_s_ = 0.0;

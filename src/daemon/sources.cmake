@@ -17,6 +17,7 @@ set(MBEMU_DAEMON_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/daemon.cpp
   ${CMAKE_CURRENT_LIST_DIR}/outputs.cpp
   ${CMAKE_CURRENT_LIST_DIR}/recording_writer.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/scene_control.cpp
   ${CMAKE_CURRENT_LIST_DIR}/sim_engine.cpp
   ${CMAKE_CURRENT_LIST_DIR}/inputs.cpp
   ${CMAKE_CURRENT_LIST_DIR}/udp_text_port.cpp

@@ -272,6 +272,8 @@ SceneConfig parse_scene_config(const std::string& document_text, const std::stri
   const YAML::Node list = scene["objects"];
   if (!list.IsDefined() || list.IsNull()) return c;
   if (!list.IsSequence()) m.fail("objects", "expected a list of objects");
+  if (list.size() > kMaxSceneObjects)
+    m.fail("objects", "at most " + std::to_string(kMaxSceneObjects) + " objects");
   std::set<std::string> names;
   for (std::size_t i = 0; i < list.size(); ++i) {
     ObjectSpec o = read_object(list[i], file, base_dir, i);

@@ -79,6 +79,9 @@ struct ObjectSpec {
   bool operator==(const ObjectSpec&) const = default;
 };
 
+/// Most objects a scene holds (each can be shown, hidden and moved at run time).
+inline constexpr std::size_t kMaxSceneObjects = 64;
+
 struct SceneConfig {
   std::vector<ObjectSpec> objects;
   bool operator==(const SceneConfig&) const = default;
