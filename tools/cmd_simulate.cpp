@@ -321,6 +321,9 @@ int run(const Args& args) {
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("--tracer: ") + e.what());
   }
+  // Objects on the seabed (the config's scene.objects): traced with the terrain.
+  const std::vector<sim::PlacedObject> objects = sim::place_all(cfg.scene, *terrain);
+  if (!objects.empty()) tracer = sim::make_scene(tracer, objects);
   // Logged positions are the GNSS antenna's; a plan flies the reference point.
   cfg.sonar.positions_at_antenna = dynamic_cast<const LogSource*>(nav_source.get()) != nullptr;
   sim::Sonar sonar(cfg.sonar, tracer, terrain, svp);

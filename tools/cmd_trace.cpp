@@ -2,7 +2,10 @@
 // Rays: header id,x0,y0,z0,dx,dy,dz — x northing, y easting in the raster's projected CRS (for a
 // geographic raster: metres north and east of its centre), z depth (m, down); (dx,dy,dz) a
 // north-east-down direction, normalised here, dz > 0.
-// Output: id,hit,x,y,z,t_oneway_s,path_m,theta_deg; empty fields where hit = 0.
+// Output: id,hit,x,y,z,t_oneway_s,path_m,theta_deg; empty fields where hit = 0. With
+// --objects FILE.yaml (a file with a scene.objects section, docs/objects.md) the objects are
+// placed on the terrain and traced with it (core::SceneTracer), and a column `object` names the
+// object each ray struck (empty for the seabed).
 
 #include <algorithm>
 #include <cmath>
@@ -19,6 +22,7 @@
 #include "src/geo/svp_file.hpp"
 #include "src/geo/terrain.hpp"
 #include "src/model/config_error.hpp"
+#include "src/sim/scene_objects.hpp"
 #include "tools/cli.hpp"
 
 namespace mbemu::tools {
@@ -80,7 +84,13 @@ int run_trace(const Args& args) {
   const geo::Terrain terrain = geo::load_terrain(*args.get("terrain"), opts);
   const core::SvpLayers svp = geo::to_layers(geo::load_svp(*args.get("svp")));
   const std::vector<RayRow> rays = read_rays(*args.get("rays"));
-  const std::unique_ptr<core::Tracer> tracer = core::make_tracer(method, terrain.shared_height_field());
+  std::shared_ptr<const core::Tracer> tracer = core::make_tracer(method, terrain.shared_height_field());
+  std::vector<sim::PlacedObject> objects;
+  const auto objects_file = args.get("objects");
+  if (objects_file) {
+    objects = sim::place_all(sim::load_scene_config(*objects_file), terrain);
+    tracer = sim::make_scene(tracer, objects);
+  }
   std::vector<core::RayLaunch> launches;
   launches.reserve(rays.size());
   for (const RayRow& r : rays) launches.push_back(r.launch);
@@ -95,7 +105,7 @@ int run_trace(const Args& args) {
     if (!file) throw model::ConfigError(*p, 0, "", "cannot write the output file");
     out = &file;
   }
-  *out << "id,hit,x,y,z,t_oneway_s,path_m,theta_deg\n";
+  *out << "id,hit,x,y,z,t_oneway_s,path_m,theta_deg" << (objects_file ? ",object\n" : "\n");
   char buf[256];
   std::size_t n_hit = 0;
   for (std::size_t i = 0; i < rays.size(); ++i) {
@@ -104,9 +114,12 @@ int run_trace(const Args& args) {
       ++n_hit;
       std::snprintf(buf, sizeof buf, "1,%.6f,%.6f,%.6f,%.12g,%.6f,%.9f", h.p_ned.x(), h.p_ned.y(),
                     h.p_ned.z(), h.t_oneway_s, h.path_m, h.theta.rad() * 180.0 / M_PI);
-      *out << rays[i].id << ',' << buf << '\n';
+      *out << rays[i].id << ',' << buf;
+      if (objects_file)
+        *out << ',' << (h.object < objects.size() ? objects[h.object].spec.name : std::string());
+      *out << '\n';
     } else {
-      *out << rays[i].id << ",0,,,,,,\n";
+      *out << rays[i].id << ",0,,,,,," << (objects_file ? ",\n" : "\n");
     }
   }
   std::cerr << "mbemu trace: " << rays.size() << " rays, " << n_hit << " hits (" << tracer->name()
@@ -124,6 +137,7 @@ const Registrar kTrace({
      {"method", "NAME", "hasrm (default), dasrm or bvh"},
      {"out", "FILE", "output CSV (default: standard output)"},
      {"threads", "N", "worker threads (default: all cores)"},
+     {"objects", "FILE", "objects on the seabed: a YAML file with a scene.objects section"},
      {"depth-positive", "", "the raster holds depth (positive down) instead of elevation"}},
     run_trace,
 });

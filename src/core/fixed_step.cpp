@@ -96,6 +96,7 @@ Hit FixedStepBvhTracer::march(const Ray& ray, BundledScratch& scratch) const noe
         const double cos_t = pa.theta.cos + bh.t * (pb.theta.cos - pa.theta.cos);
         const double inv_norm = 1.0 / std::sqrt(sin_t * sin_t + cos_t * cos_t);
         hit.theta = {sin_t * inv_norm, cos_t * inv_norm};
+        hit.normal_ned = normal.normalized();
         return hit;
       }
     }

@@ -30,8 +30,8 @@ struct Hit {
   /// The struck object's surface class (SceneObject::surface_class: opaque to the engine, the
   /// sonar's backscatter class); 0 for the seabed.
   std::uint16_t surface_class = 0;
-  /// Unit normal (NED) of the triangle struck, either orientation; set by DASRM (meshes),
-  /// NaN from the height-field tracers.
+  /// Unit normal (NED) of the triangle struck, either orientation; set by the mesh tracers
+  /// (DASRM, BVH fixed step), NaN from HASRM.
   Eigen::Vector3d normal_ned = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   static constexpr std::uint32_t kTerrain = 0xffff'ffffU;
   [[nodiscard]] bool ok() const noexcept { return status == HitStatus::hit; }

@@ -38,11 +38,9 @@ bool take_nearer(Hit& best, const Hit& object, const SceneObject& o) noexcept {
 
 }  // namespace
 
-std::shared_ptr<const DasrmTracer> make_object_tracer(TriangleMesh mesh) {
+std::shared_ptr<const ObjectTracer> make_object_tracer(TriangleMesh mesh) {
   if (mesh.empty()) throw std::invalid_argument("make_object_tracer: empty mesh");
-  DasrmOptions o;
-  o.start_at_top = true;  // objects are small and deep: skip the water column above them
-  return std::make_shared<const DasrmTracer>(std::move(mesh), o);
+  return std::make_shared<const ObjectTracer>(std::move(mesh), kObjectStep_m);
 }
 
 SceneTracer::SceneTracer(std::shared_ptr<const Tracer> terrain, std::vector<SceneObject> objects)

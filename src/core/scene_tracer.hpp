@@ -1,7 +1,11 @@
 #pragma once
 // A seabed scene: the terrain traced by a height-field method (HASRM by default) and objects
-// lying on it (wrecks, pipelines, contacts: closed triangle meshes) traced by DASRM, which
-// handles arbitrary geometry (paper section 4). For each ray the terrain is traced first; each
+// lying on it (wrecks, pipelines, contacts: closed triangle meshes), each traced by a BVH over
+// its triangles tested chord by chord along the curved ray (FixedStepBvhTracer with
+// kObjectStep_m chords: the chord sags from the arc by step^2 / 8R, under 0.1 mm in water with
+// a gradient of 0.1 /s). DASRM (paper section 4) handles the same geometry, but its near phase
+// gathers every triangle within the mesh's largest cover radius of a chord, which on real
+// meshes (long thin triangles next to dense detail) is thousands per chord. For each ray the terrain is traced first; each
 // object is then traced only if the ray could reach it before that hit (the cull below), and
 // the nearest hit along the ray (smallest path length) wins. An object hit also stands when the
 // terrain tracer reports no hit (turned, out_of_grid, hole): the object tracer applies the
@@ -23,23 +27,27 @@
 #include <span>
 #include <vector>
 
-#include "src/core/dasrm.hpp"
+#include "src/core/fixed_step.hpp"
 #include "src/core/height_field.hpp"
 #include "src/core/tracer.hpp"
 #include "src/core/triangle_mesh.hpp"
 
 namespace mbemu::core {
 
+/// The tracer of one object and its chord (m).
+using ObjectTracer = FixedStepBvhTracer;
+inline constexpr double kObjectStep_m = 5.0;
+
 /// One object of a scene.
 struct SceneObject {
-  std::shared_ptr<const DasrmTracer> tracer;  ///< its mesh in the grid frame (make_object_tracer)
+  std::shared_ptr<const ObjectTracer> tracer;  ///< its mesh in the grid frame (make_object_tracer)
   std::uint32_t id = 0;                       ///< reported in Hit::object (not Hit::kTerrain)
   std::uint16_t surface_class = 0;            ///< reported in Hit::surface_class
 };
 
-/// DASRM over an object's mesh with the options for objects (marching starts just above the
-/// mesh's shallowest vertex). Throws std::invalid_argument for an empty mesh.
-[[nodiscard]] std::shared_ptr<const DasrmTracer> make_object_tracer(TriangleMesh mesh);
+/// The tracer of an object's mesh (BVH, kObjectStep_m chords). Throws std::invalid_argument for
+/// an empty mesh.
+[[nodiscard]] std::shared_ptr<const ObjectTracer> make_object_tracer(TriangleMesh mesh);
 
 class SceneScratch final : public TraceScratch {
  public:

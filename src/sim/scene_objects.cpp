@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <set>
 #include <stdexcept>
 
@@ -282,6 +284,14 @@ SceneConfig parse_scene_config(const std::string& document_text, const std::stri
     c.objects.push_back(std::move(o));
   }
   return c;
+}
+
+SceneConfig load_scene_config(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path, 0, "", "cannot open the file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_scene_config(text.str(), path, std::filesystem::path(path).parent_path().string());
 }
 
 core::TriangleMesh place_object(const ObjectSpec& o, const geo::Terrain& terrain) {

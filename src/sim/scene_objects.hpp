@@ -92,14 +92,18 @@ struct SceneConfig {
 [[nodiscard]] SceneConfig parse_scene_config(const std::string& document_text,
                                              const std::string& file, const std::string& base_dir);
 
+/// parse_scene_config of a file (relative mesh paths against its directory). Throws
+/// model::ConfigError (also for an unreadable file).
+[[nodiscard]] SceneConfig load_scene_config(const std::string& path);
+
 /// The object's triangles in the terrain's grid frame (NED metres). Throws model::ConfigError
 /// naming spec.file, spec.line and the key (mesh not readable or not closed, off the terrain).
 [[nodiscard]] core::TriangleMesh place_object(const ObjectSpec& spec, const geo::Terrain& terrain);
 
-/// An object placed, with its tracer (built once: DASRM over its triangles).
+/// An object placed, with its tracer (built once: a BVH over its triangles).
 struct PlacedObject {
   ObjectSpec spec;
-  std::shared_ptr<const core::DasrmTracer> tracer;
+  std::shared_ptr<const core::ObjectTracer> tracer;
 };
 
 /// place_object and the tracer. Throws model::ConfigError.
