@@ -1,5 +1,7 @@
 #include "src/sim/ping_stages.hpp"
 
+#include "src/sim/scene_objects.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -305,11 +307,27 @@ EchoModel echo_model(const SonarPreset& p, double absorption_db_per_km) noexcept
   m.inv_two_w2_per_rad2 = 1.0 / (2.0 * spec_w * spec_w);
   // Two-way absorption as an exponent: 10^(-2 a r / 10^4) = exp(-(2 a ln 10 / 10^4) r).
   m.absorption_np_per_m = 2.0 * absorption_db_per_km * std::log(10.0) * 1e-4;
+  for (std::size_t k = 0; k < m.surfaces.size(); ++k) {
+    const BackscatterClass c = surface_backscatter(static_cast<std::uint16_t>(k), p);
+    const double w = deg2rad(c.specular_width_deg);
+    m.surfaces[k] = {std::pow(10.0, 0.1 * c.bs_normal_db), std::pow(10.0, 0.1 * c.bs_oblique_db),
+                     1.0 / (2.0 * w * w)};
+  }
+  m.surfaces[0] = {m.bs_normal_lin, m.bs_oblique_lin, m.inv_two_w2_per_rad2};
   return m;
 }
 
 double cos_incidence(const core::HeightField& field, const core::Hit& h,
                      const Eigen::Vector3d& launch_dir) noexcept {
+  const double horiz = std::sqrt(launch_dir.x() * launch_dir.x() + launch_dir.y() * launch_dir.y());
+  const double ca = horiz > 1e-12 ? launch_dir.x() / horiz : 1.0;
+  const double sa = horiz > 1e-12 ? launch_dir.y() / horiz : 0.0;
+  const double st = h.theta.sin, ct = h.theta.cos;
+  if (h.object != core::Hit::kTerrain && h.normal_ned.allFinite()) {
+    // An object: the struck triangle's normal, whichever side the ray met.
+    const Eigen::Vector3d arrival(st * ca, st * sa, ct);
+    return std::min(1.0, std::abs(arrival.dot(h.normal_ned)));
+  }
   // Seabed normal (up) from the slope of the bilinear surface in the hit's cell (exact for the
   // surface the tracers intersect; a cell touching no-data counts as flat).
   double dx = 0.0, dy = 0.0;
@@ -328,10 +346,6 @@ double cos_incidence(const core::HeightField& field, const core::Hit& h,
     dy = ((1.0 - fx) * (d01 - d00) + fx * (d11 - d10)) / cell;
     if (!std::isfinite(dx) || !std::isfinite(dy)) dx = dy = 0.0;
   }
-  const double horiz = std::sqrt(launch_dir.x() * launch_dir.x() + launch_dir.y() * launch_dir.y());
-  const double ca = horiz > 1e-12 ? launch_dir.x() / horiz : 1.0;
-  const double sa = horiz > 1e-12 ? launch_dir.y() / horiz : 0.0;
-  const double st = h.theta.sin, ct = h.theta.cos;
   // cos(incidence) = -arrival . n_up with n_up = (dx, dy, -1) / |.|.
   return std::clamp((ct - st * (ca * dx + sa * dy)) / std::sqrt(1.0 + dx * dx + dy * dy), -1.0, 1.0);
 }
@@ -353,8 +367,9 @@ void seabed_echoes(const core::HeightField& field, const EchoModel& model,
     echo.incidence_rad = inc;
     // Per-ray energy (linear, relative): beam pattern, backscatter (the same law as
     // backscatter_db), two-way spherical spreading r^-4 and absorption.
-    const double bs_lin = model.bs_normal_lin * std::exp(-inc * inc * model.inv_two_w2_per_rad2) +
-                          model.bs_oblique_lin * ci * ci;
+    const SurfaceLaw& law = model.surfaces[h.surface_class < kSurfaceLaws ? h.surface_class : 0];
+    const double bs_lin = law.bs_normal_lin * std::exp(-inc * inc * law.inv_two_w2_per_rad2) +
+                          law.bs_oblique_lin * ci * ci;
     const double r = std::max(h.path_m, 1.0);
     const double r2 = r * r;
     echo.energy = pattern[i % n_rays].weight * bs_lin *
@@ -395,6 +410,7 @@ BeamDetection detect_beam(DetectionMode mode, bool launched, std::span<const cor
     d.path_m = hits[k].path_m;
     d.p_hit_ned = hits[k].p_ned;
     d.incidence_rad = echoes[k].incidence_rad;
+    d.surface_class = hits[k].surface_class;
   };
   if (mode == DetectionMode::centre_ray || mode == DetectionMode::first_arrival) {
     take_ray(mode == DetectionMode::centre_ray ? 0 : first);
@@ -403,12 +419,16 @@ BeamDetection detect_beam(DetectionMode mode, bool launched, std::span<const cor
     return d;
   }
   // Energy-weighted mean over the rays.
-  double sum_e = 0.0, t_oneway = 0.0, path_m = 0.0, inc_rad = 0.0;
+  double sum_e = 0.0, t_oneway = 0.0, path_m = 0.0, inc_rad = 0.0, strongest = 0.0;
   Eigen::Vector3d p_hit = Eigen::Vector3d::Zero();
   for (std::size_t k = 0; k < rays; ++k) {
     if (!hits[k].ok()) continue;
     const double e = echoes[k].energy;
     if (e == 0.0) continue;
+    if (e > strongest) {
+      strongest = e;
+      d.surface_class = hits[k].surface_class;
+    }
     sum_e += e;
     t_oneway += e * hits[k].t_oneway_s;
     path_m += e * hits[k].path_m;
@@ -436,8 +456,9 @@ EchoLevel echo_level(const SonarPreset& p, double absorption_db_per_km,
   l.c_mean_m_s = d.path_m / std::max(d.t_oneway_s, 1e-9);
   const double area = ensonified_area_m2(d.path_m, d.incidence_rad, w_along, w_across,
                                          p.pulse_length_s, l.c_mean_m_s);
-  l.bs_db = backscatter_db(d.incidence_rad, p.bs_normal_db, p.bs_oblique_db,
-                           deg2rad(p.specular_width_deg));
+  const BackscatterClass surface = surface_backscatter(d.surface_class, p);
+  l.bs_db = backscatter_db(d.incidence_rad, surface.bs_normal_db, surface.bs_oblique_db,
+                           deg2rad(surface.specular_width_deg));
   const double el_db = p.source_level_db - 2.0 * transmission_loss_db(d.path_m, absorption_db_per_km) +
                        l.bs_db + 10.0 * std::log10(area);
   l.snr_db = el_db - p.noise_level_db;

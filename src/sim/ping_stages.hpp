@@ -24,6 +24,7 @@
 // of their arguments; a PingWork belongs to one ping at a time. Frames and units as in
 // frames.hpp and sonar.hpp: grid frame = north-east-down, metres, radians unless named _deg.
 
+#include <array>
 #include <cstdint>
 #include <random>
 #include <span>
@@ -179,13 +180,23 @@ void trace_rays(const core::Tracer& tracer, const core::SvpLayers& svp,
                 std::span<const core::RayLaunch> launches, std::span<core::Hit> hits,
                 unsigned threads, core::TraceScratch& scratch);
 
+/// One surface's backscatter (acoustics.hpp's law, linear).
+struct SurfaceLaw {
+  double bs_normal_lin = 0.0;    ///< 10^(bs_normal_db / 10)
+  double bs_oblique_lin = 0.0;   ///< 10^(bs_oblique_db / 10)
+  double inv_two_w2_per_rad2 = 0.0;  ///< 1 / (2 specular_width^2)
+};
+/// Surface classes an echo model knows: the seabed (0) and the objects' built-in classes.
+inline constexpr std::size_t kSurfaceLaws = 8;
+
 /// The seabed's echo law for one ping: backscatter (acoustics.hpp's law, linear) and two-way
-/// absorption.
+/// absorption; objects' surfaces (Hit::surface_class, scene_objects.hpp) have their own laws.
 struct EchoModel {
   double bs_normal_lin = 0.0;    ///< 10^(bs_normal_db / 10)
   double bs_oblique_lin = 0.0;   ///< 10^(bs_oblique_db / 10)
   double inv_two_w2_per_rad2 = 0.0;  ///< 1 / (2 specular_width^2)
   double absorption_np_per_m = 0.0;  ///< two-way: energy scales with exp(-this * r)
+  std::array<SurfaceLaw, kSurfaceLaws> surfaces{};  ///< by Hit::surface_class ([0]: the above)
 };
 [[nodiscard]] EchoModel echo_model(const SonarPreset& preset, double absorption_db_per_km) noexcept;
 
@@ -198,7 +209,8 @@ struct RayEcho {
 };
 
 /// cos(incidence) of a ray's arrival at its hit on the bilinear surface of the hit's cell (a
-/// cell touching no-data counts as flat), clamped to [-1, 1].
+/// cell touching no-data counts as flat), clamped to [-1, 1]; on an object (Hit::object), on the
+/// struck triangle (Hit::normal_ned, either side), in [0, 1].
 [[nodiscard]] double cos_incidence(const core::HeightField& field, const core::Hit& hit,
                                    const Eigen::Vector3d& launch_dir_ned) noexcept;
 
@@ -222,6 +234,9 @@ struct BeamDetection {
   double path_m = 0.0;  ///< detected slant path length (range)
   Eigen::Vector3d p_hit_ned = Eigen::Vector3d::Zero();
   double incidence_rad = 0.0;
+  /// The surface the beam detected (Hit::surface_class of the ray taken, or of the strongest
+  /// echo for the energy-weighted mean): 0 the seabed, else an object's backscatter class.
+  std::uint16_t surface_class = 0;
   [[nodiscard]] double twtt_s() const noexcept { return 2.0 * t_oneway_s; }
 };
 

@@ -257,6 +257,11 @@ std::vector<Eigen::Vector3d> pipeline_axis(const ObjectSpec& o, const geo::Terra
 
 std::span<const BackscatterClass> backscatter_classes() noexcept { return kClasses; }
 
+BackscatterClass surface_backscatter(std::uint16_t surface_class, const SonarPreset& p) noexcept {
+  if (surface_class >= 1 && surface_class <= std::size(kClasses)) return kClasses[surface_class - 1];
+  return {"seabed", p.bs_normal_db, p.bs_oblique_db, p.specular_width_deg};
+}
+
 std::uint16_t surface_class_of(std::string_view name) noexcept {
   for (std::size_t i = 0; i < std::size(kClasses); ++i)
     if (kClasses[i].name == name) return static_cast<std::uint16_t>(i + 1);

@@ -31,6 +31,7 @@
 #include "src/core/triangle_mesh.hpp"
 #include "src/geo/mesh_file.hpp"
 #include "src/geo/terrain.hpp"
+#include "src/sim/preset.hpp"
 
 namespace mbemu::sim {
 
@@ -46,6 +47,10 @@ struct BackscatterClass {
 /// The built-in classes. Hit::surface_class k >= 1 is backscatter_classes()[k - 1]; 0 is the
 /// seabed (the preset's own parameters).
 [[nodiscard]] std::span<const BackscatterClass> backscatter_classes() noexcept;
+/// The backscatter law of a Hit::surface_class: 0 (the seabed) and unknown classes the preset's,
+/// k >= 1 the built-in class k.
+[[nodiscard]] BackscatterClass surface_backscatter(std::uint16_t surface_class,
+                                                   const SonarPreset& preset) noexcept;
 /// The Hit::surface_class of a class name (>= 1), 0 for an unknown name.
 [[nodiscard]] std::uint16_t surface_class_of(std::string_view name) noexcept;
 

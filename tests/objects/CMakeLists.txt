@@ -10,3 +10,8 @@ mbemu_add_test(test_objects_daemon SOURCES test_objects_daemon.cpp test_wreck_mb
   LIBS mbemu::daemon)
 target_compile_definitions(test_objects_daemon PRIVATE MBEMUD="$<TARGET_FILE:mbemud>")
 add_dependencies(test_objects_daemon mbemud)
+# Benchmark of pings over the wreck (not a test: timings never go into tests).
+add_executable(bench_objects bench_objects.cpp)
+target_link_libraries(bench_objects PRIVATE mbemu::sim mbemu_warnings mbemu_opt)
+target_include_directories(bench_objects PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(bench_objects PRIVATE MBEMU_REPO_DATA_DIR="${MBEMU_REPO_DATA_DIR}")

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "src/core/hasrm.hpp"
+#include "src/sim/acoustics.hpp"
 #include "src/sim/sonar.hpp"
 #include "tests/objects/objects_fixtures.hpp"
 #include "tests/sim/sim_fixtures.hpp"
@@ -62,6 +63,15 @@ TEST_CASE("An error-free sonar over a box on a flat seabed sounds its top and si
       continue;  // within 5 cm of an edge
     }
     INFO("beam angle " << snd.beam_angle_re_vertical_deg);
+    // Backscatter: the object's class (steel) on it, the preset's seabed beside it; incidence
+    // on the flat top and seabed = the ray's angle, on the side wall its complement.
+    const double beta = std::atan(tan_b);
+    const sim::BackscatterClass law =
+        sim::surface_backscatter(z_m == 50.0 ? 0 : sim::surface_class_of("steel"), sonar.config().preset);
+    const double inc = y_m == 5.0 ? M_PI / 2.0 - beta : beta;
+    CHECK(dbl(snd.reflectivity_db) ==
+          Approx(sim::backscatter_db(inc, law.bs_normal_db, law.bs_oblique_db,
+                                     law.specular_width_deg * M_PI / 180.0)).margin(0.01));
     CHECK(std::abs(dbl(snd.x_m)) < 0.01);
     CHECK(std::abs(dbl(snd.y_m) - y_m) < 0.01);
     CHECK(std::abs(dbl(snd.z_m) - z_m) < 0.01);

@@ -23,7 +23,12 @@ TEST_CASE("mbemu trace --objects hits a box on a flat seabed and names it", "[to
       for (int c = 0; c < 50; ++c) asc << "-100 ";
       asc << '\n';
     }
-    std::ofstream(dir / "flat.prj") << "EPSG:32632\n";
+    std::ofstream(dir / "flat.prj")
+        << R"(PROJCS["WGS 84 / UTM zone 32N",GEOGCS["WGS 84",DATUM["WGS_1984",SPHEROID["WGS 84",)"
+           R"(6378137,298.257223563]],PRIMEM["Greenwich",0],UNIT["degree",0.0174532925199433]],)"
+           R"(PROJECTION["Transverse_Mercator"],PARAMETER["latitude_of_origin",0],)"
+           R"(PARAMETER["central_meridian",9],PARAMETER["scale_factor",0.9996],)"
+           R"(PARAMETER["false_easting",500000],PARAMETER["false_northing",0],UNIT["metre",1]])";
     std::ofstream(dir / "iso.csv") << "depth_m,speed_m_s\n0,1500\n200,1500\n";
     std::ofstream(dir / "objects.yaml")
         << "scene:\n  objects:\n"
