@@ -61,18 +61,29 @@ std::unique_ptr<TraceScratch> SceneTracer::make_scratch() const {
 
 bool SceneTracer::may_hit(const RayLaunch& ray, const Hit& best, const TriangleMesh& mesh) noexcept {
   if (mesh.empty()) return false;
-  // Check depth: a ray stops at its best hit; shallower than the object's top, it never got there.
-  if (best.ok() && best.p_ned.z() < mesh.bounds_lo().z()) return false;
+  constexpr double kMargin_m = 1e-3;
+  const Eigen::Vector3d& lo = mesh.bounds_lo();
+  const Eigen::Vector3d& hi = mesh.bounds_hi();
+  if (best.ok()) {
+    // Check depth: a ray stops at its best hit; shallower than the object's top, it never got there.
+    if (best.p_ned.z() < lo.z()) return false;
+    // Check the box of the horizontal track from the origin to the best hit (no division).
+    const double x0 = ray.p0_ned.x(), x1 = best.p_ned.x();
+    const double y0 = ray.p0_ned.y(), y1 = best.p_ned.y();
+    if (std::max(x0, x1) < lo.x() - kMargin_m || std::min(x0, x1) > hi.x() + kMargin_m ||
+        std::max(y0, y1) < lo.y() - kMargin_m || std::min(y0, y1) > hi.y() + kMargin_m)
+      return false;
+  }
   // Check the horizontal projection against the object's north-east bounds, up to the best hit.
-  const double h_dir = std::hypot(ray.dir_ned.x(), ray.dir_ned.y());
+  const double h_dir = std::sqrt(ray.dir_ned.x() * ray.dir_ned.x() + ray.dir_ned.y() * ray.dir_ned.y());
   const double cos_az = h_dir > 1e-12 ? ray.dir_ned.x() / h_dir : 0.0;
   const double sin_az = h_dir > 1e-12 ? ray.dir_ned.y() / h_dir : 0.0;
   const HorizontalSpan span =
       horizontal_span_m(mesh, ray.p0_ned.x(), ray.p0_ned.y(), cos_az, sin_az);
   if (span.exit_m < span.enter_m) return false;
   if (!best.ok()) return true;
-  const double h_best_m = std::hypot(best.p_ned.x() - ray.p0_ned.x(), best.p_ned.y() - ray.p0_ned.y());
-  return span.enter_m <= h_best_m + 1e-3;
+  const double dx = best.p_ned.x() - ray.p0_ned.x(), dy = best.p_ned.y() - ray.p0_ned.y();
+  return span.enter_m <= std::sqrt(dx * dx + dy * dy) + kMargin_m;
 }
 
 Hit SceneTracer::trace(const RayLaunch& ray, const SvpLayers& svp,
