@@ -1,13 +1,12 @@
 // bench_objects: CPU cost of sim::Sonar::ping over the bundled wreck (not a test; timing never
 // goes into tests). An EM 2040 (its preset's rays per beam) at 52 m over flat terrain with the
 // wreck (data/objects/wreck.ply, 96 192 triangles) under the vessel, and far from it (2 km
-// along the line), against the same pings with terrain only. Thread CPU time, min of N pings:
+// along the line), against the same pings with terrain only. CPU time, min of N pings:
 // the machine is shared, and the minimum is the least disturbed. Reports the share of one core
 // a 50 Hz ping rate needs. Usage: bench_objects [PINGS] [RATE_HZ]
 
-#include <time.h>
-
 #include <algorithm>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
@@ -24,11 +23,8 @@
 using namespace mbemu;
 
 namespace {
-double thread_cpu_s() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
-}
+/// Process CPU time (s): the benchmark runs one thread (trace_threads = 1, no scene builds).
+double thread_cpu_s() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
 /// Min-of-N thread CPU seconds of one ping with the vessel at grid north x_m.
 double min_ping_s(sim::Sonar& sonar, const geo::Terrain& terrain, double x_m, int pings) {
