@@ -48,3 +48,9 @@ errors:
   surface_sound_speed_m_s: {white_sigma: 0.1}   # probe at the transducer (beam steering)
   twtt_noise_scale: 1.0          # travel-time noise from SNR and echo spread (0 = off)
   speckle: true                  # Rayleigh speckle on backscatter and seabed image
+
+# Objects on the seabed (docs/objects.md; keys: config/schema.md, `scene`), traced with the
+# terrain by `mbemu simulate`, e.g.:
+# scene:
+#   objects:
+#     - {name: c1, box_m: [12.2, 2.4, 2.6], lat_deg: 59.451, lon_deg: 10.48, heading_deg: 30, on_seabed: true}
