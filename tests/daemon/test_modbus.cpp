@@ -117,7 +117,7 @@ TEST_CASE("Write requests are checked against every register's range", "[daemon]
   using V = std::vector<std::uint8_t>;
   CHECK(check_request(V{0x06, 0, 2, 0x03, 0x84}) == RequestCheck::write);        // swath 90.0 deg
   CHECK(check_request(V{0x06, 0, 2, 0x03, 0x85}) == RequestCheck::bad_value);    // 90.1 deg
-  CHECK(check_request(V{0x06, 0, 8, 0, 1}) == RequestCheck::bad_address);
+  CHECK(check_request(V{0x06, 0, 12, 0, 1}) == RequestCheck::bad_address);  // past the objects' 8..11
   CHECK(check_request(V{0x06, 0, 4, 0xFC, 0x18}) == RequestCheck::write);        // -1000
   CHECK(check_request(V{0x06, 0, 4, 0xFC, 0x17}) == RequestCheck::bad_value);    // -1001
   CHECK(check_request(V{0x05, 0, 0, 0xFF, 0x00}) == RequestCheck::write);
@@ -133,8 +133,8 @@ TEST_CASE("Write requests are checked against every register's range", "[daemon]
 
 TEST_CASE("Read requests are checked for quantity, address and length", "[daemon]") {
   using V = std::vector<std::uint8_t>;
-  CHECK(check_request(V{0x03, 0, 0, 0, 8}) == RequestCheck::read);
-  CHECK(check_request(V{0x03, 0, 0, 0, 9}) == RequestCheck::bad_address);
+  CHECK(check_request(V{0x03, 0, 0, 0, 12}) == RequestCheck::read);
+  CHECK(check_request(V{0x03, 0, 0, 0, 13}) == RequestCheck::bad_address);
   CHECK(check_request(V{0x03, 0, 0, 0, 126}) == RequestCheck::bad_quantity);  // limit 125
   CHECK(check_request(V{0x03, 0, 0, 0, 0}) == RequestCheck::bad_quantity);
   CHECK(check_request(V{0x04, 0, 0, 0, 19}) == RequestCheck::read);
@@ -400,7 +400,7 @@ TEST_CASE("Ten illegal requests sent at once are each answered with an exception
       {{0x04, 0, 0, 0, 126}, {0x84, 3}},
       {{0x01, 0, 0, 0x07, 0xD1}, {0x81, 3}},    // 2001 coils
       {{0x02, 0, 0, 0, 1}, {0x82, 2}},          // no discrete inputs in the map
-      {{0x03, 0, 7, 0, 2}, {0x83, 2}},          // past the last holding register
+      {{0x03, 0, 11, 0, 2}, {0x83, 2}},         // past the last holding register
       {{0x10, 0, 0, 0, 0, 0}, {0x90, 3}},       // write of 0 registers
       {{0x0F, 0, 0, 0, 0, 0}, {0x8F, 3}},       // write of 0 coils
       {{0x17, 0, 0, 0, 126, 0, 0, 0, 1, 2, 0, 1}, {0x97, 3}},
