@@ -152,7 +152,7 @@ TEST_CASE("Read requests are checked for quantity, address and length", "[daemon
   // FC 23: refused whole when either half is illegal.
   CHECK(check_request(V{0x17, 0, 0, 0, 8, 0, 0, 0, 1, 2, 0x03, 0xE8}) == RequestCheck::write);
   CHECK(check_request(V{0x17, 0, 0, 0, 126, 0, 0, 0, 1, 2, 0x03, 0xE8}) == RequestCheck::bad_quantity);
-  CHECK(check_request(V{0x17, 0, 7, 0, 2, 0, 0, 0, 1, 2, 0x03, 0xE8}) == RequestCheck::bad_address);
+  CHECK(check_request(V{0x17, 0, 11, 0, 2, 0, 0, 0, 1, 2, 0x03, 0xE8}) == RequestCheck::bad_address);
   CHECK(check_request(V{0x17, 0, 0, 0, 8, 0, 0, 0, 1, 2, 0x27, 0x11}) == RequestCheck::bad_value);
   CHECK(exception_code(RequestCheck::unknown_function) == 1);
   CHECK(exception_code(RequestCheck::bad_address) == 2);
@@ -463,7 +463,7 @@ TEST_CASE("FC 23 with an illegal read half is refused whole: its write half is n
   // Write 10 Hz to holding register 0; read 126 registers (more than 125), then past the map.
   c.send(frame(1, {0x17, 0, 0, 0, 126, 0, 0, 0, 1, 2, 0x03, 0xE8}));
   CHECK(c.receive().second == std::vector<std::uint8_t>{0x97, 3});
-  c.send(frame(2, {0x17, 0, 7, 0, 2, 0, 0, 0, 1, 2, 0x03, 0xE8}));
+  c.send(frame(2, {0x17, 0, 11, 0, 2, 0, 0, 0, 1, 2, 0x03, 0xE8}));
   CHECK(c.receive().second == std::vector<std::uint8_t>{0x97, 2});
   {
     const std::lock_guard<std::mutex> l(rig.mutex);
