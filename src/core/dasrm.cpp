@@ -161,7 +161,7 @@ Hit DasrmTracer::march(const Ray& ray, BundledScratch& scratch) const noexcept {
       hit.t_oneway_s = ph.t_s;
       hit.path_m = ph.path_m;
       hit.theta = ph.theta;
-      hit.normal_ned = normal * inv_norm;
+      hit.normal_ned = normal.normalized();
       return hit;
     }
     if (turns) {
