@@ -29,6 +29,15 @@ std::string_view status_name(DecodeStatus s) noexcept {
   return "unknown";
 }
 
+std::string water_column_summary(const model::WaterColumn& wc) {
+  std::size_t max_samples = 0;
+  for (const model::WaterColumnBeam& b : wc.beams) max_samples = std::max<std::size_t>(max_samples, b.num_samples);
+  return "water column, ping " + std::to_string(wc.ping_counter) + ", fan " +
+         std::to_string(wc.rx_fan_index) + ", " + std::to_string(wc.beams.size()) + " beams, " +
+         std::to_string(wc.total_samples()) + " samples (up to " + std::to_string(max_samples) +
+         " per beam)";
+}
+
 namespace {
 
 std::array<const Codec*, 3> all_codecs() { return {&kmall_codec(), &all_codec(), &s7k_codec()}; }
@@ -42,8 +51,12 @@ const Codec* codec_for_name(std::string_view name) {
 }
 
 const Codec* codec_for_path(std::string_view path) {
-  for (const Codec* c : all_codecs())
+  // The recording's extension, or its water-column companion's (".kmwcd", ".wcd").
+  for (const Codec* c : all_codecs()) {
     if (path.size() > c->extension.size() && path.ends_with(c->extension)) return c;
+    const std::string_view wc = c->water_column_extension;
+    if (!wc.empty() && path.size() > wc.size() && path.ends_with(wc)) return c;
+  }
   return nullptr;
 }
 

@@ -18,6 +18,7 @@
 #include "src/model/nav.hpp"
 #include "src/model/ping.hpp"
 #include "src/model/svp.hpp"
+#include "src/model/water_column.hpp"
 
 namespace mbemu::protocols {
 
@@ -41,9 +42,13 @@ enum class DecodeStatus : std::uint8_t {
 using AttitudeBlock = std::vector<model::AttitudeSample>;
 
 /// What a datagram translates to. monostate: nothing format-neutral (e.g. a 7k 7200 header).
+/// WaterColumn: one receive fan's water column (KMALL #MWC, .all 'k' re-joined, 7k 7018 / 7042).
 using Record = std::variant<std::monostate, model::Ping, model::PositionSample, AttitudeBlock,
                             model::SoundVelocityProfile, model::SurfaceSoundSpeed,
-                            model::ClockSample, model::Installation>;
+                            model::ClockSample, model::Installation, model::WaterColumn>;
+
+/// "ping N, B beams, S samples" of a water column, for decode listings.
+[[nodiscard]] std::string water_column_summary(const model::WaterColumn& wc);
 
 struct DatagramInfo {
   std::size_t offset = 0;         ///< byte offset in the input
@@ -93,6 +98,11 @@ struct Codec {
   /// the file back. nullptr where nothing is needed. Returns false for a file that is not of this
   /// format. A writer that keeps its file open uses RecordSink::start_rewrite() instead.
   bool (*finalize_file)(const std::filesystem::path& path) = nullptr;
+  /// Where a recorder puts WaterColumn records: a companion file with this extension and the
+  /// same name beside the recording (".kmwcd" beside ".kmall" as SIS 5 does, ".wcd" beside
+  /// ".all" as SIS 4 does), written through this codec's own writer; empty: in the recording
+  /// itself (".s7k").
+  std::string_view water_column_extension = {};
 };
 
 // Each format provides its codec (protocols/<format>/codec.cpp).
@@ -102,7 +112,8 @@ struct Codec {
 
 /// The codec of a format name ("kmall", "all", "s7k"); nullptr for any other name.
 [[nodiscard]] const Codec* codec_for_name(std::string_view name);
-/// The codec whose extension ends `path` (".kmall", ".all", ".s7k"); nullptr for none.
+/// The codec whose extension ends `path` (".kmall", ".all", ".s7k", or a water-column companion
+/// ".kmwcd", ".wcd"); nullptr for none.
 [[nodiscard]] const Codec* codec_for_path(std::string_view path);
 /// The format of a recording: the codec whose sniff accepts its first 64 KiB; when none does (a
 /// corrupt start), the codec that decodes the most datagrams of it as ok; nullptr when none

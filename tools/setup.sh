@@ -29,6 +29,7 @@ packages=(
   nlohmann-json3-dev  # the web console's JSON (src/web)
   chromium npm        # the web console's browser tests (tests/web: puppeteer-core drives chromium)
   libembree-dev  # the `embree` tracing method (src/core/embree_tracer.*), optional in CMake
+  dpkg-dev file  # cpack's .deb: dpkg-shlibdeps finds its Depends (test install_deb, docs/install.md)
   python3-bs4  # Sound Speed Manager's library imports it (tests ssm_*; its other packages: run.sh)
   # kmall.py and pyread7k (../shared/tools/{kmall,pyread7k}/deps.txt; tests interop_kmall_py,
   # interop_pyread7k): installed here so that no test spends its timeout in apt-get.

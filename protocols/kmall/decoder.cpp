@@ -6,7 +6,9 @@
 #include <string>
 
 #include "protocols/byte_io.hpp"
+#include "protocols/kmall/m_body.hpp"
 #include "protocols/kmall/partition.hpp"
+#include "protocols/kmall/water_column.hpp"
 #include "protocols/text_number.hpp"
 
 namespace mbemu::protocols::kmall {
@@ -44,25 +46,17 @@ DecodeStatus decode_mrz(std::span<const std::uint8_t> d, const Header& h, model:
                         std::string& why) {
   ByteReader r(d);
   const std::size_t end = d.size() - kTrailerBytes;
-  if (r.peek_at<std::uint16_t>(kPartitionOffset) != 1 ||
-      r.peek_at<std::uint16_t>(kPartitionOffset + 2) != 1) {
-    why = "partition is not 1/1 (a UDP part: re-join before decoding)";
-    return DecodeStatus::bad_partition;
-  }
-  const std::size_t body_bytes = r.peek_at<std::uint16_t>(kMBodyOffset);
-  p.ping_counter = r.peek_at<std::uint16_t>(kMBodyOffset + 2);
-  p.rx_fans_per_ping = r.peek_at<std::uint8_t>(kMBodyOffset + 4);
-  p.rx_fan_index = r.peek_at<std::uint8_t>(kMBodyOffset + 5);
-  p.swaths_per_ping = r.peek_at<std::uint8_t>(kMBodyOffset + 6);
-  p.swath_along_position = r.peek_at<std::uint8_t>(kMBodyOffset + 7);
+  MBody mb;
+  std::size_t pi = 0;  // pingInfo follows the common part
+  if (const DecodeStatus s = read_m_body(d, mb, pi, why); s != DecodeStatus::ok) return s;
+  set_fan_identity(mb, p);
   p.t_utc_ns = h.t_utc_ns;
   p.model_number = h.echo_sounder_id;
   p.system_id = h.system_id;
 
   // pingInfo: 144 bytes in version 0, 152 from version 1; the fields used are in both.
-  const std::size_t pi = kMBodyOffset + body_bytes;
   const std::size_t pi_bytes = r.peek_at<std::uint16_t>(pi);
-  if (body_bytes < kMBodyBytes || pi_bytes < 144 || pi + pi_bytes > end) {
+  if (pi_bytes < 144 || pi + pi_bytes > end) {
     why = "pingInfo size " + std::to_string(pi_bytes);
     return DecodeStatus::bad_field;
   }
@@ -525,6 +519,13 @@ Decoded decode_datagram(std::span<const std::uint8_t> d, std::size_t offset) {
       (void)parse_installation_text(text, inst);
       inst.model_number = h.echo_sounder_id;  // the header is authoritative
       out.record = std::move(inst);
+    }
+  } else if (type == "#MWC") {
+    model::WaterColumn wc;
+    st = decode_mwc(d, h, wc, why);
+    if (st == DecodeStatus::ok) {
+      why = water_column_summary(wc) + ", version " + std::to_string(h.version);
+      out.record = std::move(wc);
     }
   } else if (type == "#IOP") {
     std::string text;

@@ -35,7 +35,7 @@ bool ControlChange::empty() const noexcept {
   return !pinging && !max_rate_hz && !fixed_interval_s && !max_angle_port_deg &&
          !max_angle_stbd_deg && !nav_dropout && !svp_bias_m_s && !roll_bias_deg &&
          !pitch_bias_deg && !datagram_loss_percent && !recording && !object_select &&
-         objects.empty();
+         objects.empty() && !water_column;
 }
 
 ControlChange control_diff(const ControlState& from, const ControlState& to) noexcept {
@@ -72,6 +72,7 @@ ControlChange control_diff(const ControlState& from, const ControlState& to) noe
       }
     }
   }
+  if (from.water_column != to.water_column) c.water_column = to.water_column;
   return c;
 }
 
@@ -85,6 +86,7 @@ ControlState controls_from_config(const DaemonConfig& c) noexcept {
   s.faults = c.faults;
   s.object_count = static_cast<std::uint16_t>(std::min(c.scene.objects.size(), kMaxObjects));
   for (std::size_t i = 0; i < s.object_count; ++i) s.objects[i].visible = c.scene.objects[i].visible;
+  s.water_column = c.water_column.enabled;
   return s;
 }
 
@@ -119,6 +121,7 @@ bool ControlModel::apply(const ControlChange& change, ControlSource source) {
     take(o.north_offset_m, into.north_offset_m);
     take(o.east_offset_m, into.east_offset_m);
   }
+  take(change.water_column, next.water_column);
   if (control_diff(state_, next).empty()) return false;
   const ControlState before = state_;
   state_ = next;
@@ -126,7 +129,8 @@ bool ControlModel::apply(const ControlChange& change, ControlSource source) {
   MBEMU_LOG(LogLevel::info,
             "controls (" << control_source_name(source) << "): pinging "
                          << (c.pinging ? "on" : "off") << ", recording "
-                         << (c.recording ? "on" : "off") << ", max rate " << c.max_rate_hz
+                         << (c.recording ? "on" : "off") << ", water column "
+                         << (c.water_column ? "on" : "off") << ", max rate " << c.max_rate_hz
                          << " Hz, interval " << c.fixed_interval_s << " s, swath "
                          << c.max_angle_port_deg << "/" << c.max_angle_stbd_deg
                          << " deg, faults: nav dropout " << c.faults.nav_dropout << ", svp bias "

@@ -54,6 +54,7 @@ struct ControlChange {
   std::optional<bool> recording;
   std::optional<std::uint16_t> object_select;
   std::vector<ObjectChange> objects;  ///< changes of objects past object_count are ignored
+  std::optional<bool> water_column;
   [[nodiscard]] bool empty() const noexcept;
 };
 

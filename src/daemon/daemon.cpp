@@ -2,6 +2,7 @@
 
 #include <pthread.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -32,6 +33,7 @@ Daemon::Daemon(boost::asio::io_context& io, Clock& clock, DaemonConfig config,
       if (in.pps == PpsLine::dcd) pps_input_ = in.name;
     discipline_ = std::make_unique<ClockDiscipline>(config_.clock, pps_input_);
   }
+  stdout_is_terminal_ = is_terminal(STDOUT_FILENO);
   status_timer_ = clock_.make_timer(io_);
   worker_ = std::make_unique<PingWorker>(
       io_, *engine_, static_cast<std::size_t>(config_.ping.job_slots),
@@ -157,11 +159,33 @@ void Daemon::on_done(PingJob& job) {
   }
   if (ping_observer_) ping_observer_(ping);
   ++counters_.pings_out;
+  if (job.has_water_column) {
+    // Late (computed after the next ping was due): its water column is dropped and counted; the
+    // bathymetry above went out.
+    const model::UtcNs late_ns = model::seconds_to_ns(std::max(job.next_interval_s, 1e-3));
+    if (job.computed_utc_ns - job.request.deadline_utc_ns > late_ns) {
+      ++counters_.water_column_late;
+    } else {
+      send_water_column(job.water_column);
+    }
+  }
   const model::UtcNs sent = clock_.now_utc_ns();
   timing_.send_after_compute.add(sent - job.computed_utc_ns);
   timing_.send_after_deadline.add(sent - job.request.deadline_utc_ns);
   worker_->release(&job);
   maybe_finish_shutdown();
+}
+
+void Daemon::send_water_column(const model::WaterColumn& wc) {
+  for (auto& o : outputs_) {
+    if (withhold_datagram()) {
+      o->count_injected_loss();
+      ++counters_.injected_losses;
+    } else {
+      o->water_column(wc);
+    }
+  }
+  ++counters_.water_column_out;
 }
 
 bool Daemon::nav_refused() noexcept {
@@ -322,6 +346,7 @@ void Daemon::reset_error_counters() noexcept {
   counters_.nav_invalid = 0;
   counters_.nav_out_of_order = 0;
   counters_.svp_rejected = 0;
+  counters_.water_column_late = 0;
   MBEMU_LOG(LogLevel::info, "controls: daemon error counters reset");
 }
 
@@ -404,7 +429,7 @@ void Daemon::on_status() {
   rate_.update(now, counters_.pings_out);
   if (discipline_ && !pps_input_.empty()) discipline_->check_pps_fresh(sonar_clock_.base().now_utc_ns());
   if (log_enabled(LogLevel::info)) log_write(LogLevel::info, status_log_line());
-  if (config_.status.console_status) {
+  if (config_.status.console_status && stdout_is_terminal_) {
     std::printf("\r\033[K%s", status_line().c_str());
     std::fflush(stdout);
   }
@@ -444,7 +469,7 @@ void Daemon::maybe_finish_shutdown() {
   for (auto& o : outputs_) o->close();
   worker_->stop();
   shut_down_ = true;
-  if (config_.status.console_status) {
+  if (config_.status.console_status && stdout_is_terminal_) {
     std::printf("\r\033[K%s\n", status_line().c_str());
     std::fflush(stdout);
   }

@@ -9,15 +9,21 @@
 //   3. where that steering really points: the TRUE attitude (transmit plane at transmit, receive
 //      cone at each beam's receive time) and TRUE mounting angles; a surface-sound-speed error
 //      scales the steering sines (beam steering error);
-//   4. rays spread over each beam's cone, traced through the TRUE SVP to the terrain (a
-//      core::Tracer: HASRM, DASRM or BVH);
-//   5. bottom detection per beam (first arrival, energy-weighted mean, centre ray; amplitude
-//      inside, phase outside by default), travel-time noise from SNR and echo spread;
+//   4. rays spread evenly over each beam's cone (beam_fan.hpp: n fan rays of equal share plus
+//      the axis ray), traced through the TRUE SVP to the terrain (a core::Tracer: HASRM, DASRM
+//      or BVH);
+//   5. bottom detection per beam (first arrival, energy-weighted mean with each ray weighted
+//      by the sonar equation of the seabed it stands for, centre ray; amplitude inside, phase
+//      outside by default), travel-time noise from SNR and echo spread;
 //   6. the sounding as the sonar computes it: its nominal beam angle ray-traced through ITS SVP
 //      for the detected travel time (core::point_at_time), from its believed transducer
 //      position, reported re the reference point in the surface frame (x forward, y starboard,
 //      z down, of its measured heading);
-//   7. backscatter per sounding and seabed-image samples.
+//   7. backscatter per sounding and seabed-image samples;
+//   8. on request (ping()'s water_column), the water column of the fan from the same rays and
+//      the soundings' travel times (water_column.hpp); the configured water-column targets take
+//      part in step 5 always: one louder than a beam's seabed echo, in front of it, wins the
+//      beam's detection.
 // Each step is a stage of ping_stages.hpp (one free function each; docs/sim.md lists them);
 // ping() runs them in order and keeps their per-ray and per-beam results in a PingWork.
 // Beams with no seabed (holes, turning rays, out of grid, out of range, low SNR, no navigation)
@@ -58,8 +64,12 @@
 #include "src/sim/error_model.hpp"
 #include "src/sim/nav_buffer.hpp"
 #include "src/sim/preset.hpp"
+#include "src/sim/water_column.hpp"
 
 namespace mbemu::sim {
+
+struct ArrayGeometry;  // ping_stages.hpp
+struct BeamDetection;
 
 /// Sea water properties for absorption (Francois-Garrison).
 struct WaterProperties {
@@ -81,6 +91,9 @@ struct SonarConfig {
   /// the attitude (true attitude for the truth, measured for the sonar). False: they are the
   /// reference point's.
   bool positions_at_antenna = false;
+  /// The water column (sim/water_column.hpp): its targets and how its samples are made. Whether
+  /// a ping computes it is the caller's choice per ping (ping()'s water_column argument).
+  WaterColumnConfig water_column;
 };
 
 /// The truth behind one beam of the last ping: where the detection really was.
@@ -111,7 +124,10 @@ class Sonar {
 
   /// Simulates the ping whose first transmit pulse is at t_utc_ns into `out` (cleared first,
   /// capacity kept). Never throws.
-  PingStatus ping(model::UtcNs t_utc_ns, const NavBuffer& nav, model::Ping& out) noexcept;
+  /// With `water_column` not null, also computes the ping's water column (one receive fan) into
+  /// it (sim/water_column.hpp; cleared first, capacity kept); it stays empty for nav_invalid.
+  PingStatus ping(model::UtcNs t_utc_ns, const NavBuffer& nav, model::Ping& out,
+                  model::WaterColumn* water_column = nullptr) noexcept;
 
   /// Seconds from the last ping to the next: the longest two-way travel time of the last ping
   /// plus the preset's overhead, at least 1 / max_ping_rate_hz; divided by the swath count for
@@ -138,6 +154,11 @@ class Sonar {
  private:
   struct Impl;
   void rebuild_sonar_svp();
+  /// A strong target in front of beam b's seabed takes its detection (water_column targets).
+  void detect_target(BeamDetection& d, std::size_t b, const ArrayGeometry& arrays) noexcept;
+  /// The ping's water column from this ping's rays and soundings.
+  void fill_water_column(const model::Ping& ping, const ArrayGeometry& arrays,
+                         model::WaterColumn& out) noexcept;
 
   SonarConfig config_;
   std::shared_ptr<const core::Tracer> tracer_;
