@@ -6,6 +6,7 @@ find_package(nanoflann REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(assimp REQUIRED)  # object meshes (src/geo/mesh_file.cpp)
 # Intel Embree 3 (libembree-dev): the `embree` tracing method, a peer for the benchmarks. Optional
 # (the method is built only when found); tools/setup.sh installs it, so CI always has it.
 find_package(embree 3 QUIET)

@@ -25,6 +25,7 @@ packages=(
   libeigen3-dev libgdal-dev libgeographiclib-dev libnanoflann-dev
   libyaml-cpp-dev libboost-dev libmodbus-dev catch2
   socat iproute2 zlib1g-dev
+  libassimp-dev  # object meshes on the seabed (OBJ, STL, PLY, glTF)
   nlohmann-json3-dev  # the web console's JSON (src/web)
   chromium npm        # the web console's browser tests (tests/web: puppeteer-core drives chromium)
   libembree-dev  # the `embree` tracing method (src/core/embree_tracer.*), optional in CMake

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "protocols/kmall/format.hpp"
+#include "src/sim/scene_objects.hpp"
 #include "protocols/s7k/water_column.hpp"
 #include "src/sim/water_column.hpp"
 
@@ -271,6 +272,7 @@ struct DaemonConfig {
   FaultConfig faults;
   StatusConfig status;
   ClockConfig clock;
+  sim::SceneConfig scene;        ///< objects on the seabed (scene.objects; docs/objects.md)
   /// `water_column:` (sim/water_column.hpp, config/schema.md). In mbemud this section is the
   /// sonar's (a simulation_file's own water_column is not used); `enabled` is the start value of
   /// the run-time switch ControlState::water_column.

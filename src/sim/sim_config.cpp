@@ -166,7 +166,9 @@ SimulationConfig parse_simulation_config(const std::string& text, const std::str
   c.sonar.water_column = read_water_column(doc["water_column"], name);
   validate_water_column(c.sonar.water_column, c.sonar.preset, name);
   m.only({"sonar", "rays_per_beam", "beams_per_swath", "frequency_hz", "detection", "seed",
-          "trace_threads", "installation", "water", "errors", "description", "water_column"});
+          "trace_threads", "installation", "water", "errors", "description", "scene",
+          "water_column"});
+  c.scene = parse_scene_config(text, name, base_dir);
   return c;
 }
 

@@ -117,7 +117,7 @@ TEST_CASE("Write requests are checked against every register's range", "[daemon]
   using V = std::vector<std::uint8_t>;
   CHECK(check_request(V{0x06, 0, 2, 0x03, 0x84}) == RequestCheck::write);        // swath 90.0 deg
   CHECK(check_request(V{0x06, 0, 2, 0x03, 0x85}) == RequestCheck::bad_value);    // 90.1 deg
-  CHECK(check_request(V{0x06, 0, 8, 0, 1}) == RequestCheck::bad_address);
+  CHECK(check_request(V{0x06, 0, 12, 0, 1}) == RequestCheck::bad_address);  // past the objects' 8..11
   CHECK(check_request(V{0x06, 0, 4, 0xFC, 0x18}) == RequestCheck::write);        // -1000
   CHECK(check_request(V{0x06, 0, 4, 0xFC, 0x17}) == RequestCheck::bad_value);    // -1001
   CHECK(check_request(V{0x05, 0, 0, 0xFF, 0x00}) == RequestCheck::write);
@@ -135,8 +135,8 @@ TEST_CASE("Write requests are checked against every register's range", "[daemon]
 
 TEST_CASE("Read requests are checked for quantity, address and length", "[daemon]") {
   using V = std::vector<std::uint8_t>;
-  CHECK(check_request(V{0x03, 0, 0, 0, 8}) == RequestCheck::read);
-  CHECK(check_request(V{0x03, 0, 0, 0, 9}) == RequestCheck::bad_address);
+  CHECK(check_request(V{0x03, 0, 0, 0, 12}) == RequestCheck::read);
+  CHECK(check_request(V{0x03, 0, 0, 0, 13}) == RequestCheck::bad_address);
   CHECK(check_request(V{0x03, 0, 0, 0, 126}) == RequestCheck::bad_quantity);  // limit 125
   CHECK(check_request(V{0x03, 0, 0, 0, 0}) == RequestCheck::bad_quantity);
   CHECK(check_request(V{0x04, 0, 0, 0, 19}) == RequestCheck::read);
@@ -154,7 +154,7 @@ TEST_CASE("Read requests are checked for quantity, address and length", "[daemon
   // FC 23: refused whole when either half is illegal.
   CHECK(check_request(V{0x17, 0, 0, 0, 8, 0, 0, 0, 1, 2, 0x03, 0xE8}) == RequestCheck::write);
   CHECK(check_request(V{0x17, 0, 0, 0, 126, 0, 0, 0, 1, 2, 0x03, 0xE8}) == RequestCheck::bad_quantity);
-  CHECK(check_request(V{0x17, 0, 7, 0, 2, 0, 0, 0, 1, 2, 0x03, 0xE8}) == RequestCheck::bad_address);
+  CHECK(check_request(V{0x17, 0, 11, 0, 2, 0, 0, 0, 1, 2, 0x03, 0xE8}) == RequestCheck::bad_address);
   CHECK(check_request(V{0x17, 0, 0, 0, 8, 0, 0, 0, 1, 2, 0x27, 0x11}) == RequestCheck::bad_value);
   CHECK(exception_code(RequestCheck::unknown_function) == 1);
   CHECK(exception_code(RequestCheck::bad_address) == 2);
@@ -402,7 +402,7 @@ TEST_CASE("Ten illegal requests sent at once are each answered with an exception
       {{0x04, 0, 0, 0, 126}, {0x84, 3}},
       {{0x01, 0, 0, 0x07, 0xD1}, {0x81, 3}},    // 2001 coils
       {{0x02, 0, 0, 0, 1}, {0x82, 2}},          // no discrete inputs in the map
-      {{0x03, 0, 7, 0, 2}, {0x83, 2}},          // past the last holding register
+      {{0x03, 0, 11, 0, 2}, {0x83, 2}},         // past the last holding register
       {{0x10, 0, 0, 0, 0, 0}, {0x90, 3}},       // write of 0 registers
       {{0x0F, 0, 0, 0, 0, 0}, {0x8F, 3}},       // write of 0 coils
       {{0x17, 0, 0, 0, 126, 0, 0, 0, 1, 2, 0, 1}, {0x97, 3}},
@@ -465,7 +465,7 @@ TEST_CASE("FC 23 with an illegal read half is refused whole: its write half is n
   // Write 10 Hz to holding register 0; read 126 registers (more than 125), then past the map.
   c.send(frame(1, {0x17, 0, 0, 0, 126, 0, 0, 0, 1, 2, 0x03, 0xE8}));
   CHECK(c.receive().second == std::vector<std::uint8_t>{0x97, 3});
-  c.send(frame(2, {0x17, 0, 7, 0, 2, 0, 0, 0, 1, 2, 0x03, 0xE8}));
+  c.send(frame(2, {0x17, 0, 11, 0, 2, 0, 0, 0, 1, 2, 0x03, 0xE8}));
   CHECK(c.receive().second == std::vector<std::uint8_t>{0x97, 2});
   {
     const std::lock_guard<std::mutex> l(rig.mutex);
