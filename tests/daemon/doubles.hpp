@@ -3,6 +3,7 @@
 // given as a one-beam ping over a flat 50 m seabed, and an output that keeps what it receives.
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -155,5 +156,24 @@ inline void feed_fix(daemon::Daemon& d, model::UtcNs t_utc_ns) {
   a.t_utc_ns = t_utc_ns;
   d.attitude(a);
 }
+
+/// A FlatEngine whose computation waits until the test opens the gate (bounded: 10 s).
+class GateEngine final : public daemon::PingEngine {
+ public:
+  explicit GateEngine(std::shared_ptr<sim::NavBuffer> nav) : flat_(std::move(nav)) {}
+  void compute(daemon::PingJob& job) noexcept override {
+    started.store(true);
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (!open.load() && std::chrono::steady_clock::now() < give_up)
+      std::this_thread::sleep_for(std::chrono::microseconds(100));
+    flat_.compute(job);
+  }
+  [[nodiscard]] double initial_interval_s() const noexcept override { return 0.05; }
+  std::atomic<bool> open{true};
+  std::atomic<bool> started{false};
+
+ private:
+  FlatEngine flat_;
+};
 
 }  // namespace mbemu::test

@@ -57,24 +57,6 @@ struct PartsRig {
   void advance(UtcNs t) { clock.advance_to(t, [&] { mbemu::test::settle(io, *daemon); }); }
 };
 
-/// A ping engine whose computation waits until the test opens the gate (bounded: 10 s).
-class GateEngine final : public mbemu::daemon::PingEngine {
- public:
-  explicit GateEngine(std::shared_ptr<mbemu::sim::NavBuffer> nav) : flat_(std::move(nav)) {}
-  void compute(mbemu::daemon::PingJob& job) noexcept override {
-    started.store(true);
-    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-    while (!open.load() && std::chrono::steady_clock::now() < give_up)
-      std::this_thread::sleep_for(std::chrono::microseconds(100));
-    flat_.compute(job);
-  }
-  [[nodiscard]] double initial_interval_s() const noexcept override { return 0.05; }
-  std::atomic<bool> open{true};
-  std::atomic<bool> started{false};
-
- private:
-  mbemu::test::FlatEngine flat_;
-};
 
 }  // namespace
 
@@ -172,8 +154,8 @@ TEST_CASE("A SIGHUP that changes the web section names it as needing a restart",
 
 TEST_CASE("Shutdown waits for a ping still being computed, then sends it and closes", "[daemon]") {
   auto nav = std::make_shared<mbemu::sim::NavBuffer>(8192, 1.0);
-  auto engine = std::make_unique<GateEngine>(nav);
-  GateEngine& gate = *engine;
+  auto engine = std::make_unique<mbemu::test::GateEngine>(nav);
+  mbemu::test::GateEngine& gate = *engine;
   DaemonConfig cfg = base_config();
   cfg.navigation.on_stale = mbemu::daemon::OnStale::flag;  // ping without navigation
   PartsRig rig(cfg, std::move(engine));

@@ -32,34 +32,16 @@ namespace {
 constexpr UtcNs kT0 = 1'700'000'000LL * 1'000'000'000LL;
 constexpr UtcNs kMs = 1'000'000;
 
-/// A FlatEngine whose computation waits until the test opens the gate (bounded: 10 s).
-class GatedFlatEngine final : public mbemu::daemon::PingEngine {
- public:
-  explicit GatedFlatEngine(std::shared_ptr<mbemu::sim::NavBuffer> nav) : flat_(std::move(nav)) {}
-  void compute(mbemu::daemon::PingJob& job) noexcept override {
-    started.store(true);
-    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-    while (!open.load() && std::chrono::steady_clock::now() < give_up)
-      std::this_thread::sleep_for(std::chrono::microseconds(100));
-    flat_.compute(job);
-  }
-  [[nodiscard]] double initial_interval_s() const noexcept override { return 0.05; }
-  std::atomic<bool> open{true};
-  std::atomic<bool> started{false};
-
- private:
-  mbemu::test::FlatEngine flat_;
-};
 
 struct Rig {
   boost::asio::io_context io;
   SimulatedClock clock{kT0};
   std::shared_ptr<mbemu::sim::NavBuffer> nav = std::make_shared<mbemu::sim::NavBuffer>(8192, 1.0);
   std::shared_ptr<Captured> out = std::make_shared<Captured>();
-  GatedFlatEngine* engine = nullptr;
+  mbemu::test::GateEngine* engine = nullptr;
   std::unique_ptr<Daemon> daemon;
   explicit Rig(const DaemonConfig& cfg) {
-    auto e = std::make_unique<GatedFlatEngine>(nav);
+    auto e = std::make_unique<mbemu::test::GateEngine>(nav);
     engine = e.get();
     daemon = std::make_unique<Daemon>(io, clock, cfg, std::move(e), nav,
                                       mbemu::model::Installation{},
