@@ -35,8 +35,12 @@ packages=(
   # interop_pyread7k): installed here so that no test spends its timeout in apt-get.
   python3-numpy python3-pandas python3-pyproj python3-scipy python3-geopy python3-psutil
 )
+# A package whose command may come from another package: Node.js's own builds (nodejs from
+# NodeSource) carry npm and conflict with Debian's npm, so npm counts as present when its command is.
+declare -A command_of=([npm]=npm)
 missing=()
 for p in "${packages[@]}"; do
+  if [[ -n ${command_of[$p]:-} ]] && command -v "${command_of[$p]}" > /dev/null; then continue; fi
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
 if [[ ${#missing[@]} -gt 0 ]]; then
