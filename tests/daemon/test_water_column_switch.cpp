@@ -32,7 +32,6 @@ namespace {
 constexpr UtcNs kT0 = 1'700'000'000LL * 1'000'000'000LL;
 constexpr UtcNs kMs = 1'000'000;
 
-
 struct Rig {
   boost::asio::io_context io;
   SimulatedClock clock{kT0};

@@ -28,6 +28,7 @@
 
 #include "protocols/codec.hpp"
 #include "protocols/kmall/file_writer.hpp"
+#include "tests/capture.hpp"
 #include "tests/test_data.hpp"
 
 namespace {
@@ -60,20 +61,7 @@ fs::path mbsystem_bin() {
   return {};
 }
 
-/// Runs a command and returns its standard output; rc receives the exit status.
-std::string capture(const std::string& cmd, int& rc) {
-  std::string out;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (p == nullptr) {
-    rc = -1;
-    return out;
-  }
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
-  rc = ::pclose(p);
-  return out;
-}
+using mbemu::test::capture;
 
 /// An MB-System tool from `bin`, with its libraries (bin/../lib) found.
 std::string mb_command(const fs::path& bin, const std::string& tool, const std::string& args) {

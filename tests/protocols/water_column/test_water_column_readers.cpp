@@ -33,6 +33,7 @@
 #include "protocols/kmall/file_writer.hpp"
 #include "protocols/kmall/format.hpp"
 #include "protocols/s7k/file.hpp"
+#include "tests/capture.hpp"
 #include "tests/protocols/s7k/s7k_test_util.hpp"
 #include "tests/protocols/water_column/water_column_fixture.hpp"
 #include "tests/skip.hpp"
@@ -45,19 +46,7 @@ namespace fs = std::filesystem;
 const fs::path kShared = fs::path(MBEMU_SHARED_DATA_DIR).parent_path();
 constexpr std::uint32_t kPings = 4;
 
-std::string capture(const std::string& cmd, int& rc) {
-  std::string out;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (p == nullptr) {
-    rc = -1;
-    return out;
-  }
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
-  rc = ::pclose(p);
-  return out;
-}
+using mbemu::test::capture;
 
 std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
 
